@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.10)
+project(dron_path)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation
+  std_msgs
+  trajectory_msgs
+  actionlib_msgs
+)
+
+catkin_python_setup()
+
+add_message_files(FILES Navdata.msg)
+add_service_files(FILES CamSelect.srv)
+add_action_files(FILES MultiDofFollowJointTrajectory.action)
+generate_messages(DEPENDENCIES std_msgs trajectory_msgs actionlib_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs trajectory_msgs actionlib_msgs)
+
+catkin_install_python(PROGRAMS
+  scripts/coverage_bench
+  scripts/sonar_bench
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+endif()

@@ -1,0 +1,78 @@
+# dron_path: the two commands of the README, and what they need.
+#   make mission   set up, build, run the full mission headless (until it exists: make bench)
+#   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
+#   make bench     set up, build, run the thesis's coverage experiment and the sonar benchmark
+# Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+.DEFAULT_GOAL := help
+
+ROOT      := $(CURDIR)
+STAMPS    := $(ROOT)/.make
+VENV      := $(ROOT)/.venv
+WS        := $(ROOT)/catkin_ws
+RESULTS   := $(ROOT)/results
+TEST_OUT  := $(ROOT)/build/test-results
+SYSTEM_PY := /usr/bin/python3
+
+# ROS's own scripts (rostest's hztest, ...) start with `#!/usr/bin/env python3`: the venv, which
+# sees Debian's ROS modules, must come before pyenv's python3 on PATH.
+export PATH := $(VENV)/bin:$(PATH)
+export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
+ROS := source $(WS)/devel/setup.bash &&
+
+BUILD_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action)
+
+# Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
+BENCH_ARGS ?=
+
+.PHONY: help setup build test unit-test rostest lint bench mission clean
+
+help:
+	@echo "make test     set up, build and run every test"
+	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3) and the sonar benchmark"
+	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
+
+setup: $(STAMPS)/debian $(STAMPS)/venv
+
+$(STAMPS)/debian: tools/debian-packages.txt tools/install-debian-packages
+	tools/install-debian-packages
+	@mkdir -p $(STAMPS) && touch $@
+
+$(STAMPS)/venv: requirements.txt $(STAMPS)/debian
+	[ -x $(VENV)/bin/python ] || $(SYSTEM_PY) -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+build: $(STAMPS)/build
+
+$(STAMPS)/build: $(STAMPS)/venv $(BUILD_INPUTS)
+	mkdir -p $(WS)/src
+	ln -sfn $(ROOT) $(WS)/src/dron_path
+	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(SYSTEM_PY) -DCATKIN_ENABLE_TESTING=ON > $(WS)/build.log 2>&1 \
+	  || { tail -n 40 $(WS)/build.log; exit 1; }
+	@touch $@
+
+lint: $(STAMPS)/build
+	$(ROS) catkin_lint -W1 --strict --ignore missing_directory $(ROOT)
+
+unit-test: $(STAMPS)/build
+	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
+	$(ROS) python -m pytest test -q --junitxml=$(TEST_OUT)/pytest.xml
+
+rostest: $(STAMPS)/build
+	@shopt -s nullglob; for t in test/*.test; do \
+	  echo "rostest $$t"; \
+	  $(ROS) rostest --text dron_path $$(basename $$t) || exit 1; \
+	done
+
+test: lint unit-test rostest
+	@python tools/test_summary.py $(TEST_OUT)
+
+bench: $(STAMPS)/build
+	$(ROS) python -m dron_path.bench_sonar
+	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
+
+clean:
+	rm -rf $(VENV) $(WS) $(STAMPS) build

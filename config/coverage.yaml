@@ -1,0 +1,13 @@
+# The offline coverage experiment of the thesis's chapter 5 (python -m dron_path.bench_coverage).
+sonar:
+  half_angle: 0.2617993877991494    # cone half-angle [rad] (15 deg, §4.4.1 theta)
+  range: 3.0                        # cone height along the heading [m] (§4.4.1 h)
+  max_incidence: 0.7853981633974483 # a point counts only if its normal is within this of head-on [rad] (45 deg, §4.4.3.2)
+optimizer:
+  maxiter: 4000        # iteration cap handed to scipy.optimize.minimize each cycle (§4.3)
+  max_cycles: 500      # cycles before giving up (§4.3)
+  margin: 0.0001       # a cycle gaining less than this fraction of the map is stalled: recommend_pose next (§4.3)
+  target: 1.0          # fraction of the map to see before stopping
+recommend:
+  depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
+  standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

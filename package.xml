@@ -1,0 +1,31 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>dron_path</name>
+  <version>0.1.0</version>
+  <description>
+    Next-best-view coverage of a point-cloud room map by a simulated Parrot AR.Drone 2.0 with a
+    forward sonar: the system of "Búsqueda del camino óptimo en mapeo de habitación simulada
+    utilizando drones con sonar" (Universidad de Chile, 2020) rebuilt as ROS 1 software.
+  </description>
+  <maintainer email="dev@dron-path.invalid">dron_path developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>std_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>actionlib_msgs</depend>
+
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+</package>

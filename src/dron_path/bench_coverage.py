@@ -1,0 +1,150 @@
+"""The thesis's chapter 5 experiment: methods x maps, cycles to 25/50/75/100 % (Tables 5.1-5.3).
+
+    python -m dron_path.bench_coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
+
+Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
+``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
+and one per method over all maps (the thesis's Figure 5.5) under ``--out``.
+"""
+
+import argparse
+import csv
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+from dron_path.experiment import DEFAULT_CONFIG, load_config, run_experiment
+from dron_path.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
+
+LEVELS = (0.25, 0.5, 0.75, 1.0)
+# Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in 500 cycles).
+THESIS_TABLES = {
+    "square": {"Powell": (8, 28, 44, 169), "COBYLA": (18, 33, 68, 192), "Nelder-Mead": (17, 35, 61, 330)},
+    "L": {"Powell": (8, 21, 36, 185), "COBYLA": (10, 33, 59, 185), "Nelder-Mead": (16, 41, 56, 315)},
+    "H": {"Powell": (12, 29, 53, 199), "COBYLA": (17, 44, 86, 300), "Nelder-Mead": (22, 55, 112, None)},
+}
+TABLE_NUMBERS = {"square": "5.1", "L": "5.2", "H": "5.3"}
+CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
+                "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
+
+
+def _run(map_name, method, config_path):
+    """Worker: one run, returned as plain rows (picklable) with its wall time."""
+    began = time.perf_counter()
+    optimization, cycles = run_experiment(map_name, method, load_config(config_path))
+    rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.index, c.start_kind, *c.start.round(4), *c.pose.round(4),
+                                    c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4))))
+            for c in cycles]
+    return map_name, method, rows, len(optimization.coverage.map), time.perf_counter() - began
+
+
+def _cycles_text(cycles, limit):
+    return f">{limit}" if cycles is None else str(cycles)
+
+
+def print_tables(results, maps, methods, max_cycles):
+    """Print the Table 5.x layout: ours (thesis's) for every level and method."""
+    for map_name in maps:
+        points = next(r["points"] for r in results.values() if r["map"] == map_name)
+        number = TABLE_NUMBERS.get(map_name, "")
+        print(f"\nTable {number} - {map_name} map ({points} points): cycles to see each share of the map, ours (thesis)")
+        print(f"{'seen [%]':>9}" + "".join(f"{m:>16}" for m in methods))
+        for i, level in enumerate(LEVELS):
+            cells = []
+            for method in methods:
+                cell = _cycles_text(results[(map_name, method)]["reached"][i], max_cycles)
+                thesis = THESIS_TABLES.get(map_name, {}).get(method)
+                cells.append(f"{cell} ({_cycles_text(thesis[i], 500)})" if thesis else cell)
+            print(f"{int(level * 100):>9}" + "".join(f"{c:>16}" for c in cells))
+        print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
+
+
+def write_outputs(results, out, maps, methods):
+    """cycles.csv, summary.csv and the PNGs under ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "cycles.csv", "w", newline="") as stream:
+        writer = csv.DictWriter(stream, CYCLE_FIELDS)
+        writer.writeheader()
+        for map_name in maps:
+            for method in methods:
+                writer.writerows(results[(map_name, method)]["rows"])
+    with open(out / "summary.csv", "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["map", "method", "points", "cycles", "coverage", "wall_seconds"]
+                        + [f"cycles_to_{int(l * 100)}" for l in LEVELS]
+                        + [f"thesis_cycles_to_{int(l * 100)}" for l in LEVELS])
+        for map_name in maps:
+            for method in methods:
+                r = results[(map_name, method)]
+                thesis = THESIS_TABLES.get(map_name, {}).get(method, (None,) * 4)
+                writer.writerow([map_name, method, r["points"], len(r["rows"]), r["rows"][-1]["coverage"] if r["rows"] else 0,
+                                 round(r["seconds"], 2), *r["reached"], *thesis])
+
+    def plot(ax, rows, label):
+        ax.plot([0] + [r["cycle"] for r in rows], [0] + [100 * r["coverage"] for r in rows], label=label)
+
+    for (map_name, method), r in results.items():
+        fig, ax = plt.subplots(figsize=(6, 4))
+        plot(ax, r["rows"], method)
+        ax.set(title=f"{method} on the {map_name} map", xlabel="cycle", ylabel="points seen [%]", ylim=(0, 101))
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(out / f"coverage_{map_name}_{method}.png", dpi=100)
+        plt.close(fig)
+    for method in methods:  # Figure 5.5: one method over every map
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for map_name in maps:
+            plot(ax, results[(map_name, method)]["rows"], f"{map_name} map")
+        ax.set(title=f"{method} on every map (thesis Figure 5.5)", xlabel="cycle", ylabel="points seen [%]", ylim=(0, 101))
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / f"figure_5_5_{method}.png", dpi=100)
+        plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--maps", nargs="+", default=["square", "L", "H"], help="map names or files")
+    parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS),
+                        help=f"scipy methods, or 'all' for {', '.join(ALL_METHODS)}")
+    parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="experiment parameters (YAML)")
+    parser.add_argument("--out", default="results/bench", help="folder for the CSVs and PNGs")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
+    args = parser.parse_args(argv)
+    methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
+    unknown = [m for m in methods if m not in ALL_METHODS]
+    if unknown:
+        parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(ALL_METHODS)}")
+    config = load_config(args.config)
+    max_cycles = int(config["optimizer"].get("max_cycles", 500))
+
+    from tqdm import tqdm
+
+    began = time.perf_counter()
+    results = {}
+    runs = [(m, meth) for m in args.maps for meth in methods]
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, \
+            tqdm(total=len(runs), desc="coverage runs", unit="run") as bar:
+        futures = [pool.submit(_run, m, meth, args.config) for m, meth in runs]
+        for future in as_completed(futures):
+            map_name, method, rows, points, seconds = future.result()
+            results[(map_name, method)] = {"map": map_name, "rows": rows, "points": points, "seconds": seconds,
+                                           "reached": cycles_to_reach([r["coverage"] for r in rows], LEVELS)}
+            bar.set_postfix_str(f"{map_name}/{method}: {len(rows)} cycles")
+            bar.update()
+    wall = time.perf_counter() - began
+    print_tables(results, args.maps, methods, max_cycles)
+    out = Path(args.out)
+    write_outputs(results, out, args.maps, methods)
+    print(f"\n{len(runs)} runs in {wall:.1f} s wall time with {args.jobs} job(s); CSVs and PNGs in {out}/")
+
+
+if __name__ == "__main__":
+    main()

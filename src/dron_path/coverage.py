@@ -1,0 +1,73 @@
+"""What the drone has seen of a map: the seen flags of §3.8 and the sonar check of a pose."""
+
+import numpy as np
+
+from dron_path.neighbours import neighbour_graph
+from dron_path.recommend import clip_pose, recommend_pose
+from dron_path.sonar import SonarCone, sonar_cone_visible
+
+
+class Coverage:
+    """The seen/unseen state of a CoverageMap under a sonar cone.
+
+    Poses are (x, y, z [m], yaw [rad]) in the map's frame.  The neighbour graph for
+    ``recommend`` is built on first use (about half a second for 10,000 points).
+    """
+
+    def __init__(self, coverage_map, cone=SonarCone(), recommend_depth=10, recommend_standoff=1.0):
+        self.map = coverage_map
+        self.cone = cone
+        self.recommend_depth = recommend_depth
+        self.recommend_standoff = recommend_standoff
+        self.seen = np.zeros(len(coverage_map), dtype=bool)
+        self._graph = None
+        self._refresh_unseen()
+
+    def _refresh_unseen(self):
+        # the optimizer's objective only ever needs the unseen points: keep them contiguous
+        index = np.flatnonzero(~self.seen)
+        self._unseen_points = self.map.points[index]
+        self._unseen_normals = self.map.normals[index]
+        self._unseen_index = index
+
+    @property
+    def fraction(self):
+        """Fraction of the map's points seen so far, in [0, 1]."""
+        return np.count_nonzero(self.seen) / len(self.seen)
+
+    @property
+    def unseen_count(self):
+        return len(self._unseen_index)
+
+    def clip(self, pose):
+        """The pose clipped into the map's bounds (yaw wrapped)."""
+        return clip_pose(pose, self.map.bounds)
+
+    def new_points(self, poses):
+        """How many still-unseen points each pose would see: int for one pose, (P,) for a batch."""
+        visible = sonar_cone_visible(self._unseen_points, self._unseen_normals, poses, self.cone)
+        return np.count_nonzero(visible, axis=-1)
+
+    def mark(self, pose):
+        """Mark what the sonar sees from ``pose``; returns the indices of the newly seen points."""
+        visible = sonar_cone_visible(self._unseen_points, self._unseen_normals, pose, self.cone)
+        newly = self._unseen_index[visible]
+        if newly.size:
+            self.seen[newly] = True
+            self._refresh_unseen()
+        return newly
+
+    def reset(self):
+        self.seen[:] = False
+        self._refresh_unseen()
+
+    @property
+    def graph(self):
+        if self._graph is None:
+            self._graph = neighbour_graph(self.map.points)
+        return self._graph
+
+    def recommend(self):
+        """The §4.4.4 pose facing the largest unseen patch, or None when all is seen."""
+        return recommend_pose(self.map.points, self.map.normals, self.seen, self.graph, self.map.bounds,
+                              depth=self.recommend_depth, standoff=self.recommend_standoff)

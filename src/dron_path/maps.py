@@ -1,0 +1,231 @@
+"""Room maps: point clouds with normals, built from wall YAML files or read from PLY/PCD clouds.
+
+A map file (``config/maps/*.yaml``) describes walls as vertical segments; the cloud is sampled on
+them the way §4.4.2 of the thesis builds its square room: columns every ``spacing`` metres along a
+wall, ``rows`` points per column at ``z = k * height / rows``, wall after wall, bottom to top within a
+column.  Normals point to the left of each wall's direction of travel (into the room); a column on a
+corner shared by two walls gets the bisector of both normals (the thesis's diagonal corner normals).
+"""
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from dron_path import cloud_io
+
+PACKAGE_MAPS = Path(__file__).resolve().parents[2] / "config" / "maps"
+_CORNER_RULES = {"both": (True, True), "start": (True, False), "end": (False, True), "none": (False, False)}
+
+
+class MapFileError(ValueError):
+    """A map file that cannot be read; the message names the file and what is wrong."""
+
+
+@dataclass
+class Wall:
+    """A vertical wall from ``start`` to ``end`` (x, y in metres); the room lies on its left."""
+
+    start: np.ndarray
+    end: np.ndarray
+    corners: str = "start"
+
+    @property
+    def normal(self):
+        """Unit horizontal normal pointing into the room (left of start -> end)."""
+        direction = (self.end - self.start) / np.linalg.norm(self.end - self.start)
+        return np.array([-direction[1], direction[0], 0.0])
+
+
+@dataclass
+class CoverageMap:
+    """A room to cover: N points (N, 3) in ``world`` [m] with unit normals, and the search box.
+
+    ``bounds`` is a (4, 2) array of [min, max] for x, y, z [m] and yaw [rad] (§4.3);
+    ``start_pose`` is the landed drone's x, y, z [m], yaw [rad].
+    """
+
+    name: str
+    points: np.ndarray
+    normals: np.ndarray
+    bounds: np.ndarray
+    start_pose: np.ndarray
+    source: str = ""
+    height: float = 0.0
+    walls: list = field(default_factory=list)
+    qr_markers: list = field(default_factory=list)
+
+    def __len__(self):
+        return len(self.points)
+
+
+def resolve_map_path(name_or_path):
+    """A shipped map's name (``square``, ``L``, ``H``) or a file path -> an existing Path."""
+    path = Path(name_or_path)
+    if path.suffix == "" and not path.exists():
+        path = PACKAGE_MAPS / f"{name_or_path}.yaml"
+    if not path.is_file():
+        shipped = ", ".join(sorted(p.stem for p in PACKAGE_MAPS.glob("*.yaml")))
+        raise MapFileError(f"{name_or_path}: no such map file (shipped maps: {shipped})")
+    return path
+
+
+def load_map(name_or_path):
+    """Load a map from a YAML wall file, or from a PLY/PCD cloud; raises MapFileError."""
+    path = resolve_map_path(name_or_path)
+    if path.suffix.lower() in (".ply", ".pcd"):
+        return _map_from_cloud(path, {})
+    try:
+        spec = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise MapFileError(f"{path}: not valid YAML ({exc})") from None
+    if not isinstance(spec, dict):
+        raise MapFileError(f"{path}: expected a mapping of map keys, got {type(spec).__name__}")
+    if "cloud" in spec:
+        return _map_from_cloud(path, spec)
+    return _map_from_walls(path, spec)
+
+
+def _number_list(path, spec, key, length):
+    value = spec.get(key)
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.shape != (length,) or not np.all(np.isfinite(array)):
+        raise MapFileError(f"{path}: {key} must be a list of {length} finite numbers, got {value!r}")
+    return array
+
+
+def _positive(path, spec, key, kind=float):
+    value = spec.get(key)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise MapFileError(f"{path}: {key} must be a positive number, got {value!r}")
+    if kind is int and int(value) != value:
+        raise MapFileError(f"{path}: {key} must be a whole number, got {value!r}")
+    return kind(value)
+
+
+def _parse_walls(path, spec):
+    walls_spec = spec.get("walls")
+    if not isinstance(walls_spec, list) or not walls_spec:
+        raise MapFileError(f"{path}: walls must be a non-empty list of {{from, to}} segments")
+    walls = []
+    for i, item in enumerate(walls_spec):
+        if not isinstance(item, dict):
+            raise MapFileError(f"{path}: walls[{i}] must be a mapping with from and to")
+        start = _number_list(path, item, "from", 2)
+        end = _number_list(path, item, "to", 2)
+        corners = item.get("corners", "start")
+        if corners not in _CORNER_RULES:
+            raise MapFileError(f"{path}: walls[{i}].corners must be one of {sorted(_CORNER_RULES)}, got {corners!r}")
+        if np.allclose(start, end):
+            raise MapFileError(f"{path}: walls[{i}] has zero length")
+        walls.append(Wall(start, end, corners))
+    return walls
+
+
+def _corner_normal(walls, vertex, own_normal):
+    """The bisector of the normals of every wall with an end at ``vertex`` (§4.4.2 corners)."""
+    total = np.zeros(3)
+    for wall in walls:
+        if np.allclose(wall.start, vertex) or np.allclose(wall.end, vertex):
+            total += wall.normal
+    norm = np.linalg.norm(total)
+    return total / norm if norm > 1e-9 else own_normal
+
+
+def sample_walls(walls, height, rows, spacing):
+    """Sample points and normals on ``walls`` in the thesis's order (§4.4.2).
+
+    Returns (points (N, 3), normals (N, 3), wall_of_point (N,)).
+    """
+    z = np.arange(rows) * (height / rows)
+    points, normals, owner = [], [], []
+    for index, wall in enumerate(walls):
+        intervals = max(1, int(round(np.linalg.norm(wall.end - wall.start) / spacing)))
+        include_start, include_end = _CORNER_RULES[wall.corners]
+        steps = np.arange(0 if include_start else 1, intervals + (1 if include_end else 0))
+        if steps.size == 0:
+            continue
+        columns = wall.start + np.outer(steps / intervals, wall.end - wall.start)
+        column_normals = np.tile(wall.normal, (len(columns), 1))
+        if include_start:
+            column_normals[0] = _corner_normal(walls, wall.start, wall.normal)
+        if include_end:
+            column_normals[-1] = _corner_normal(walls, wall.end, wall.normal)
+        # column-major: every z of a column before the next column, as the thesis's loops
+        points.append(np.column_stack([np.repeat(columns, rows, axis=0), np.tile(z, len(columns))]))
+        normals.append(np.repeat(column_normals, rows, axis=0))
+        owner.append(np.full(len(columns) * rows, index))
+    return np.vstack(points), np.vstack(normals), np.concatenate(owner)
+
+
+def _bounds(path, spec, points, height):
+    box = spec.get("bounds", {})
+    if not isinstance(box, dict):
+        raise MapFileError(f"{path}: bounds must be a mapping with x, y, z, yaw ranges")
+    default = {
+        "x": [points[:, 0].min(), points[:, 0].max()],
+        "y": [points[:, 1].min(), points[:, 1].max()],
+        "z": [0.0, height],
+        "yaw": [0.0, 2 * np.pi],
+    }
+    rows = []
+    for axis in ("x", "y", "z", "yaw"):
+        lo_hi = _number_list(path, {axis: box.get(axis, default[axis])}, axis, 2)
+        if not lo_hi[0] < lo_hi[1]:
+            raise MapFileError(f"{path}: bounds.{axis} must be [min, max] with min < max, got {lo_hi.tolist()}")
+        rows.append(lo_hi)
+    return np.array(rows)
+
+
+def _common(path, spec, points, normals, height, walls):
+    bounds = _bounds(path, spec, points, height)
+    if "start_pose" in spec:
+        start = _number_list(path, spec, "start_pose", 4)
+    else:
+        start = np.array([bounds[0].mean(), bounds[1].mean(), 0.0, 0.0])
+    markers = spec.get("qr_markers", [])
+    if not isinstance(markers, list):
+        raise MapFileError(f"{path}: qr_markers must be a list")
+    return CoverageMap(
+        name=str(spec.get("name", path.stem)),
+        points=points,
+        normals=normals,
+        bounds=bounds,
+        start_pose=start,
+        source=str(path),
+        height=height,
+        walls=walls,
+        qr_markers=markers,
+    )
+
+
+def _map_from_walls(path, spec):
+    height = _positive(path, spec, "height")
+    rows = _positive(path, spec, "rows", int)
+    spacing = _positive(path, spec, "spacing")
+    walls = _parse_walls(path, spec)
+    points, normals, _ = sample_walls(walls, height, rows, spacing)
+    return _common(path, spec, points, normals, height, walls)
+
+
+def _map_from_cloud(path, spec):
+    """A map whose points come from a PLY/PCD file (``path`` itself or the YAML's ``cloud`` key)."""
+    cloud_path = path
+    if spec:
+        cloud_path = Path(str(spec["cloud"]))
+        if not cloud_path.is_absolute():
+            cloud_path = path.parent / cloud_path
+    try:
+        points, normals = cloud_io.read_cloud(cloud_path)
+    except (OSError, ValueError) as exc:
+        raise MapFileError(f"{cloud_path}: {exc}") from None
+    if normals is None:
+        viewpoint = spec.get("normals_viewpoint")
+        viewpoint = None if viewpoint is None else _number_list(path, spec, "normals_viewpoint", 3)
+        normals = cloud_io.estimate_normals(points, viewpoint=viewpoint)
+    height = float(points[:, 2].max()) if len(points) else 0.0
+    return _common(path, spec, points, normals, height, [])

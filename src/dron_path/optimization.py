@@ -1,0 +1,161 @@
+"""The optimizer's cycle (§3.7, §4.3): scipy.optimize.minimize picks the pose leaving fewest points unseen.
+
+Each cycle minimizes, from a start pose, the number of points that would stay unseen if the drone
+looked from the pose; the pose found is then looked from and its points marked seen.  Start poses are
+the thesis's 16 "cardinal" and 4 centre poses in turn; after a cycle that gained (almost) nothing,
+the next cycle starts from recommend_pose (§4.4.4) instead, which the thesis found every method
+needs to finish a map (§6).  The objective is a step function, so derivative-based methods see a
+zero gradient: they are offered for comparison, as the thesis tried them (§3.7).
+"""
+
+import time
+import warnings
+from dataclasses import dataclass
+from math import pi
+
+import numpy as np
+import scipy
+from scipy.optimize import OptimizeWarning, approx_fprime, minimize
+
+THESIS_METHODS = ("Powell", "COBYLA", "Nelder-Mead")
+ALL_METHODS = THESIS_METHODS + ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr",
+                                "dogleg", "trust-ncg", "trust-exact", "trust-krylov")
+_NEEDS_JACOBIAN = {"Newton-CG", "dogleg", "trust-ncg", "trust-exact", "trust-krylov"}
+_NEEDS_HESSIAN = {"dogleg", "trust-ncg", "trust-exact", "trust-krylov"}
+_TAKES_BOUNDS = {"Powell", "Nelder-Mead", "L-BFGS-B", "TNC", "SLSQP", "trust-constr"}
+if tuple(int(p) for p in scipy.__version__.split(".")[:2]) >= (1, 11):
+    _TAKES_BOUNDS.add("COBYLA")
+# Finite-difference step [m, rad] for the methods that require a jacobian we cannot write down.
+_DIFF_STEP = 1e-3
+
+
+def thesis_start_poses(bounds):
+    """The 20 start poses of §4.3, centred on the middle of ``bounds`` (the thesis's 5 x 5 x 3 room).
+
+    16 poses at the centre +-0.5 m, at 1/3 and 2/3 of the height, each facing one of the two walls
+    its quadrant looks at, then 4 poses at half height 0.5 m out from the centre facing outwards.
+    """
+    (x_lo, x_hi), (y_lo, y_hi), (z_lo, z_hi) = bounds[0], bounds[1], bounds[2]
+    cx, cy = (x_lo + x_hi) / 2, (y_lo + y_hi) / 2
+    xs, ys = (cx - 0.5, cx + 0.5), (cy - 0.5, cy + 0.5)
+    zs = (z_lo + (z_hi - z_lo) / 3, z_lo + 2 * (z_hi - z_lo) / 3)
+    quadrants = [(xs[0], ys[0], (3 * pi / 2, pi)), (xs[1], ys[0], (3 * pi / 2, 0.0)),
+                 (xs[0], ys[1], (pi / 2, pi)), (xs[1], ys[1], (pi / 2, 0.0))]
+    poses = [[x, y, z, yaw] for x, y, yaws in quadrants for z in zs for yaw in yaws]
+    mid = (z_lo + z_hi) / 2
+    poses += [[cx + 0.5, cy, mid, 0.0], [cx, cy + 0.5, mid, pi / 2],
+              [cx - 0.5, cy, mid, pi], [cx, cy - 0.5, mid, 3 * pi / 2]]
+    return np.array(poses)
+
+
+@dataclass
+class Cycle:
+    """One optimizer cycle: where it started, the pose it chose and what that pose saw."""
+
+    index: int  # 1-based cycle number
+    start: np.ndarray
+    start_kind: str  # "cardinal" or "recommended"
+    pose: np.ndarray
+    new_points: int
+    coverage: float  # fraction of the map seen after this cycle
+    evaluations: int  # objective evaluations spent by the method
+    seconds: float  # wall time of the cycle
+
+
+class PoseOptimization:
+    """Runs §4.3's loop for one scipy ``method`` over a Coverage.
+
+    maxiter: the method's iteration cap (thesis 4000); margin: a cycle gaining less than this fraction
+    of the map counts as stalled and makes the next cycle start from recommend_pose.
+    """
+
+    def __init__(self, coverage, method="Powell", maxiter=4000, margin=1e-4, start_poses=None):
+        if method not in ALL_METHODS:
+            raise ValueError(f"unknown method {method!r}; choose from {', '.join(ALL_METHODS)}")
+        if maxiter < 1:
+            raise ValueError(f"maxiter must be at least 1, got {maxiter}")
+        self.coverage = coverage
+        self.method = method
+        self.maxiter = int(maxiter)
+        self.margin = float(margin)
+        self.start_poses = thesis_start_poses(coverage.map.bounds) if start_poses is None else np.asarray(start_poses, float)
+        self.cycles = []
+        self._next_cardinal = 0
+        self._stalled = False
+        self._evaluations = 0
+        self._best = (np.inf, None)
+
+    def objective(self, pose):
+        """Points that would remain unseen after looking from ``pose`` (clipped into the bounds)."""
+        self._evaluations += 1
+        pose = self.coverage.clip(pose)
+        value = float(self.coverage.unseen_count - self.coverage.new_points(pose))
+        if value < self._best[0]:
+            self._best = (value, pose)
+        return value
+
+    def _minimize_options(self):
+        bounds = self.coverage.map.bounds
+        kwargs = {"method": self.method, "options": {"maxiter": self.maxiter}}
+        if self.method in _TAKES_BOUNDS:
+            kwargs["bounds"] = [tuple(b) for b in bounds]
+        elif self.method == "COBYLA":  # scipy < 1.11: bounds as inequality constraints
+            kwargs["constraints"] = [{"type": "ineq", "fun": lambda x: np.concatenate([x - bounds[:, 0], bounds[:, 1] - x])}]
+        if self.method in _NEEDS_JACOBIAN:
+            kwargs["jac"] = lambda x: approx_fprime(x, self.objective, _DIFF_STEP)
+        if self.method in _NEEDS_HESSIAN:
+            kwargs["hess"] = lambda x: approx_fprime(x, kwargs["jac"], _DIFF_STEP)
+        return kwargs
+
+    def next_start(self):
+        """(start pose, kind): recommend_pose after a stalled cycle, else the next cardinal pose."""
+        if self._stalled:
+            recommended = self.coverage.recommend()
+            if recommended is not None:
+                return recommended, "recommended"
+        start = self.start_poses[self._next_cardinal % len(self.start_poses)]
+        self._next_cardinal += 1
+        return start.copy(), "cardinal"
+
+    def plan(self, start):
+        """Run the method from ``start``; returns (best pose it evaluated, evaluations).
+
+        The best evaluated pose, not the method's final iterate: on a step function some methods
+        end on a worse plateau than one they visited, and §3.7 keeps "the variation of x0 that
+        reached the lowest value".
+        """
+        self._evaluations = 0
+        self._best = (np.inf, self.coverage.clip(start))
+        with warnings.catch_warnings():
+            # a step function trips scipy's line-search and precision warnings every cycle
+            warnings.simplefilter("ignore", (RuntimeWarning, OptimizeWarning, UserWarning))
+            minimize(self.objective, start, **self._minimize_options())
+        return self._best[1], self._evaluations
+
+    def step(self):
+        """One cycle: pick a start, minimize, look from the pose found; returns the Cycle."""
+        began = time.perf_counter()
+        start, kind = self.next_start()
+        pose, evaluations = self.plan(start)
+        new = len(self.coverage.mark(pose))
+        self._stalled = new < self.margin * len(self.coverage.seen)
+        cycle = Cycle(len(self.cycles) + 1, start, kind, pose, new, self.coverage.fraction, evaluations,
+                      time.perf_counter() - began)
+        self.cycles.append(cycle)
+        return cycle
+
+    def run(self, max_cycles=500, target=1.0, on_cycle=None):
+        """Cycle until ``target`` coverage or ``max_cycles`` (thesis 500); returns the list of Cycles."""
+        while len(self.cycles) < max_cycles and self.coverage.fraction < target:
+            cycle = self.step()
+            if on_cycle is not None:
+                on_cycle(cycle)
+        return self.cycles
+
+
+def cycles_to_reach(coverages, levels=(0.25, 0.5, 0.75, 1.0)):
+    """For each level, the first 1-based cycle whose coverage reaches it, or None if none does.
+
+    ``coverages[i]`` is the fraction of the map seen after cycle i + 1.
+    """
+    return [next((i + 1 for i, c in enumerate(coverages) if c >= level - 1e-12), None) for level in levels]

@@ -1,0 +1,69 @@
+"""recommend_pose (§3.8.2, §4.4.4): a pose facing the largest patch of unseen points.
+
+For every unseen point the thesis counts, by breadth-first search through unseen points only,
+the unseen points within ``depth`` hops of the neighbour graph, and picks the first point with the
+highest count; the drone is sent ``standoff`` metres out along that point's normal, facing it.
+
+The thesis runs one Python BFS per point.  Here all searches run at once as sparse matrix
+products: row i of (I + A)^d, A the adjacency among unseen points, is non-zero exactly at the unseen
+points within d hops of i.
+"""
+
+import numpy as np
+from scipy import sparse
+
+
+def unseen_patch_sizes(graph, seen, depth=10):
+    """For each point, the number of other unseen points within ``depth`` hops through unseen points.
+
+    graph: (N, N) symmetric sparse adjacency; seen: (N,) bool.  Seen points get -1.
+    """
+    if depth < 1:
+        raise ValueError(f"depth must be at least 1 hop, got {depth}")
+    seen = np.asarray(seen, dtype=bool)
+    counts = np.full(len(seen), -1, dtype=np.int64)
+    unseen = np.flatnonzero(~seen)
+    if unseen.size == 0:
+        return counts
+    step = graph[unseen][:, unseen].astype(np.float32) + sparse.identity(unseen.size, dtype=np.float32, format="csr")
+    reach = step.tocsr()
+    for _ in range(depth - 1):
+        grown = reach @ step
+        grown.data[:] = 1.0  # keep it a 0/1 pattern: only who is reached matters
+        if grown.nnz == reach.nnz:
+            break  # every ball already fills its connected component
+        reach = grown
+    counts[unseen] = np.diff(reach.indptr) - 1
+    return counts
+
+
+def recommend_pose(points, normals, seen, graph, bounds, depth=10, standoff=1.0):
+    """The §4.4.4 pose (x, y, z, yaw) facing the unseen point with the largest unseen patch.
+
+    Returns None when every point is seen.  The pose is ``standoff`` metres out along the point's
+    normal at the point's height, yaw facing the point, clipped into ``bounds`` (4 x [min, max]).
+    """
+    counts = unseen_patch_sizes(graph, seen, depth)
+    if counts.max() < 0:
+        return None
+    best = int(np.argmax(counts))  # first of the highest, as the thesis's strict '<' keeps it
+    normal = normals[best]
+    pose = np.array([
+        points[best, 0] + standoff * normal[0],
+        points[best, 1] + standoff * normal[1],
+        points[best, 2],
+        np.arctan2(-normal[1], -normal[0]),
+    ])
+    return clip_pose(pose, bounds)
+
+
+def clip_pose(pose, bounds):
+    """Clip x, y, z into ``bounds`` and wrap yaw into the yaw range (a 2*pi-periodic angle)."""
+    pose = np.array(pose, dtype=float)
+    pose[:3] = np.clip(pose[:3], bounds[:3, 0], bounds[:3, 1])
+    lo, hi = bounds[3]
+    if hi - lo >= 2 * np.pi - 1e-9:
+        pose[3] = lo + np.mod(pose[3] - lo, 2 * np.pi)
+    else:
+        pose[3] = np.clip(pose[3], lo, hi)
+    return pose
