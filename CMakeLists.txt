@@ -2,10 +2,10 @@ cmake_minimum_required(VERSION 3.10)
 project(dron_path)
 
 find_package(catkin REQUIRED COMPONENTS
+  actionlib_msgs
   message_generation
   std_msgs
   trajectory_msgs
-  actionlib_msgs
 )
 
 catkin_python_setup()
@@ -13,9 +13,9 @@ catkin_python_setup()
 add_message_files(FILES Navdata.msg)
 add_service_files(FILES CamSelect.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
-generate_messages(DEPENDENCIES std_msgs trajectory_msgs actionlib_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs trajectory_msgs actionlib_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs)
 
 catkin_install_python(PROGRAMS
   scripts/coverage_bench

@@ -11,7 +11,7 @@ SHELL := /bin/bash
 ROOT      := $(CURDIR)
 STAMPS    := $(ROOT)/.make
 VENV      := $(ROOT)/.venv
-WS        := $(ROOT)/catkin_ws
+WS        := $(ROOT)/.catkin_ws
 RESULTS   := $(ROOT)/results
 TEST_OUT  := $(ROOT)/build/test-results
 SYSTEM_PY := /usr/bin/python3
@@ -37,7 +37,7 @@ help:
 setup: $(STAMPS)/debian $(STAMPS)/venv
 
 $(STAMPS)/debian: tools/debian-packages.txt tools/install-debian-packages
-	tools/install-debian-packages
+	bash tools/install-debian-packages
 	@mkdir -p $(STAMPS) && touch $@
 
 $(STAMPS)/venv: requirements.txt $(STAMPS)/debian
@@ -55,7 +55,7 @@ $(STAMPS)/build: $(STAMPS)/venv $(BUILD_INPUTS)
 	@touch $@
 
 lint: $(STAMPS)/build
-	$(ROS) catkin_lint -W1 --strict --ignore missing_directory $(ROOT)
+	$(ROS) catkin_lint -W2 --strict $(WS)/src/dron_path
 
 unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
@@ -64,7 +64,7 @@ unit-test: $(STAMPS)/build
 rostest: $(STAMPS)/build
 	@shopt -s nullglob; for t in test/*.test; do \
 	  echo "rostest $$t"; \
-	  $(ROS) rostest --text dron_path $$(basename $$t) || exit 1; \
+	  $(ROS) rostest dron_path $$(basename $$t) || exit 1; \
 	done
 
 test: lint unit-test rostest

@@ -11,16 +11,17 @@ class Coverage:
     """The seen/unseen state of a CoverageMap under a sonar cone.
 
     Poses are (x, y, z [m], yaw [rad]) in the map's frame.  The neighbour graph for
-    ``recommend`` is built on first use (about half a second for 10,000 points).
+    ``recommend`` is built on first use (about half a second for 10,000 points) unless ``graph``
+    hands one in.
     """
 
-    def __init__(self, coverage_map, cone=SonarCone(), recommend_depth=10, recommend_standoff=1.0):
+    def __init__(self, coverage_map, cone=SonarCone(), recommend_depth=10, recommend_standoff=1.0, graph=None):
         self.map = coverage_map
         self.cone = cone
         self.recommend_depth = recommend_depth
         self.recommend_standoff = recommend_standoff
         self.seen = np.zeros(len(coverage_map), dtype=bool)
-        self._graph = None
+        self._graph = graph
         self._refresh_unseen()
 
     def _refresh_unseen(self):

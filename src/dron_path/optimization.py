@@ -96,7 +96,9 @@ class PoseOptimization:
 
     def _minimize_options(self):
         bounds = self.coverage.map.bounds
-        kwargs = {"method": self.method, "options": {"maxiter": self.maxiter}}
+        # TNC counts function evaluations (its maxiter is deprecated); the rest count iterations
+        cap = "maxfun" if self.method == "TNC" else "maxiter"
+        kwargs = {"method": self.method, "options": {cap: self.maxiter}}
         if self.method in _TAKES_BOUNDS:
             kwargs["bounds"] = [tuple(b) for b in bounds]
         elif self.method == "COBYLA":  # scipy < 1.11: bounds as inequality constraints

@@ -1,0 +1,86 @@
+"""Speed of the sonar check and of recommend_pose, vectorised against the thesis's per-point loop.
+
+    python -m dron_path.bench_sonar [--loop-poses 5]
+
+Cases, side by side in one run: one pose over the 10,000-point square map; 1,000 poses in one batch
+over it; one pose over a 1,000,000-point square room (the same walls sampled 10 x finer each way).
+The loop is §4.4.3's algorithm in plain Python; for the batch it is timed on ``--loop-poses`` poses
+and scaled, since 1,000 looped poses would take minutes.
+"""
+
+import argparse
+import time
+
+import numpy as np
+
+from dron_path.coverage import Coverage
+from dron_path.maps import load_map, sample_walls
+from dron_path.neighbours import neighbour_graph
+from dron_path.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_loop
+
+
+def _best_time(function, repeat):
+    """Best of ``repeat`` wall times [s] of ``function()`` and its last result."""
+    best, result = np.inf, None
+    for _ in range(repeat):
+        began = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - began)
+    return best, result
+
+
+def random_poses(bounds, count, rng):
+    """``count`` poses drawn uniformly inside ``bounds`` (4 x [min, max])."""
+    return rng.uniform(bounds[:, 0], bounds[:, 1], size=(count, 4))
+
+
+def _row(case, points, poses, vector_s, loop_s, note=""):
+    print(f"{case:<34}{points:>10,}{poses:>7}{vector_s * 1e3:>13.3f}{loop_s * 1e3:>13.1f}{loop_s / vector_s:>10.0f}x  {note}")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--loop-poses", type=int, default=5, help="poses the loop is timed on for the batch case")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    cone = SonarCone()
+    square = load_map("square")
+    points, normals = square.points, square.normals
+    poses = random_poses(square.bounds, 1000, rng)
+
+    print("sonar cone check, best of repeated runs; times in ms")
+    print(f"{'case':<34}{'points':>10}{'poses':>7}{'vectorised':>13}{'thesis loop':>13}{'ratio':>11}")
+    one = poses[0]
+    vector_s, fast = _best_time(lambda: sonar_cone_visible(points, normals, one, cone), 50)
+    loop_s, slow = _best_time(lambda: sonar_cone_visible_loop(points, normals, one, cone), 3)
+    assert np.array_equal(fast, slow), "vectorised and loop disagree"
+    _row("one pose, square map", len(points), 1, vector_s, loop_s)
+
+    batch_s, _ = _best_time(lambda: sonar_cone_visible(points, normals, poses, cone), 3)
+    few = poses[:args.loop_poses]
+    loop_few_s, _ = _best_time(lambda: [sonar_cone_visible_loop(points, normals, p, cone) for p in few], 1)
+    _row("1,000 poses in one batch", len(points), len(poses), batch_s, loop_few_s * len(poses) / len(few),
+         f"(loop timed on {len(few)} poses)")
+    print(f"{'':<34}{'':>10}{'':>7}{batch_s / len(poses) * 1e6:>10.1f} us a pose in the batch")
+
+    fine_points, fine_normals, _ = sample_walls(square.walls, square.height, 500, 0.01)
+    vector_s, fast = _best_time(lambda: sonar_cone_visible(fine_points, fine_normals, one, cone), 5)
+    loop_s, slow = _best_time(lambda: sonar_cone_visible_loop(fine_points, fine_normals, one, cone), 1)
+    assert np.array_equal(fast, slow), "vectorised and loop disagree"
+    _row("one pose, 1,000,000-point room", len(fine_points), 1, vector_s, loop_s)
+
+    print("\nneighbour graph and recommend_pose (§4.4.4), square map; times in ms")
+    graph_s, graph = _best_time(lambda: neighbour_graph(points), 3)
+    print(f"{'Delaunay neighbour graph (once per map)':<48}{graph_s * 1e3:>10.1f}")
+    coverage = Coverage(square, cone, graph=graph)
+    for label, seen_fraction in (("nothing seen yet (worst case)", 0.0), ("after 10 cycles", None)):
+        if seen_fraction is None:
+            for pose in poses[:10]:
+                coverage.mark(pose)
+        recommend_s, _ = _best_time(coverage.recommend, 3)
+        print(f"{'recommend_pose, ' + label:<48}{recommend_s * 1e3:>10.1f}   ({coverage.fraction:.0%} seen)")
+
+
+if __name__ == "__main__":
+    main()

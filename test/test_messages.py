@@ -1,0 +1,26 @@
+"""The generated messages carry ardrone_autonomy's and action_controller's md5sums (no roscore)."""
+import pytest
+
+msg = pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
+import dron_path.srv as srv  # noqa: E402
+
+
+def test_navdata_md5_is_ardrone_autonomys():
+    assert msg.Navdata._md5sum == "e1169f766234363125ac62c9a3f87eeb"
+    assert msg.Navdata._type == "dron_path/Navdata"
+
+
+def test_camselect_md5_is_ardrone_autonomys():
+    assert srv.CamSelect._md5sum == "bbeb5212f8ee1d6da7ff0d1169124280"
+    assert srv.CamSelectRequest().channel == 0 and srv.CamSelectResponse().result is False
+
+
+def test_follow_trajectory_action_has_the_error_codes():
+    result = msg.MultiDofFollowJointTrajectoryResult
+    codes = (result.SUCCESSFUL, result.INVALID_GOAL, result.INVALID_JOINTS, result.OLD_HEADER_TIMESTAMP,
+             result.PATH_TOLERANCE_VIOLATED, result.GOAL_TOLERANCE_VIOLATED)
+    assert codes == (0, -1, -2, -3, -4, -5)
+    goal = msg.MultiDofFollowJointTrajectoryGoal()
+    assert goal.trajectory._type == "trajectory_msgs/MultiDOFJointTrajectory"
+    feedback = msg.MultiDofFollowJointTrajectoryFeedback()
+    assert feedback.desired._type == "trajectory_msgs/MultiDOFJointTrajectoryPoint"

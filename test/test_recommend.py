@@ -1,0 +1,93 @@
+"""The neighbour graph and recommend_pose (§4.4.4)."""
+import numpy as np
+import pytest
+
+from dron_path.coverage import Coverage
+from dron_path.maps import load_map
+from dron_path.neighbours import neighbour_graph
+from dron_path.recommend import clip_pose, recommend_pose, unseen_patch_sizes
+from dron_path.sonar import sonar_cone_visible
+
+
+@pytest.fixture(scope="module")
+def square():
+    m = load_map("square")
+    return m, neighbour_graph(m.points)
+
+
+def test_graph_links_grid_neighbours_and_wraps_the_corners(square):
+    m, graph = square
+    degree = np.asarray(graph.sum(axis=1)).ravel()
+    assert (graph != graph.T).nnz == 0
+    assert degree.max() == 8 and degree.min() >= 3  # 8-neighbourhood inside a wall
+    # point 100 is (0.2, 0, 0): neighbours at x +-0.1 and z + 0.06
+    assert set(graph[100].indices) == {50, 51, 101, 150, 151}
+    # across the (5, 0) corner: (5, 0, 0) index 2500 links to (5, 0.1, 0) index 2550
+    assert graph[2500, 2550]
+    # the loop closes: wall 4's last column (0, 0.1) links to wall 1's first (0, 0)
+    assert graph[9950, 0]
+
+
+def _brute_force_ball(graph, seen, start, depth):
+    """Breadth-first search through unseen points, as §4.4.4's listing runs it."""
+    from collections import deque
+
+    visited = seen.copy()
+    visited[start] = True
+    queue, count = deque([(start, 0)]), 0
+    while queue:
+        node, d = queue.popleft()
+        for nb in graph[node].indices:
+            if not visited[nb] and d < depth:
+                visited[nb] = True
+                queue.append((nb, d + 1))
+                count += 1
+    return count
+
+
+def test_patch_sizes_equal_a_per_point_bfs(square):
+    m, graph = square
+    rng = np.random.default_rng(1)
+    seen = rng.random(len(m)) < 0.6
+    sizes = unseen_patch_sizes(graph, seen, depth=4)
+    assert np.all(sizes[seen] == -1)
+    for start in rng.choice(np.flatnonzero(~seen), 40, replace=False):
+        assert sizes[start] == _brute_force_ball(graph, seen, start, 4)
+
+
+def test_recommend_picks_the_largest_unseen_patch_and_faces_it(square):
+    m, graph = square
+    seen = np.ones(len(m), dtype=bool)
+    seen[3000:3010] = False                          # a small patch on wall 2 (x = 5)
+    big = np.flatnonzero((m.points[:, 1] == 5.0) & (np.abs(m.points[:, 0] - 2.5) < 0.45)
+                         & (np.abs(m.points[:, 2] - 1.5) < 0.45))
+    seen[big] = False                                # a large patch on wall 3 (y = 5)
+    pose = recommend_pose(m.points, m.normals, seen, graph, m.bounds)
+    assert pose[1] == pytest.approx(4.0)             # 1 m out from y = 5 along the normal (0, -1)
+    assert abs(pose[0] - 2.5) < 0.45 and abs(pose[2] - 1.5) < 0.45
+    assert pose[3] == pytest.approx(np.pi / 2)       # facing +y, the wall
+    visible = sonar_cone_visible(m.points, m.normals, pose)
+    assert np.count_nonzero(visible & ~seen) > 0
+
+
+def test_recommend_returns_none_when_all_is_seen(square):
+    m, graph = square
+    assert recommend_pose(m.points, m.normals, np.ones(len(m), bool), graph, m.bounds) is None
+
+
+def test_recommend_pose_stays_inside_the_bounds():
+    bounds = np.array([[0, 5], [0, 5], [0.5, 3], [0, 2 * np.pi]])
+    np.testing.assert_allclose(clip_pose([-1, 6, 0.1, -np.pi / 2], bounds), [0, 5, 0.5, 1.5 * np.pi])
+
+
+def test_depth_must_be_positive(square):
+    m, graph = square
+    with pytest.raises(ValueError, match="depth"):
+        unseen_patch_sizes(graph, np.zeros(len(m), bool), depth=0)
+
+
+def test_coverage_recommend_uses_the_lazy_graph():
+    cov = Coverage(load_map("square"))
+    cov.mark([4.07, 2.98, 1.85, 4.71])
+    pose = cov.recommend()
+    assert cov.new_points(pose) > 0
