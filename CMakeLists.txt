@@ -3,6 +3,7 @@ project(dron_path)
 
 find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
+  geometry_msgs
   message_generation
   std_msgs
   trajectory_msgs
@@ -11,22 +12,25 @@ find_package(catkin REQUIRED COMPONENTS
 catkin_python_setup()
 
 add_message_files(FILES Navdata.msg)
-add_service_files(FILES CamSelect.srv)
+add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
-generate_messages(DEPENDENCIES actionlib_msgs std_msgs trajectory_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime std_msgs trajectory_msgs)
 
 catkin_install_python(PROGRAMS
+  nodes/points_acomulador
   scripts/coverage_bench
   scripts/sonar_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY config
+install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  add_rostest(test/messages.test)
+  add_rostest(test/points_acomulador.test)
 endif()

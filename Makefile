@@ -11,7 +11,8 @@ SHELL := /bin/bash
 ROOT      := $(CURDIR)
 STAMPS    := $(ROOT)/.make
 VENV      := $(ROOT)/.venv
-WS        := $(ROOT)/.catkin_ws
+DEVEL     := $(ROOT)/build/devel
+CMAKE_DIR := $(ROOT)/build/cmake
 RESULTS   := $(ROOT)/results
 TEST_OUT  := $(ROOT)/build/test-results
 SYSTEM_PY := /usr/bin/python3
@@ -20,7 +21,7 @@ SYSTEM_PY := /usr/bin/python3
 # sees Debian's ROS modules, must come before pyenv's python3 on PATH.
 export PATH := $(VENV)/bin:$(PATH)
 export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
-ROS := source $(WS)/devel/setup.bash &&
+ROS := source $(DEVEL)/setup.bash &&
 
 BUILD_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action)
 
@@ -47,15 +48,17 @@ $(STAMPS)/venv: requirements.txt $(STAMPS)/debian
 
 build: $(STAMPS)/build
 
+# The package is built on its own with CMake (no workspace around it): the devel space lands in
+# build/, which rosrun and roslaunch skip when they search the package for executables.
 $(STAMPS)/build: $(STAMPS)/venv $(BUILD_INPUTS)
-	mkdir -p $(WS)/src
-	ln -sfn $(ROOT) $(WS)/src/dron_path
-	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(SYSTEM_PY) -DCATKIN_ENABLE_TESTING=ON > $(WS)/build.log 2>&1 \
-	  || { tail -n 40 $(WS)/build.log; exit 1; }
+	mkdir -p $(CMAKE_DIR)
+	{ cmake -S $(ROOT) -B $(CMAKE_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL) -DPYTHON_EXECUTABLE=$(SYSTEM_PY) \
+	    -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release && cmake --build $(CMAKE_DIR) -j2; } \
+	  > $(CMAKE_DIR)/build.log 2>&1 || { tail -n 40 $(CMAKE_DIR)/build.log; exit 1; }
 	@touch $@
 
 lint: $(STAMPS)/build
-	$(ROS) catkin_lint -W2 --strict $(WS)/src/dron_path
+	$(ROS) catkin_lint -W2 --strict --ignore package_path_name $(ROOT)
 
 unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
@@ -75,4 +78,4 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 
 clean:
-	rm -rf $(VENV) $(WS) $(STAMPS) build
+	rm -rf $(VENV) $(STAMPS) build

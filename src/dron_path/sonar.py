@@ -84,6 +84,22 @@ def _visible_block(points, normals, poses, cone):
     return visible
 
 
+def sonar_cone_mesh(pose, cone=SonarCone(), segments=24):
+    """Triangles (3 * 2 * segments, 3) of the cone's surface and base at ``pose``, for display."""
+    x, y, z, yaw = (float(v) for v in pose)
+    angles = np.linspace(0.0, 2 * np.pi, segments + 1)
+    radius = cone.range * np.tan(cone.half_angle)
+    # rim in the drone's frame (x along the heading), then rotated by yaw and moved to the pose
+    rim = np.column_stack([np.full_like(angles, cone.range), radius * np.cos(angles), radius * np.sin(angles)])
+    rotation = np.array([[cos(yaw), -sin(yaw), 0.0], [sin(yaw), cos(yaw), 0.0], [0.0, 0.0, 1.0]])
+    rim = rim @ rotation.T + [x, y, z]
+    apex, centre = np.array([x, y, z]), rotation @ [cone.range, 0.0, 0.0] + [x, y, z]
+    triangles = []
+    for a, b in zip(rim[:-1], rim[1:]):
+        triangles += [apex, a, b, centre, b, a]
+    return np.array(triangles)
+
+
 def sonar_cone_visible_loop(points, normals, pose, cone=SonarCone()):
     """The same test point by point in plain Python, written as §4.4.3 writes it; a reference only.
 
