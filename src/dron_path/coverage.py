@@ -24,6 +24,14 @@ class Coverage:
         self._graph = graph
         self._refresh_unseen()
 
+    @classmethod
+    def from_config(cls, coverage_map, config):
+        """A Coverage with the ``sonar`` and ``recommend`` sections of config/coverage.yaml's layout."""
+        recommend = config.get("recommend", {})
+        return cls(coverage_map, SonarCone.from_params(config.get("sonar", {})),
+                   recommend_depth=int(recommend.get("depth", 10)),
+                   recommend_standoff=float(recommend.get("standoff", 1.0)))
+
     def _refresh_unseen(self):
         # the optimizer's objective only ever needs the unseen points: keep them contiguous
         index = np.flatnonzero(~self.seen)

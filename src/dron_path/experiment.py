@@ -7,7 +7,6 @@ import yaml
 from dron_path.coverage import Coverage
 from dron_path.maps import load_map
 from dron_path.optimization import PoseOptimization
-from dron_path.sonar import SonarCone
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "coverage.yaml"
 
@@ -25,9 +24,7 @@ def load_config(path=DEFAULT_CONFIG):
 
 def make_optimization(map_name, method, config):
     """A fresh Coverage of ``map_name`` and the PoseOptimization running ``method`` over it."""
-    coverage = Coverage(load_map(map_name), SonarCone.from_params(config["sonar"]),
-                        recommend_depth=int(config["recommend"].get("depth", 10)),
-                        recommend_standoff=float(config["recommend"].get("standoff", 1.0)))
+    coverage = Coverage.from_config(load_map(map_name), config)
     optimizer = config["optimizer"]
     return PoseOptimization(coverage, method, maxiter=int(optimizer.get("maxiter", 4000)),
                             margin=float(optimizer.get("margin", 1e-4)))

@@ -1,0 +1,40 @@
+"""Pose conversions and the display helpers of points_acomulador."""
+import numpy as np
+import pytest
+
+from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw, seen_colours
+from dron_path.sonar import SonarCone, sonar_cone_mesh
+
+
+@pytest.mark.parametrize("yaw", [0.0, 1.0, np.pi / 2, -2.5, 3.0])
+def test_yaw_round_trips_through_a_quaternion(yaw):
+    pose = pose_from_position_quaternion([1, 2, 3], quaternion_from_yaw(yaw))
+    np.testing.assert_allclose(pose, [1, 2, 3, yaw], atol=1e-12)
+
+
+@pytest.mark.parametrize("position, quaternion, complaint", [
+    ([np.nan, 0, 0], [0, 0, 0, 1], "non-finite"),
+    ([0, 0, 0], [0, 0, np.inf, 1], "non-finite"),
+    ([0, 0, 0], [0, 0, 0, 2], "not a unit quaternion"),
+    ([0, 0, 0], [0, 0, 0, 0], "not a unit quaternion"),
+])
+def test_bad_poses_are_refused(position, quaternion, complaint):
+    with pytest.raises(ValueError, match=complaint):
+        pose_from_position_quaternion(position, quaternion)
+
+
+def test_seen_colours_are_two_packed_rgb_values():
+    packed = seen_colours(np.array([True, False, True])).view(np.uint32)
+    assert packed[0] == packed[2] != packed[1]
+    assert packed[1] >> 16 > 0xc0  # unseen is red
+
+
+def test_cone_mesh_lies_inside_the_cone():
+    cone = SonarCone()
+    triangles = sonar_cone_mesh([1.0, 2.0, 1.5, np.pi / 2], cone, segments=12)
+    assert triangles.shape == (12 * 6, 3)
+    relative = triangles - [1.0, 2.0, 1.5]
+    along = relative[:, 1]  # yaw pi/2: the heading is +y
+    assert along.min() >= -1e-12 and along.max() == pytest.approx(cone.range)
+    across = np.hypot(relative[:, 0], relative[:, 2])
+    assert np.all(across <= along * np.tan(cone.half_angle) + 1e-9)
