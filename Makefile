@@ -1,5 +1,4 @@
 # dron_path: the two commands of the README, and what they need.
-#   make mission   set up, build, run the full mission headless (until it exists: make bench)
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
 #   make bench     set up, build, run the thesis's coverage experiment and the sonar benchmark
 # Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
@@ -28,7 +27,7 @@ BUILD_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.s
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=
 
-.PHONY: help setup build test unit-test rostest lint bench mission clean
+.PHONY: help setup build test unit-test rostest lint bench clean
 
 help:
 	@echo "make test     set up, build and run every test"
