@@ -1,0 +1,29 @@
+"""The coverage bench end to end on a short run: table, CSVs and PNGs."""
+import csv
+
+import yaml
+
+from dron_path import bench_coverage
+from dron_path.experiment import load_config
+
+
+def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
+    config = load_config()
+    config["optimizer"].update(max_cycles=12, target=0.25)
+    config_path = tmp_path / "coverage.yaml"
+    config_path.write_text(yaml.safe_dump(config))
+    out = tmp_path / "out"
+    bench_coverage.main(["--maps", "square", "--methods", "Powell", "COBYLA", "--config", str(config_path),
+                         "--out", str(out), "--jobs", "1"])
+    printed = capsys.readouterr().out
+    assert "Table 5.1 - square map (10000 points)" in printed
+    assert "8 (8)" in printed  # Powell reaches 25 % in 8 cycles, as the thesis's Table 5.1
+    with open(out / "summary.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert [r["method"] for r in rows] == ["Powell", "COBYLA"]
+    assert rows[0]["cycles_to_25"] == "8" and rows[0]["thesis_cycles_to_100"] == "169"
+    with open(out / "cycles.csv") as stream:
+        cycles = list(csv.DictReader(stream))
+    assert cycles[0]["start_kind"] == "cardinal" and float(cycles[-1]["coverage"]) >= 0.25
+    for name in ("coverage_square_Powell.png", "coverage_square_COBYLA.png", "figure_5_5_Powell.png"):
+        assert (out / name).stat().st_size > 1000
