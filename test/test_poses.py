@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw, seen_colours
+from dron_path.display import seen_colours
+from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw
 from dron_path.sonar import SonarCone, sonar_cone_mesh
 
 
@@ -38,3 +39,22 @@ def test_cone_mesh_lies_inside_the_cone():
     assert along.min() >= -1e-12 and along.max() == pytest.approx(cone.range)
     across = np.hypot(relative[:, 0], relative[:, 2])
     assert np.all(across <= along * np.tan(cone.half_angle) + 1e-9)
+
+
+def test_require_inside_names_the_position_outside_the_bounds():
+    from dron_path.poses import require_inside
+
+    bounds = np.array([[0, 5], [0, 5], [0, 3], [0, 2 * np.pi]])
+    require_inside(np.array([5.0, 0.0, 3.0, 9.0]), bounds)  # edges and any yaw are inside
+    with pytest.raises(ValueError, match=r"position \[7.0, 2.0, 1.0\] is outside the map's bounds"):
+        require_inside(np.array([7.0, 2.0, 1.0, 0.0]), bounds)
+
+
+def test_wall_outline_draws_three_segments_a_wall():
+    from dron_path.display import wall_outline
+    from dron_path.maps import load_map
+
+    square = load_map("square")
+    outline = wall_outline(square.walls, square.height)
+    assert outline.shape == (4 * 6, 3)
+    np.testing.assert_allclose(outline[:6], [[0, 0, 0], [5, 0, 0], [0, 0, 3], [5, 0, 3], [0, 0, 0], [0, 0, 3]])

@@ -74,12 +74,12 @@ def main(argv=None):
     graph_s, graph = _best_time(lambda: neighbour_graph(points), 3)
     print(f"{'Delaunay neighbour graph (once per map)':<48}{graph_s * 1e3:>10.1f}")
     coverage = Coverage(square, cone, graph=graph)
-    for label, seen_fraction in (("nothing seen yet (worst case)", 0.0), ("after 10 cycles", None)):
-        if seen_fraction is None:
-            for pose in poses[:10]:
-                coverage.mark(pose)
-        recommend_s, _ = _best_time(coverage.recommend, 3)
-        print(f"{'recommend_pose, ' + label:<48}{recommend_s * 1e3:>10.1f}   ({coverage.fraction:.0%} seen)")
+    recommend_s, _ = _best_time(coverage.recommend, 3)
+    print(f"{'recommend_pose, nothing seen (worst case)':<48}{recommend_s * 1e3:>10.1f}")
+    for pose in poses[:10]:
+        coverage.mark(pose)
+    recommend_s, _ = _best_time(coverage.recommend, 3)
+    print(f"{'recommend_pose, after 10 random poses':<48}{recommend_s * 1e3:>10.1f}   ({coverage.fraction:.0%} seen)")
 
 
 if __name__ == "__main__":

@@ -24,13 +24,13 @@ def pose_from_position_quaternion(position, quaternion):
     return np.array([position[0], position[1], position[2], yaw])
 
 
+def require_inside(pose, bounds):
+    """Raise ValueError unless the position of ``pose`` lies within ``bounds`` (4 x [min, max])."""
+    if np.any(pose[:3] < bounds[:3, 0]) or np.any(pose[:3] > bounds[:3, 1]):
+        raise ValueError(f"position {np.round(pose[:3], 3).tolist()} is outside the map's bounds "
+                         f"{np.asarray(bounds[:3]).tolist()}")
+
+
 def quaternion_from_yaw(yaw):
     """The (x, y, z, w) quaternion of a rotation of ``yaw`` [rad] about z."""
     return np.array([0.0, 0.0, sin(yaw / 2.0), cos(yaw / 2.0)])
-
-
-def seen_colours(seen, seen_rgb=(0x2c, 0xa0, 0x2c), unseen_rgb=(0xd6, 0x27, 0x28)):
-    """PCL-style packed float32 'rgb' per point: green where seen, red where not (rviz RGB8)."""
-    packed = np.where(seen, (seen_rgb[0] << 16) | (seen_rgb[1] << 8) | seen_rgb[2],
-                      (unseen_rgb[0] << 16) | (unseen_rgb[1] << 8) | unseen_rgb[2]).astype(np.uint32)
-    return packed.view(np.float32)

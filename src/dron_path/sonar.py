@@ -94,10 +94,10 @@ def sonar_cone_mesh(pose, cone=SonarCone(), segments=24):
     rotation = np.array([[cos(yaw), -sin(yaw), 0.0], [sin(yaw), cos(yaw), 0.0], [0.0, 0.0, 1.0]])
     rim = rim @ rotation.T + [x, y, z]
     apex, centre = np.array([x, y, z]), rotation @ [cone.range, 0.0, 0.0] + [x, y, z]
-    triangles = []
-    for a, b in zip(rim[:-1], rim[1:]):
-        triangles += [apex, a, b, centre, b, a]
-    return np.array(triangles)
+    n = segments
+    # per segment: a side triangle (apex, rim i, rim i+1) and a base one (centre, rim i+1, rim i)
+    triangles = np.stack([np.tile(apex, (n, 1)), rim[:-1], rim[1:], np.tile(centre, (n, 1)), rim[1:], rim[:-1]], axis=1)
+    return triangles.reshape(-1, 3)
 
 
 def sonar_cone_visible_loop(points, normals, pose, cone=SonarCone()):
