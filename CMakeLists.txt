@@ -20,6 +20,7 @@ catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime std_m
 
 catkin_install_python(PROGRAMS
   nodes/points_acomulador
+  nodes/pybullet_bridge
   scripts/coverage_bench
   scripts/sonar_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -22,7 +22,7 @@ export PATH := $(VENV)/bin:$(PATH)
 export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
 ROS := source $(DEVEL)/setup.bash &&
 
-BUILD_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action)
+BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action)
 
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=
@@ -48,10 +48,11 @@ $(STAMPS)/venv: requirements.txt $(STAMPS)/debian
 build: $(STAMPS)/build
 
 # The package is built on its own with CMake (no workspace around it): the devel space lands in
-# build/, which rosrun and roslaunch skip when they search the package for executables.
+# build/, which rosrun and roslaunch skip when they search the package for executables.  The nodes'
+# wrappers start the venv's python, which sees both Debian's ROS modules and pybullet.
 $(STAMPS)/build: $(STAMPS)/venv $(BUILD_INPUTS)
-	mkdir -p $(CMAKE_DIR)
-	{ cmake -S $(ROOT) -B $(CMAKE_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL) -DPYTHON_EXECUTABLE=$(SYSTEM_PY) \
+	rm -f $(CMAKE_DIR)/CMakeCache.txt && mkdir -p $(CMAKE_DIR)
+	{ cmake -S $(ROOT) -B $(CMAKE_DIR) -DCATKIN_DEVEL_PREFIX=$(DEVEL) -DPYTHON_EXECUTABLE=$(VENV)/bin/python \
 	    -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release && cmake --build $(CMAKE_DIR) -j2; } \
 	  > $(CMAKE_DIR)/build.log 2>&1 || { tail -n 40 $(CMAKE_DIR)/build.log; exit 1; }
 	@touch $@

@@ -32,3 +32,6 @@ bounds:
   z: [0.0, 3.0]
   yaw: [0.0, 6.283185307179586]
 start_pose: [2.0, 2.5, 0.0, 0.0]
+qr_markers:        # floor landmarks carrying their own position (§4.1.2); the simulator prints them
+  size: 0.3        # side of a code [m]: zbar reads it from about 0.5 to 2 m above
+  grid: {spacing: 0.4, margin: 0.25}   # centres every 0.4 m from 0.25 m inside the bounds, kept inside the walls: one whole code in view from 1 m up

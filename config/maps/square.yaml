@@ -24,3 +24,6 @@ bounds:            # the optimizer's search box (§4.3): x, y, z [m], yaw [rad]
   z: [0.0, 3.0]
   yaw: [0.0, 6.283185307179586]
 start_pose: [2.5, 0.5, 0.0, 1.5707963267948966]   # landed drone: x, y, z [m], yaw [rad]
+qr_markers:        # floor landmarks carrying their own position (§4.1.2); the simulator prints them
+  size: 0.3        # side of a code [m]: zbar reads it from about 0.5 to 2 m above
+  grid: {spacing: 0.4, margin: 0.25}   # centres every 0.4 m from 0.25 m inside the bounds, kept inside the walls: one whole code in view from 1 m up

@@ -14,6 +14,7 @@ import numpy as np
 import yaml
 
 from dron_path import cloud_io
+from dron_path.qr_markers import marker_layout
 
 PACKAGE_MAPS = Path(__file__).resolve().parents[2] / "config" / "maps"
 _CORNER_RULES = {"both": (True, True), "start": (True, False), "end": (False, True), "none": (False, False)}
@@ -43,7 +44,8 @@ class CoverageMap:
     """A room to cover: N points (N, 3) in ``world`` [m] with unit normals, and the search box.
 
     ``bounds`` is a (4, 2) array of [min, max] for x, y, z [m] and yaw [rad] (§4.3);
-    ``start_pose`` is the landed drone's x, y, z [m], yaw [rad].
+    ``start_pose`` is the landed drone's x, y, z [m], yaw [rad]; ``qr_markers`` the floor's
+    QrMarker landmarks (their payload is their position).
     """
 
     name: str
@@ -187,9 +189,10 @@ def _common(path, spec, points, normals, height, walls):
         start = _number_list(path, spec, "start_pose", 4)
     else:
         start = np.array([bounds[0].mean(), bounds[1].mean(), 0.0, 0.0])
-    markers = spec.get("qr_markers", [])
-    if not isinstance(markers, list):
-        raise MapFileError(f"{path}: qr_markers must be a list")
+    try:
+        markers = marker_layout(spec.get("qr_markers"), bounds, walls)
+    except ValueError as error:
+        raise MapFileError(f"{path}: {error}") from None
     return CoverageMap(
         name=str(spec.get("name", path.stem)),
         points=points,

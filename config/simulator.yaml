@@ -1,0 +1,55 @@
+# pybullet_bridge: the simulated AR.Drone 2.0 (dron_path.simulator).  SI units unless the key says
+# otherwise; the `limits` keep ardrone_autonomy's own names and units so its launch values carry over.
+physics_rate: 200          # physics steps per simulated second [Hz]
+real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes
+navdata_demo: false        # true: navdata at 15 Hz (navdata_demo); false: 200 Hz, as the real drone's full navdata
+selected_camera: front     # /ardrone/image_raw at start (the driver starts on the front camera)
+seed: 0                    # random seed of the sensor noise (a run is repeatable)
+drone:
+  mass: 0.42               # [kg], with the indoor hull
+  size: [0.52, 0.52, 0.13] # hull box [m]; ardrone_base_link is at its underside
+limits:                    # ardrone_autonomy's parameters: what a /cmd_vel of 1 means
+  euler_angle_max: 0.21    # [rad] for linear.x (pitch) and linear.y (roll)
+  control_vz_max: 700.0    # [mm/s] for linear.z
+  control_yaw: 1.75        # [rad/s] for angular.z
+  altitude_max: 4000.0     # [mm]; the firmware does not climb above it
+firmware:                  # the on-board loop's first-order response (tum_ardrone's identified model)
+  attitude_gain: 10.0      # [1/s] roll/pitch reach their set-point with tau = 0.1 s
+  yaw_rate_gain: 10.0      # [1/s] yaw rate likewise
+  vz_time_constant: 0.7    # [s] vertical speed
+  drag: 0.58               # [1/s] horizontal drag per unit mass: 3.6 m/s at full tilt
+  hover_velocity_gain: 1.5 # [1/s] hover brakes horizontal speed at this rate (the optical-flow hold)
+  altitude_hold_gain: 0.7  # [1/s] with linear.z = 0 the altitude is held by this P term (damping 0.7 with vz_time_constant)
+  takeoff_altitude: 1.0    # [m] where takeoff ends and hover begins
+  takeoff_speed: 0.7       # [m/s]
+  landing_speed: 0.5       # [m/s]
+  command_timeout: 0.5     # [s] no /cmd_vel for this long while flying means hover
+battery:
+  start_percent: 100.0
+  flight_minutes: 12.0     # a full battery lasts this long with the motors on; empty means land
+sonar:                     # the downward ultrasound range finder behind altd and /sonar_height
+  min_range: 0.03          # [m]
+  max_range: 3.0           # [m] (the thesis's 3 m limit)
+  field_of_view: 0.35      # [rad]
+cameras:                   # calibration files are in config/cameras/; xyz [m], rpy [rad] in ardrone_base_link
+  bottom:
+    calibration: bottom.yaml
+    frame_id: ardrone_base_bottomcam
+    xyz: [0.0, -0.02, 0.0]
+    rpy: [3.141592653589793, 0.0, 1.5707963267948966]
+    rate: 60.0             # [Hz], the real drone's bottom camera
+    renderer: planar       # planar (numpy ray casting, ~3 ms) or pybullet (TinyRenderer, ~18 ms)
+  front:
+    calibration: front.yaml
+    frame_id: ardrone_base_frontcam
+    xyz: [0.21, 0.0, 0.0]
+    rpy: [-1.5707963267948966, 0.0, -1.5707963267948966]
+    rate: 15.0             # [Hz]
+    renderer: planar
+noise:                     # per channel: sigma = white noise std, drift = random walk [unit/sqrt(s)]
+  velocity: {sigma: 0.02, drift: 0.0}     # navdata vx vy vz [m/s]
+  attitude: {sigma: 0.002, drift: 0.0}    # rotX rotY and the IMU's roll, pitch [rad]
+  yaw: {sigma: 0.002, drift: 0.0005}      # rotZ and the IMU's yaw [rad]
+  altitude: {sigma: 0.005, drift: 0.0}    # altd, /sonar_height [m]
+  gyro: {sigma: 0.002, drift: 0.0}        # IMU angular velocity [rad/s]
+  accel: {sigma: 0.05, drift: 0.0}        # IMU and navdata acceleration [m/s^2]

@@ -1,0 +1,321 @@
+"""The simulated AR.Drone 2.0 in pybullet: world from a map file, firmware loop, sensors, cameras.
+
+This is the core of the ``pybullet_bridge`` node (no ROS here): the node turns ``Simulator``'s
+readings into ardrone_autonomy's messages.  The world is the map's walls and floor, with the map's
+QR codes printed on the floor; the body is the AR.Drone's hull with its mass, moved by the force the
+firmware model (``dron_path.quadrotor``) commands, stopped by walls and the floor.  The body frame
+``ardrone_base_link`` sits at the underside of the hull, so a landed drone is at z = 0.
+"""
+
+import tempfile
+from dataclasses import dataclass
+from math import cos, sin
+from pathlib import Path
+
+import numpy as np
+import pybullet
+from PIL import Image
+from scipy.spatial.transform import Rotation
+
+from dron_path.ardrone import GRAVITY, CommandLimits, DroneState
+from dron_path.cameras import Calibration, MountedCamera
+from dron_path.planar_render import FLOOR_GREY, WALL_GREY, PlanarScene
+from dron_path.qr_markers import qr_modules
+from dron_path.quadrotor import ArDroneFirmware, FirmwareResponse
+from dron_path.sensor_noise import SensorNoise
+
+CALIBRATION_DIR = Path(__file__).resolve().parents[2] / "config" / "cameras"
+RENDERERS = ("planar", "pybullet")
+WALL_THICKNESS = 0.1  # [m], outside the room
+# Earth's field in world (ENU, x east, y north), in milligauss: what magX..magZ report, rotated
+EARTH_FIELD = np.array([0.0, 220.0, -420.0])
+
+
+@dataclass
+class DroneTruth:
+    """The body's true state: position [m], rpy [rad], quaternion (x, y, z, w), rotation matrix,
+    world velocity [m/s], body angular velocity [rad/s], world acceleration [m/s^2]."""
+
+    position: np.ndarray
+    rpy: np.ndarray
+    quaternion: np.ndarray
+    rotation: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    acceleration: np.ndarray
+
+    @property
+    def heading_velocity(self):
+        """Velocity in the heading frame (yaw only): forward, left, up [m/s], as navdata reports it."""
+        yaw = self.rpy[2]
+        vx, vy, vz = self.velocity
+        return np.array([cos(yaw) * vx + sin(yaw) * vy, -sin(yaw) * vx + cos(yaw) * vy, vz])
+
+    @property
+    def specific_force(self):
+        """What an accelerometer on the body measures [m/s^2]: (0, 0, g) at rest."""
+        return self.rotation.T @ (self.acceleration + np.array([0.0, 0.0, GRAVITY]))
+
+
+def _camera(name, spec, calibration_dir):
+    renderer = spec.get("renderer", "planar")
+    if renderer not in RENDERERS:
+        raise ValueError(f"camera {name}: renderer must be one of {RENDERERS}, got {renderer!r}")
+    calibration_path = Path(calibration_dir) / spec.get("calibration", f"{name}.yaml")
+    camera = MountedCamera(name, spec.get("frame_id", f"ardrone_base_{name}cam"),
+                           Calibration.from_file(calibration_path), spec.get("xyz", [0, 0, 0]),
+                           spec.get("rpy", [0, 0, 0]), float(spec.get("rate", 15.0)))
+    camera.renderer = renderer
+    return camera
+
+
+class Simulator:
+    """One drone in the world of ``coverage_map`` (dron_path.maps.CoverageMap), config as in
+    config/simulator.yaml.  Advance it with ``step``; read it with ``truth``, ``sensors``, ``render``."""
+
+    def __init__(self, coverage_map, config, calibration_dir=CALIBRATION_DIR):
+        self.map = coverage_map
+        self.config = config
+        rate = float(config.get("physics_rate", 200.0))
+        if not rate > 0:
+            raise ValueError(f"physics_rate must be positive, got {rate}")
+        self.dt = 1.0 / rate
+        self.time = 0.0
+        drone = config.get("drone", {})
+        self.mass = float(drone.get("mass", 0.42))
+        self.hull = np.asarray(drone.get("size", [0.52, 0.52, 0.13]), dtype=float)
+        self.limits = CommandLimits.from_driver_params(config.get("limits", {}))
+        self.firmware = ArDroneFirmware(self.mass, self.limits, FirmwareResponse.from_dict(config.get("firmware", {})),
+                                        yaw=float(coverage_map.start_pose[3]))
+        self.noise = SensorNoise(config.get("noise"), seed=int(config.get("seed", 0)))
+        battery = config.get("battery", {})
+        self.battery = float(battery.get("start_percent", 100.0))
+        self.battery_drain = 100.0 / (60.0 * float(battery.get("flight_minutes", 12.0)))
+        sonar = config.get("sonar", {})
+        self.sonar_range = (float(sonar.get("min_range", 0.03)), float(sonar.get("max_range", 3.0)))
+        self.cameras = {name: _camera(name, spec, calibration_dir)
+                        for name, spec in config.get("cameras", {}).items()}
+        self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers)
+        self._textures = None
+        self._client = pybullet.connect(pybullet.DIRECT)
+        self._build_world(any(camera.renderer == "pybullet" for camera in self.cameras.values()))
+        self._velocity = np.zeros(3)
+        self._acceleration = np.zeros(3)
+        self._last_sensor_time = 0.0
+        self._truth = None
+
+    # --- the world -------------------------------------------------------------------------
+    def _call(self, function, *args, **kwargs):
+        return function(*args, physicsClientId=self._client, **kwargs)
+
+    def _build_world(self, textured):
+        p = pybullet
+        self._call(p.setGravity, 0, 0, -GRAVITY)
+        self._call(p.setTimeStep, self.dt)
+        bounds = self.map.bounds
+        centre = [bounds[0].mean(), bounds[1].mean(), -0.005]
+        half = [bounds[0].ptp() / 2 + 1.0, bounds[1].ptp() / 2 + 1.0, 0.005]
+        floor_grey = FLOOR_GREY / 255.0
+        self.floor = self._call(p.createMultiBody, 0, self._call(p.createCollisionShape, p.GEOM_PLANE),
+                                self._call(p.createVisualShape, p.GEOM_BOX, halfExtents=half,
+                                           rgbaColor=[floor_grey] * 3 + [1], visualFramePosition=centre),
+                                basePosition=[0, 0, 0])
+        wall_grey = WALL_GREY / 255.0
+        for wall in self.map.walls:
+            direction = wall.end - wall.start
+            length = float(np.linalg.norm(direction))
+            outward = -wall.normal[:2] * WALL_THICKNESS / 2
+            middle = (wall.start + wall.end) / 2 + outward
+            extents = [length / 2 + WALL_THICKNESS / 2, WALL_THICKNESS / 2, self.map.height / 2]
+            yaw = float(np.arctan2(direction[1], direction[0]))
+            self._call(p.createMultiBody, 0, self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=extents),
+                       self._call(p.createVisualShape, p.GEOM_BOX, halfExtents=extents,
+                                  rgbaColor=[wall_grey] * 3 + [1]),
+                       basePosition=[middle[0], middle[1], self.map.height / 2],
+                       baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]))
+        if textured:
+            self._print_markers()
+        hull = self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=(self.hull / 2).tolist(),
+                          collisionFramePosition=[0, 0, self.hull[2] / 2])
+        x, y, z, yaw = self.map.start_pose
+        self.body = self._call(p.createMultiBody, self.mass, hull, -1, basePosition=[x, y, z],
+                               baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]))
+
+    def _print_markers(self):
+        """The codes as textured quads on the floor (a textured box shows only part of its image)."""
+        p = pybullet
+        self._textures = tempfile.TemporaryDirectory(prefix="dron_path_qr_")
+        for index, marker in enumerate(self.map.qr_markers):
+            dark = qr_modules(marker.payload)
+            image = Image.fromarray(np.where(dark, 0, 255).astype(np.uint8)).convert("RGB")
+            image = image.resize((8 * dark.shape[1], 8 * dark.shape[0]), Image.NEAREST)
+            path = Path(self._textures.name) / f"code_{index}.png"
+            image.save(path)
+            s = marker.size / 2
+            shape = self._call(p.createVisualShape, p.GEOM_MESH,
+                               vertices=[[-s, -s, 0], [s, -s, 0], [s, s, 0], [-s, s, 0]],
+                               indices=[0, 1, 2, 0, 2, 3], uvs=[[0, 1], [1, 1], [1, 0], [0, 0]],
+                               normals=[[0, 0, 1]] * 4)
+            quad = self._call(p.createMultiBody, 0, -1, shape,
+                              basePosition=[marker.position[0], marker.position[1], marker.position[2] + 0.001])
+            self._call(p.changeVisualShape, quad, -1, textureUniqueId=self._call(p.loadTexture, str(path)))
+
+    def close(self):
+        if self._client is not None:
+            pybullet.disconnect(physicsClientId=self._client)
+            self._client = None
+        if self._textures is not None:
+            self._textures.cleanup()
+            self._textures = None
+
+    # --- time ------------------------------------------------------------------------------
+    def step(self):
+        """Advance one physics step of ``dt`` seconds."""
+        p = pybullet
+        position, _ = self._call(p.getBasePositionAndOrientation, self.body)
+        velocity, _ = self._call(p.getBaseVelocity, self.body)
+        on_floor = len(self._call(p.getContactPoints, self.body, self.floor)) > 0
+        actuation = self.firmware.step(self.dt, position[2], velocity, on_floor)
+        if actuation.motors_on:
+            quaternion = p.getQuaternionFromEuler(actuation.rpy.tolist())
+            rotation = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
+            self._call(p.resetBasePositionAndOrientation, self.body, position, quaternion)
+            self._call(p.resetBaseVelocity, self.body, velocity, (rotation @ actuation.body_rates).tolist())
+            self._call(p.applyExternalForce, self.body, -1, actuation.force.tolist(), position, p.WORLD_FRAME)
+            self.battery = max(self.battery - self.battery_drain * self.dt, 0.0)
+            if self.battery == 0.0:
+                self.firmware.battery_empty()
+        self._call(p.stepSimulation)
+        self.time += self.dt
+        new_velocity = np.array(self._call(p.getBaseVelocity, self.body)[0])
+        self._acceleration = (new_velocity - np.asarray(velocity)) / self.dt
+        self._truth = None
+
+    def place(self, position, yaw):
+        """Put the body at ``position`` [m] with heading ``yaw`` [rad], level and at rest (benchmarks,
+        tests); the firmware keeps its flight state and holds the new altitude."""
+        self.firmware.rpy[:] = (0.0, 0.0, float(yaw))
+        self.firmware.yaw_rate = 0.0
+        self.firmware.hold_altitude = float(position[2])
+        self._call(pybullet.resetBasePositionAndOrientation, self.body, list(map(float, position)),
+                   pybullet.getQuaternionFromEuler([0.0, 0.0, float(yaw)]))
+        self._call(pybullet.resetBaseVelocity, self.body, [0, 0, 0], [0, 0, 0])
+        self._acceleration = np.zeros(3)
+        self._truth = None
+
+    @property
+    def state(self):
+        return self.firmware.state
+
+    # --- readings --------------------------------------------------------------------------
+    def truth(self):
+        """The body's true state now (DroneTruth)."""
+        if self._truth is None:
+            p = pybullet
+            position, quaternion = self._call(p.getBasePositionAndOrientation, self.body)
+            velocity, angular = self._call(p.getBaseVelocity, self.body)
+            rotation = Rotation.from_quat(quaternion)
+            matrix = rotation.as_matrix()
+            self._truth = DroneTruth(np.array(position), rotation.as_euler("xyz"), np.array(quaternion), matrix,
+                                     np.array(velocity), matrix.T @ np.array(angular), self._acceleration.copy())
+        return self._truth
+
+    def sensors(self):
+        """Noisy readings for navdata, the IMU and the sonar, in SI units (see ``navdata_fields``):
+        rpy [rad] and its quaternion, heading_velocity [m/s], altitude [m], angular_velocity [rad/s],
+        specific_force [m/s^2], magnetic_field [mG], all in the body or heading frame."""
+        truth = self.truth()
+        dt = self.time - self._last_sensor_time
+        self._last_sensor_time = self.time
+        apply = self.noise.apply
+        attitude = apply("attitude", truth.rpy[:2], dt)
+        yaw = float(apply("yaw", truth.rpy[2:], dt)[0])
+        altitude = float(apply("altitude", [truth.position[2]], dt)[0])
+        rpy = np.array([attitude[0], attitude[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
+        return {
+            "rpy": rpy,
+            "quaternion": Rotation.from_euler("xyz", rpy).as_quat(),
+            "heading_velocity": apply("velocity", truth.heading_velocity, dt),
+            "altitude": max(altitude, 0.0),
+            "angular_velocity": apply("gyro", truth.angular_velocity, dt),
+            "specific_force": apply("accel", truth.specific_force, dt),
+            "magnetic_field": truth.rotation.T @ EARTH_FIELD,
+        }
+
+    def navdata_fields(self, sensors):
+        """ardrone_autonomy's Navdata fields and units (degrees, mm/s, mm, g, µs) from ``sensors``."""
+        rpy_deg = np.degrees(sensors["rpy"])
+        velocity_mm = sensors["heading_velocity"] * 1000.0
+        accel_g = sensors["specific_force"] / GRAVITY
+        mag = sensors["magnetic_field"]
+        airborne = self.firmware.state not in (DroneState.LANDED, DroneState.EMERGENCY)
+        motor = 180 if airborne else 0
+        return {
+            "batteryPercent": self.battery, "state": int(self.firmware.state),
+            "magX": int(round(mag[0])), "magY": int(round(mag[1])), "magZ": int(round(mag[2])),
+            "pressure": int(round(101325.0 - 12.0 * sensors["altitude"])), "temp": 250,
+            "wind_speed": 0.0, "wind_angle": 0.0, "wind_comp_angle": 0.0,
+            "rotX": rpy_deg[0], "rotY": rpy_deg[1], "rotZ": rpy_deg[2],
+            "altd": int(round(sensors["altitude"] * 1000.0)),
+            "vx": velocity_mm[0], "vy": velocity_mm[1], "vz": velocity_mm[2],
+            "ax": accel_g[0], "ay": accel_g[1], "az": accel_g[2],
+            "motor1": motor, "motor2": motor, "motor3": motor, "motor4": motor,
+            "tags_count": 0, "tm": self.time * 1e6,
+        }
+
+    def sonar_reading(self, sensors):
+        """What the downward sonar reads [m]: the altitude, clamped to its range (inf beyond it)."""
+        low, high = self.sonar_range
+        return float(np.inf) if sensors["altitude"] > high else max(sensors["altitude"], low)
+
+    def render(self, name):
+        """The (H, W, 3) uint8 image of camera ``name`` now, by its configured renderer."""
+        camera = self.cameras[name]
+        truth = self.truth()
+        if camera.renderer == "planar":
+            return self.scene.render(camera, truth.position, truth.rotation)
+        view, projection = camera.pybullet_matrices(pybullet, truth.position, truth.rotation)
+        width, height = camera.calibration.width, camera.calibration.height
+        _, _, rgba, _, _ = self._call(pybullet.getCameraImage, width, height, view, projection, shadow=0,
+                                      renderer=pybullet.ER_TINY_RENDERER, flags=pybullet.ER_NO_SEGMENTATION_MASK)
+        return np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
+
+
+class Periodic:
+    """Fires every 1/rate seconds of simulated time (sensors publish at their own rates)."""
+
+    def __init__(self, rate):
+        if not rate > 0:
+            raise ValueError(f"rate must be positive, got {rate}")
+        self.period = 1.0 / float(rate)
+        self.next_time = 0.0
+
+    def due(self, time):
+        """True once per period; a late call fires once and schedules the next period from now."""
+        if time + 1e-9 < self.next_time:
+            return False
+        self.next_time = max(self.next_time + self.period, time)
+        return True
+
+
+CAMERA_CHANNELS = ("front", "bottom")  # ardrone_autonomy's /ardrone/setcamchannel numbering
+
+
+class CameraSelection:
+    """Which camera /ardrone/image_raw carries: ``toggle`` (togglecam) and ``select`` (setcamchannel)."""
+
+    def __init__(self, selected="front"):
+        if selected not in CAMERA_CHANNELS:
+            raise ValueError(f"selected camera must be one of {CAMERA_CHANNELS}, got {selected!r}")
+        self.selected = selected
+
+    def toggle(self):
+        self.selected = CAMERA_CHANNELS[1 - CAMERA_CHANNELS.index(self.selected)]
+        return self.selected
+
+    def select(self, channel):
+        """Channel 0 front, 1 bottom; ValueError for any other."""
+        if channel not in (0, 1):
+            raise ValueError(f"camera channel must be 0 (front) or 1 (bottom), got {channel}")
+        self.selected = CAMERA_CHANNELS[channel]
+        return self.selected

@@ -1,0 +1,194 @@
+"""The simulated AR.Drone (dron_path.simulator) in pybullet, without ROS: flight, sensors, cameras."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from pyzbar import pyzbar
+
+from dron_path.ardrone import Command, DroneState
+from dron_path.cameras import Calibration, CalibrationError
+from dron_path.maps import MapFileError, load_map
+from dron_path.simulator import CameraSelection, Periodic, Simulator
+
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "simulator.yaml"
+
+
+def config(**changes):
+    values = yaml.safe_load(CONFIG.read_text())
+    values["noise"] = {}
+    values.update(changes)
+    return values
+
+
+@pytest.fixture(scope="module")
+def square():
+    return load_map("square")
+
+
+@pytest.fixture
+def sim(square):
+    simulator = Simulator(square, config())
+    yield simulator
+    simulator.close()
+
+
+def fly(sim, seconds, command=None):
+    for _ in range(int(round(seconds / sim.dt))):
+        if command is not None:
+            sim.firmware.command(command)
+        sim.step()
+
+
+def hovering(sim):
+    sim.firmware.takeoff()
+    fly(sim, 5.0)
+    assert sim.state == DroneState.HOVERING
+    return sim
+
+
+def test_starts_landed_at_the_start_pose(sim, square):
+    truth = sim.truth()
+    np.testing.assert_allclose(truth.position, square.start_pose[:3], atol=1e-6)
+    assert truth.rpy[2] == pytest.approx(square.start_pose[3])
+    fields = sim.navdata_fields(sim.sensors())
+    assert fields["state"] == DroneState.LANDED and fields["altd"] == 0
+    assert fields["rotZ"] == pytest.approx(90.0)
+    assert fields["az"] == pytest.approx(1.0, abs=1e-3)   # 1 g at rest
+
+
+def test_takeoff_reaches_hover_height(sim):
+    hovering(sim)
+    fields = sim.navdata_fields(sim.sensors())
+    assert fields["state"] == DroneState.HOVERING
+    assert fields["altd"] == pytest.approx(1000, abs=60)
+    assert fields["motor1"] > 0
+
+
+def test_forward_moves_along_the_heading(sim, square):
+    hovering(sim)
+    fly(sim, 1.5, Command(forward=0.5))
+    truth = sim.truth()
+    fields = sim.navdata_fields(sim.sensors())
+    assert sim.state == DroneState.FLYING
+    assert fields["vx"] > 300 and abs(fields["vy"]) < 20      # mm/s, in the heading frame
+    assert truth.position[1] > square.start_pose[1] + 0.3       # the start heading is +y
+    assert abs(truth.position[0] - square.start_pose[0]) < 0.02
+    assert fields["rotY"] > 0                                   # nose down
+
+
+def test_yaw_command_turns_counter_clockwise(sim):
+    hovering(sim)
+    before = sim.truth().rpy[2]
+    fly(sim, 0.5, Command(yaw=0.5))
+    assert sim.truth().rpy[2] > before + 0.2
+    assert sim.truth().angular_velocity[2] > 0
+
+
+def test_hover_stops_the_drone(sim):
+    hovering(sim)
+    fly(sim, 1.0, Command(forward=1.0))
+    fly(sim, 4.0)
+    assert np.linalg.norm(sim.truth().velocity) < 0.05
+
+
+def test_land_brings_it_to_the_floor(sim):
+    hovering(sim)
+    sim.firmware.land()
+    fly(sim, 4.0)
+    assert sim.state == DroneState.LANDED
+    assert sim.truth().position[2] == pytest.approx(0.0, abs=0.01)
+
+
+def test_walls_stop_the_drone(sim, square):
+    hovering(sim)
+    fly(sim, 6.0, Command(forward=1.0))                          # toward the wall at y = 5
+    assert sim.truth().position[1] < 5.0 - 0.2
+    assert sim.truth().position[1] > 4.0
+
+
+def test_emergency_cuts_the_motors(sim):
+    hovering(sim)
+    sim.firmware.reset()
+    fly(sim, 1.0)
+    assert sim.state == DroneState.EMERGENCY
+    assert sim.truth().position[2] == pytest.approx(0.0, abs=0.02)
+
+
+def test_noise_is_seeded_and_zero_noise_is_exact(square):
+    noisy = config(noise={"velocity": {"sigma": 0.1}, "yaw": {"drift": 0.01}})
+    readings = []
+    for _ in range(2):
+        simulator = Simulator(square, noisy)
+        fly(simulator, 0.1)
+        readings.append(simulator.sensors()["heading_velocity"])
+        simulator.close()
+    np.testing.assert_array_equal(readings[0], readings[1])
+    assert np.abs(readings[0]).max() > 0.01
+    with pytest.raises(ValueError, match="unknown noise"):
+        Simulator(square, config(noise={"speed": {"sigma": 1}}))
+
+
+def code_corners(sim, marker, camera="bottom"):
+    """Pinhole projection [px] of a code's four corners into the camera."""
+    mounted = sim.cameras[camera]
+    truth = sim.truth()
+    eye, rotation = mounted.pose_in_world(truth.position, truth.rotation)
+    half = marker.size / 2
+    corners = np.array(marker.position) + np.array([[-half, -half, 0], [half, -half, 0], [half, half, 0], [-half, half, 0]])
+    optical = (corners - eye) @ rotation
+    pixels = optical[:, :2] / optical[:, 2:] @ np.diag([mounted.calibration.K[0, 0], mounted.calibration.K[1, 1]])
+    return pixels + mounted.calibration.K[:2, 2]
+
+
+@pytest.mark.parametrize("renderer", ["planar", "pybullet"])
+def test_bottom_camera_shows_a_code_zbar_reads(square, renderer):
+    values = config()
+    values["cameras"]["bottom"]["renderer"] = renderer
+    simulator = Simulator(square, values)
+    marker = square.qr_markers[40]
+    simulator.place([marker.position[0], marker.position[1], 1.2], yaw=0.3)
+    image = simulator.render("bottom")
+    assert image.shape == (240, 320, 3) and image.dtype == np.uint8
+    decoded = {d.data.decode(): d for d in pyzbar.decode(image[:, :, 0])}
+    assert marker.payload in decoded
+    found = np.array([(point.x, point.y) for point in decoded[marker.payload].polygon], dtype=float)
+    expected = code_corners(simulator, marker)
+    # zbar's polygon is the code's outline, inside the quiet zone; compare the centres and sizes
+    np.testing.assert_allclose(found.mean(axis=0), expected.mean(axis=0), atol=2.0)
+    simulator.close()
+
+
+def test_front_camera_sees_a_wall(sim):
+    hovering(sim)
+    image = sim.render("front")
+    assert image.shape == (360, 640, 3)
+    assert image[180, 320, 0] > 150                          # a light wall ahead, not the sky
+
+
+def test_periodic_and_camera_selection():
+    schedule = Periodic(10.0)
+    fired = [t for t in np.arange(0, 1.0, 0.005) if schedule.due(t)]
+    assert len(fired) == 10
+    selection = CameraSelection("front")
+    assert selection.toggle() == "bottom" and selection.select(0) == "front"
+    with pytest.raises(ValueError, match="channel"):
+        selection.select(2)
+
+
+def test_bad_calibration_and_renderer_are_refused(tmp_path, square):
+    broken = tmp_path / "bottom.yaml"
+    broken.write_text("image_width: 320\n")
+    with pytest.raises(CalibrationError, match="bottom.yaml"):
+        Calibration.from_file(broken)
+    with pytest.raises(CalibrationError):
+        Simulator(square, config(), calibration_dir=tmp_path)
+    values = config()
+    values["cameras"]["front"]["renderer"] = "opengl"
+    with pytest.raises(ValueError, match="renderer"):
+        Simulator(square, values)
+
+
+def test_missing_map_is_a_clear_error():
+    with pytest.raises(MapFileError, match="no_such_room"):
+        load_map("no_such_room")
