@@ -23,6 +23,7 @@ catkin_install_python(PROGRAMS
   nodes/pybullet_bridge
   scripts/coverage_bench
   scripts/sonar_bench
+  scripts/simulator_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -34,4 +35,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/messages.test)
   add_rostest(test/points_acomulador.test)
+  add_rostest(test/pybullet_bridge.test)
 endif()

@@ -4,6 +4,10 @@ physics_rate: 200          # physics steps per simulated second [Hz]
 real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes
 navdata_demo: false        # true: navdata at 15 Hz (navdata_demo); false: 200 Hz, as the real drone's full navdata
 selected_camera: front     # /ardrone/image_raw at start (the driver starts on the front camera)
+report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
+publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
+  ground_truth: 100.0
+  sonar: 25.0
 seed: 0                    # random seed of the sensor noise (a run is repeatable)
 drone:
   mass: 0.42               # [kg], with the indoor hull
@@ -38,7 +42,8 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     xyz: [0.0, -0.02, 0.0]
     rpy: [3.141592653589793, 0.0, 1.5707963267948966]
     rate: 60.0             # [Hz], the real drone's bottom camera
-    renderer: planar       # planar (numpy ray casting, ~3 ms) or pybullet (TinyRenderer, ~18 ms)
+    renderer: planar       # planar (numpy ray casting, ~5 ms) or pybullet (TinyRenderer, ~20 ms)
+    pixel_step: 1          # every pixel: the QR codes need the full resolution
   front:
     calibration: front.yaml
     frame_id: ardrone_base_frontcam
@@ -46,6 +51,7 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     rpy: [-1.5707963267948966, 0.0, -1.5707963267948966]
     rate: 15.0             # [Hz]
     renderer: planar
+    pixel_step: 2          # one ray per 2 x 2 block, repeated: a quarter of the cost; 1 = every pixel
 noise:                     # per channel: sigma = white noise std, drift = random walk [unit/sqrt(s)]
   velocity: {sigma: 0.02, drift: 0.0}     # navdata vx vy vz [m/s]
   attitude: {sigma: 0.002, drift: 0.0}    # rotX rotY and the IMU's roll, pitch [rad]

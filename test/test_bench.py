@@ -27,3 +27,16 @@ def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
     assert cycles[0]["start_kind"] == "cardinal" and float(cycles[-1]["coverage"]) >= 0.25
     for name in ("coverage_square_Powell.png", "coverage_square_COBYLA.png", "figure_5_5_Powell.png"):
         assert (out / name).stat().st_size > 1000
+
+
+def test_simulator_bench_runs_each_kind_of_case():
+    import yaml
+
+    from dron_path.bench_simulator import CONFIG, run_case
+    from dron_path.maps import load_map
+
+    config = yaml.safe_load(CONFIG.read_text())
+    factor, per_frame = run_case(load_map("square"), config, {"bottom": 20.0}, "planar", seconds=0.5)
+    assert factor > 0 and set(per_frame) == {"bottom"}
+    factor, per_frame = run_case(load_map("square"), config, {}, "planar", seconds=0.5)
+    assert factor > 0 and per_frame == {}

@@ -47,9 +47,10 @@ class Calibration:
                    matrices["rectification_matrix"], matrices["projection_matrix"],
                    str(spec.get("camera_name", path.stem)), str(spec.get("distortion_model", "plumb_bob")))
 
-    def rays(self):
-        """(H*W, 3) viewing directions in the optical frame (z = 1), row-major like the image."""
-        v, u = np.mgrid[0:self.height, 0:self.width]
+    def rays(self, step=1):
+        """Viewing directions in the optical frame (z = 1), row-major like the image: one per pixel,
+        or with ``step`` > 1 one through the centre of each step x step block ((H/step)*(W/step), 3)."""
+        v, u = np.mgrid[0:self.height:step, 0:self.width:step] + (step - 1) / 2.0
         x = (u.ravel() - self.K[0, 2]) / self.K[0, 0]
         y = (v.ravel() - self.K[1, 2]) / self.K[1, 1]
         return np.column_stack([x, y, np.ones_like(x)])
@@ -62,7 +63,8 @@ class Calibration:
 
 @dataclass
 class MountedCamera:
-    """A camera fixed to ``ardrone_base_link`` at ``xyz`` [m], ``rpy`` [rad] (its optical frame)."""
+    """A camera fixed to ``ardrone_base_link`` at ``xyz`` [m], ``rpy`` [rad] (its optical frame),
+    imaging at ``rate`` [Hz]; ``pixel_step`` > 1 renders one sample per step x step block."""
 
     name: str
     frame_id: str
@@ -70,16 +72,27 @@ class MountedCamera:
     xyz: np.ndarray
     rpy: np.ndarray
     rate: float
+    pixel_step: int = 1
 
     def __post_init__(self):
         self.xyz = np.asarray(self.xyz, dtype=float)
         self.rpy = np.asarray(self.rpy, dtype=float)
         if not self.rate > 0:
             raise ValueError(f"camera {self.name}: rate must be positive, got {self.rate}")
+        calibration = self.calibration
+        if self.pixel_step < 1 or calibration.width % self.pixel_step or calibration.height % self.pixel_step:
+            raise ValueError(f"camera {self.name}: pixel_step {self.pixel_step} must divide the image size "
+                             f"{calibration.width} x {calibration.height}")
         mount = Rotation.from_euler("xyz", self.rpy)
         self.mount_rotation = mount.as_matrix()
         self.mount_quaternion = mount.as_quat()
-        self.rays_optical = self.calibration.rays().astype(np.float32)
+        self.rays_optical = calibration.rays(self.pixel_step).astype(np.float32)
+
+    def upsample(self, samples):
+        """The full-size (H, W, 3) image from one sample per pixel_step block (H/step, W/step, 3)."""
+        if self.pixel_step == 1:
+            return samples
+        return np.repeat(np.repeat(samples, self.pixel_step, axis=0), self.pixel_step, axis=1)
 
     def pose_in_world(self, base_position, base_rotation):
         """The optical frame's origin [m] and rotation matrix in world, from the body's pose."""

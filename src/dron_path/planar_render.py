@@ -71,44 +71,54 @@ class PlanarScene:
 
     def cast(self, origin, directions):
         """Grey level (uint8) seen along each ray ``origin + t * directions`` (N, 3), t > 0."""
-        origin = np.asarray(origin, dtype=np.float32)
+        origin = np.asarray(origin, dtype=float)
         d = np.asarray(directions, dtype=np.float32)
-        down = d[:, 2] < 0
+        dz = d[:, 2]
         with np.errstate(divide="ignore"):
-            t_floor = np.where(down, -origin[2] / np.where(down, d[:, 2], -1.0), np.inf).astype(np.float32)
-        t_wall, wall_index = self._walls(origin, d, t_floor)
-        grey = self._floor(origin[:2] + np.where(np.isfinite(t_floor), t_floor, 0)[:, None] * d[:, :2])
-        grey[~np.isfinite(t_floor)] = SKY_GREY
-        wall = t_wall < t_floor
+            # a ray ends on the floor, or where it rises above the walls (then it sees the sky)
+            t_end = np.where(dz < 0, np.float32(-origin[2]) / dz,
+                             np.float32(self.wall_height - origin[2]) / dz).astype(np.float32)
+        t_end[dz == 0] = np.inf
+        down = dz < 0
+        t_wall, wall_index = self._walls(origin, d, t_end)
+        on_floor = down & ~np.isfinite(t_wall)
+        grey = np.full(len(d), SKY_GREY, dtype=np.uint8)
+        grey[on_floor] = self._floor(origin[:2] + t_end[on_floor, None] * d[on_floor, :2])
+        wall = np.isfinite(t_wall)
         grey[wall] = self.wall_grey[wall_index[wall]]
         return grey
 
-    def _walls(self, origin, d, t_floor):
-        """Nearest wall hit per ray before it meets the floor: t (inf when none), the wall's index."""
-        count = len(self.wall_start)
-        if count == 0:
-            return np.full(len(d), np.inf, dtype=np.float32), np.zeros(len(d), dtype=np.intp)
-        # origin_xy + t d_xy = start + s e, by 2-D cross products; the ones involving the ray are
-        # one matrix product each (rays x walls), the rest is per wall
-        e = self.wall_dir.astype(np.float32)
-        offset = (self.wall_start - origin[:2]).astype(np.float32)
-        d_xy = np.ascontiguousarray(d[:, :2].T)
-        denom = np.column_stack([e[:, 1], -e[:, 0]]) @ d_xy
-        s_numerator = np.column_stack([-offset[:, 1], offset[:, 0]]) @ d_xy
-        t_numerator = (offset[:, 0] * e[:, 1] - offset[:, 1] * e[:, 0])[:, None]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = t_numerator / denom
-            s = s_numerator / denom
-        z = origin[2] + t * d[:, 2]
-        hit = (t > 0) & (s >= 0) & (s <= 1) & (z >= 0) & (z <= self.wall_height)
-        t[~hit] = np.inf
-        index = np.argmin(t, axis=0)
-        nearest = t[index, np.arange(len(d))]
-        return np.where(nearest < t_floor, nearest, np.float32(np.inf)), index
+    def _walls(self, origin, d, t_end):
+        """The nearest wall each ray meets before it ends: t (inf when none) and the wall's index.
+
+        Below the wall tops and before the floor, a ray meets a wall plane inside the wall exactly
+        when 0 <= s <= 1 along it, so no height test is needed once t < t_end.
+        """
+        nearest = t_end.copy()
+        index = np.full(len(d), -1, dtype=np.intp)
+        reach = t_end * np.hypot(d[:, 0], d[:, 1])  # how far each ray travels horizontally
+        for wall, distance in enumerate(self._wall_distance(origin[:2])):
+            rays = np.flatnonzero(reach >= distance) if np.any(reach < distance) else slice(None)
+            dx, dy = d[rays, 0], d[rays, 1]
+            if len(dx) == 0:
+                continue
+            (ax, ay), (ex, ey) = (self.wall_start[wall] - origin[:2]).astype(np.float32), \
+                self.wall_dir[wall].astype(np.float32)
+            # origin_xy + t d_xy = start + s e, solved with 2-D cross products
+            denom = dx * ey - dy * ex
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (ax * ey - ay * ex) / denom
+                s = (ax * dy - ay * dx) / denom
+            hit = (t > 0) & (t < nearest[rays]) & (s >= 0) & (s <= 1)
+            if isinstance(rays, slice):
+                nearest[hit], index[hit] = t[hit], wall
+            else:
+                nearest[rays[hit]], index[rays[hit]] = t[hit], wall
+        return np.where(index >= 0, nearest, np.float32(np.inf)), index
 
     def _floor(self, xy):
         """Grey level of floor points (N, 2) from the floor texture (bare floor outside it)."""
-        cell = ((xy - self.texture_origin.astype(np.float32)) / np.float32(self.texel))
+        cell = (xy - self.texture_origin.astype(np.float32)) / np.float32(self.texel)
         ix = np.clip(cell[:, 0], 0, self.texture.shape[0] - 1).astype(np.intp)
         iy = np.clip(cell[:, 1], 0, self.texture.shape[1] - 1).astype(np.intp)
         return self.texture[ix, iy]
@@ -118,5 +128,6 @@ class PlanarScene:
         eye, rotation = camera.pose_in_world(np.asarray(base_position, float), np.asarray(base_rotation, float))
         rays = camera.rays_optical @ rotation.T.astype(np.float32)
         grey = self.cast(eye, rays)
-        calibration = camera.calibration
-        return np.repeat(grey.reshape(calibration.height, calibration.width, 1), 3, axis=2)
+        step = camera.pixel_step
+        shape = (camera.calibration.height // step, camera.calibration.width // step, 1)
+        return camera.upsample(np.repeat(grey.reshape(shape), 3, axis=2))

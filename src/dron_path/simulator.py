@@ -64,7 +64,7 @@ def _camera(name, spec, calibration_dir):
     calibration_path = Path(calibration_dir) / spec.get("calibration", f"{name}.yaml")
     camera = MountedCamera(name, spec.get("frame_id", f"ardrone_base_{name}cam"),
                            Calibration.from_file(calibration_path), spec.get("xyz", [0, 0, 0]),
-                           spec.get("rpy", [0, 0, 0]), float(spec.get("rate", 15.0)))
+                           spec.get("rpy", [0, 0, 0]), float(spec.get("rate", 15.0)), int(spec.get("pixel_step", 1)))
     camera.renderer = renderer
     return camera
 
@@ -275,10 +275,10 @@ class Simulator:
         if camera.renderer == "planar":
             return self.scene.render(camera, truth.position, truth.rotation)
         view, projection = camera.pybullet_matrices(pybullet, truth.position, truth.rotation)
-        width, height = camera.calibration.width, camera.calibration.height
+        width, height = camera.calibration.width // camera.pixel_step, camera.calibration.height // camera.pixel_step
         _, _, rgba, _, _ = self._call(pybullet.getCameraImage, width, height, view, projection, shadow=0,
                                       renderer=pybullet.ER_TINY_RENDERER, flags=pybullet.ER_NO_SEGMENTATION_MASK)
-        return np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
+        return camera.upsample(np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3].copy())
 
 
 class Periodic:
