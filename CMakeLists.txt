@@ -24,6 +24,7 @@ catkin_install_python(PROGRAMS
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
+  scripts/planners_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -1,6 +1,7 @@
 # dron_path: the two commands of the README, and what they need.
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
-#   make bench     set up, build, run the thesis's coverage experiment, the sonar and simulator benchmarks
+#   make bench     set up, build, run the thesis's coverage experiment, the planners against it, the sonar
+#                  and simulator benchmarks
 # Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
 
 SHELL := /bin/bash
@@ -31,7 +32,7 @@ BENCH_ARGS ?=
 
 help:
 	@echo "make test     set up, build and run every test"
-	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3), the sonar and simulator benchmarks"
+	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3), greedy and set-cover planners, sonar and simulator benchmarks"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
 
 setup: $(STAMPS)/debian $(STAMPS)/venv
@@ -77,6 +78,7 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench_sonar
 	$(ROS) python -m dron_path.bench_simulator
 	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
+	$(ROS) python -m dron_path.bench_planners --out $(RESULTS)/bench
 
 clean:
 	rm -rf $(VENV) $(STAMPS) build

@@ -11,3 +11,12 @@ optimizer:
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]
+candidates:            # the candidate poses of the greedy and setcover planners (dron_path.candidates)
+  spacing: 0.25        # grid step in x and y [m]
+  clearance: 0.3       # least distance from a wall [m]
+  z_levels: [0.5, 1.0, 1.5, 2.0, 2.5]   # heights [m]
+  yaw_steps: 16        # headings per full turn (22.5 deg apart)
+  standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
+setcover:
+  time_limit: 60.0     # the integer program's time limit [s]; greedy is the fallback
+  yaw_weight: 0.3      # tour cost of a turn [m/rad]: a leg costs its length plus this times its turn

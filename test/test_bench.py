@@ -30,8 +30,6 @@ def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
 
 
 def test_simulator_bench_runs_each_kind_of_case():
-    import yaml
-
     from dron_path.bench_simulator import CONFIG, run_case
     from dron_path.maps import load_map
 
@@ -40,3 +38,17 @@ def test_simulator_bench_runs_each_kind_of_case():
     assert factor > 0 and set(per_frame) == {"bottom"}
     factor, per_frame = run_case(load_map("square"), config, {}, "planar", seconds=0.5)
     assert factor > 0 and per_frame == {}
+
+
+def test_planners_bench_compares_with_powell_and_the_bound(tmp_path, capsys):
+    from dron_path.bench_planners import main
+
+    config = load_config()
+    config["optimizer"]["target"] = 0.25
+    config["candidates"] = {"spacing": 0.5, "z_levels": [1.0, 2.0], "yaw_steps": 8}
+    path = tmp_path / "coverage.yaml"
+    path.write_text(yaml.safe_dump(config))
+    main(["--maps", "square", "--config", str(path), "--out", str(tmp_path), "--jobs", "1"])
+    printed = capsys.readouterr().out
+    assert "LP bound" in printed and "setcover" in printed and "greedy" in printed
+    assert (tmp_path / "planners.csv").read_text().count("\n") == 4

@@ -14,7 +14,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from dron_path.experiment import DEFAULT_CONFIG, load_config, run_experiment
+from dron_path.experiment import DEFAULT_CONFIG, METHODS, load_config, run_experiment
 from dron_path.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
@@ -113,15 +113,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--maps", nargs="+", default=["square", "L", "H"], help="map names or files")
     parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS),
-                        help=f"scipy methods, or 'all' for {', '.join(ALL_METHODS)}")
+                        help=f"scipy methods or planners ({', '.join(METHODS)}), or 'all' for every scipy method")
     parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="experiment parameters (YAML)")
     parser.add_argument("--out", default="results/bench", help="folder for the CSVs and PNGs")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
     args = parser.parse_args(argv)
     methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
-    unknown = [m for m in methods if m not in ALL_METHODS]
+    unknown = [m for m in methods if m not in METHODS]
     if unknown:
-        parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(ALL_METHODS)}")
+        parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(METHODS)}")
     config = load_config(args.config)
     max_cycles = int(config["optimizer"].get("max_cycles", 500))
 

@@ -1,12 +1,20 @@
-"""One run of the offline coverage experiment (chapter 5): a map, a method, the §4.3 loop."""
+"""One run of the offline coverage experiment (chapter 5): a map, a method, the §4.3 loop.
+
+A method is one of scipy's (dron_path.optimization.ALL_METHODS) or a planner over a candidate set
+(dron_path.planners.PLANNERS: greedy, setcover); all of them run the same cycle loop.
+"""
 
 from pathlib import Path
 
 import yaml
 
+from dron_path.candidates import CandidateGrid, CandidateSet
 from dron_path.coverage import Coverage
 from dron_path.maps import load_map
-from dron_path.optimization import PoseOptimization
+from dron_path.optimization import ALL_METHODS, PoseOptimization
+from dron_path.planners import PLANNERS, GreedyPlanner, SetCoverPlanner
+
+METHODS = ALL_METHODS + PLANNERS
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "coverage.yaml"
 
@@ -15,19 +23,35 @@ def load_config(path=DEFAULT_CONFIG):
     """The experiment's parameters (config/coverage.yaml layout) as a dict of sections."""
     with open(path) as stream:
         config = yaml.safe_load(stream) or {}
-    for section in ("sonar", "optimizer", "recommend"):
+    for section in ("sonar", "optimizer", "recommend", "candidates", "setcover"):
         if not isinstance(config.get(section, {}), dict):
             raise ValueError(f"{path}: {section} must be a mapping")
         config.setdefault(section, {})
     return config
 
 
-def make_optimization(map_name, method, config):
-    """A fresh Coverage of ``map_name`` and the PoseOptimization running ``method`` over it."""
-    coverage = Coverage.from_config(load_map(map_name), config)
+def make_method(coverage, method, config):
+    """The cycle loop running ``method`` over ``coverage``: a PoseOptimization or a planner.
+
+    A planner's candidate set is computed here (seconds for a 10,000-point map).
+    """
+    if method in PLANNERS:
+        candidates = CandidateSet(coverage, CandidateGrid.from_dict(config.get("candidates")))
+        if method == "greedy":
+            return GreedyPlanner(coverage, candidates)
+        setcover = config.get("setcover", {})
+        return SetCoverPlanner(coverage, candidates, time_limit=float(setcover.get("time_limit", 60.0)),
+                               yaw_weight=float(setcover.get("yaw_weight", 0.3)))
+    if method not in ALL_METHODS:
+        raise ValueError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
     optimizer = config["optimizer"]
     return PoseOptimization(coverage, method, maxiter=int(optimizer.get("maxiter", 4000)),
                             margin=float(optimizer.get("margin", 1e-4)))
+
+
+def make_optimization(map_name, method, config):
+    """A fresh Coverage of ``map_name`` and the cycle loop running ``method`` over it."""
+    return make_method(Coverage.from_config(load_map(map_name), config), method, config)
 
 
 def run_experiment(map_name, method, config, on_cycle=None):

@@ -9,7 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import qrcode
-from matplotlib.path import Path as Polygon
+
+from dron_path.room import inside_room
 
 
 @dataclass(frozen=True)
@@ -53,16 +54,6 @@ def qr_modules(payload, border=2):
     return np.array(code.get_matrix(), dtype=bool)
 
 
-def _room_polygon(walls):
-    """The walls as a closed polygon, or None when they do not close (then no code is dropped)."""
-    if not walls:
-        return None
-    for wall, following in zip(walls, walls[1:] + walls[:1]):
-        if not np.allclose(wall.end, following.start):
-            return None
-    return Polygon(np.array([wall.start for wall in walls]))
-
-
 def marker_layout(spec, bounds, walls=()):
     """The codes of a map file's ``qr_markers`` entry.
 
@@ -98,10 +89,8 @@ def marker_layout(spec, bounds, walls=()):
     xs = np.arange(bounds[0][0] + margin, bounds[0][1] - margin + 1e-9, spacing)
     ys = np.arange(bounds[1][0] + margin, bounds[1][1] - margin + 1e-9, spacing)
     centres = np.array([(x, y) for y in ys for x in xs]).reshape(-1, 2)
-    room = _room_polygon(list(walls))
-    if room is not None and len(centres):
-        # the whole code must lie in the room: test its four corners, slightly inset
+    if len(centres):
+        # the whole code must lie in the room: test its four corners
         half = size / 2 * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
-        inside = np.all([room.contains_points(centres + corner) for corner in half], axis=0)
-        centres = centres[inside]
+        centres = centres[np.all([inside_room(centres + corner, walls) for corner in half], axis=0)]
     return [QrMarker((round(float(x), 6), round(float(y), 6), 0.0), size) for x, y in centres]

@@ -47,23 +47,27 @@ def recommend_pose(points, normals, seen, graph, bounds, depth=10, standoff=1.0)
     if counts.max() < 0:
         return None
     best = int(np.argmax(counts))  # first of the highest, as the thesis's strict '<' keeps it
-    normal = normals[best]
-    pose = np.array([
-        points[best, 0] + standoff * normal[0],
-        points[best, 1] + standoff * normal[1],
-        points[best, 2],
-        np.arctan2(-normal[1], -normal[0]),
-    ])
-    return clip_pose(pose, bounds)
+    return facing_poses(points[best:best + 1], normals[best:best + 1], bounds, standoff)[0]
+
+
+def facing_poses(points, normals, bounds, standoff=1.0):
+    """(N, 4) poses ``standoff`` metres out along each point's normal at its height, facing it,
+    clipped into ``bounds`` (4 x [min, max])."""
+    poses = np.column_stack([points[:, 0] + standoff * normals[:, 0], points[:, 1] + standoff * normals[:, 1],
+                             points[:, 2], np.arctan2(-normals[:, 1], -normals[:, 0])])
+    return clip_pose(poses, bounds)
 
 
 def clip_pose(pose, bounds):
-    """Clip x, y, z into ``bounds`` and wrap yaw into the yaw range (a 2*pi-periodic angle)."""
+    """Clip x, y, z into ``bounds`` and wrap yaw into the yaw range (a 2*pi-periodic angle).
+
+    ``pose`` is one (4,) pose or a (P, 4) batch.
+    """
     pose = np.array(pose, dtype=float)
-    pose[:3] = np.clip(pose[:3], bounds[:3, 0], bounds[:3, 1])
+    pose[..., :3] = np.clip(pose[..., :3], bounds[:3, 0], bounds[:3, 1])
     lo, hi = bounds[3]
     if hi - lo >= 2 * np.pi - 1e-9:
-        pose[3] = lo + np.mod(pose[3] - lo, 2 * np.pi)
+        pose[..., 3] = lo + np.mod(pose[..., 3] - lo, 2 * np.pi)
     else:
-        pose[3] = np.clip(pose[3], lo, hi)
+        pose[..., 3] = np.clip(pose[..., 3], lo, hi)
     return pose

@@ -1,0 +1,124 @@
+"""Next-best-view planners against the thesis's best method, with the LP lower bound beside them.
+
+    python -m dron_path.bench_planners [--maps square L H] [--jobs 2]
+
+For each map: Powell (the thesis's best, §4.3's loop), ``greedy`` and ``setcover`` over one shared
+candidate set (dron_path.candidates).  Prints cycles to 25/50/75/100 %, the path flown from the
+start pose [m], planning time, the set-cover LP's lower bound on the poses any planner needs over
+those candidates, and each planner's ratio to Powell's cycles and to the bound.  Writes
+``planners.csv`` under ``--out``.
+"""
+
+import argparse
+import csv
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from math import ceil
+from pathlib import Path
+
+import numpy as np
+
+from dron_path.candidates import CandidateGrid, CandidateSet
+from dron_path.coverage import Coverage
+from dron_path.experiment import DEFAULT_CONFIG, load_config, make_method
+from dron_path.maps import load_map
+from dron_path.optimization import cycles_to_reach
+from dron_path.planners import GreedyPlanner, SetCoverPlanner
+from dron_path.tour import path_length
+
+LEVELS = (0.25, 0.5, 0.75, 1.0)
+FIELDS = ("map", "method", "cycles", "coverage", *(f"cycles_to_{int(l * 100)}" for l in LEVELS), "path_m",
+          "precompute_s", "plan_s", "cycle_ms_mean", "cycle_ms_max", "lp_bound", "solver")
+
+
+def _result(map_name, method, coverage, cycles, precompute, plan_seconds, bound="", solver=""):
+    poses = np.vstack([coverage.map.start_pose] + [cycle.pose for cycle in cycles])
+    milliseconds = [1e3 * cycle.seconds for cycle in cycles] or [0.0]
+    return dict(zip(FIELDS, (map_name, method, len(cycles), round(coverage.fraction, 6),
+                             *cycles_to_reach([c.coverage for c in cycles], LEVELS), round(path_length(poses), 2),
+                             round(precompute, 2), round(plan_seconds, 2), round(float(np.mean(milliseconds)), 2),
+                             round(float(np.max(milliseconds)), 2), bound, solver)))
+
+
+def bench_map(map_name, config_path):
+    """Powell, greedy and setcover on one map; a list of result rows."""
+    config = load_config(config_path)
+    optimizer = config["optimizer"]
+    max_cycles, target = int(optimizer.get("max_cycles", 500)), float(optimizer.get("target", 1.0))
+    coverage = Coverage.from_config(load_map(map_name), config)
+    rows = []
+
+    began = time.perf_counter()
+    powell = make_method(coverage, "Powell", config)
+    cycles = powell.run(max_cycles, target)
+    rows.append(_result(map_name, "Powell", coverage, cycles, 0.0, time.perf_counter() - began))
+
+    began = time.perf_counter()
+    candidates = CandidateSet(coverage, CandidateGrid.from_dict(config.get("candidates")))
+    precompute = time.perf_counter() - began
+
+    coverage.reset()
+    cycles = GreedyPlanner(coverage, candidates).run(max_cycles, target)
+    rows.append(_result(map_name, "greedy", coverage, cycles, precompute, sum(c.seconds for c in cycles)))
+
+    coverage.reset()
+    setcover = config.get("setcover", {})
+    planner = SetCoverPlanner(coverage, candidates, time_limit=float(setcover.get("time_limit", 60.0)),
+                              yaw_weight=float(setcover.get("yaw_weight", 0.3)))
+    cycles = planner.run(max_cycles, target)
+    rows.append(_result(map_name, "setcover", coverage, cycles, precompute, planner.plan.seconds,
+                        round(planner.plan.lp_bound, 2), planner.plan.solver))
+    for row in rows:
+        row["candidates"] = len(candidates)
+    return rows
+
+
+def _ratio(numerator, denominator):
+    return f"{numerator / denominator:.2f}" if numerator and denominator else "-"
+
+
+def print_table(rows_by_map):
+    header = (f"{'map':<7}{'method':<10}{'25%':>5}{'50%':>5}{'75%':>5}{'100%':>6}{'path m':>8}{'pre s':>7}"
+              f"{'plan s':>8}{'ms/cycle':>10}{'vs Powell':>10}{'vs bound':>9}  solver")
+    print(header)
+    for map_name, rows in rows_by_map.items():
+        powell = rows[0]["cycles_to_100"]
+        bound = next(row["lp_bound"] for row in rows if row["method"] == "setcover")
+        bound_poses = ceil(bound - 1e-6)
+        for row in rows:
+            reached = [row[f"cycles_to_{int(l * 100)}"] for l in LEVELS]
+            cells = "".join(f"{'-' if r is None else r:>5}" for r in reached[:3]) + f"{'-' if reached[3] is None else reached[3]:>6}"
+            print(f"{map_name:<7}{row['method']:<10}{cells}{row['path_m']:>8.1f}{row['precompute_s']:>7.1f}"
+                  f"{row['plan_s']:>8.1f}{row['cycle_ms_mean']:>10.1f}{_ratio(reached[3], powell):>10}"
+                  f"{_ratio(reached[3], bound_poses):>9}  {row['solver']}")
+        print(f"{map_name:<7}{'LP bound':<10}{'':>15}{bound_poses:>6}   (LP optimum {bound}, "
+              f"{rows[0]['candidates']} candidates)")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--maps", nargs="+", default=["square", "L", "H"])
+    parser.add_argument("--config", default=str(DEFAULT_CONFIG))
+    parser.add_argument("--out", default="results/bench")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args(argv)
+    began = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        futures = {name: pool.submit(bench_map, name, args.config) for name in args.maps}
+        rows_by_map = {name: future.result() for name, future in futures.items()}
+    print(f"Planners against Powell, cycles to each share of the map (targets on the square map: setcover "
+          f"100 % in <= 56 cycles, <= 1.3 x the bound, path < 50 m)")
+    print_table(rows_by_map)
+    print(f"wall time {time.perf_counter() - began:.1f} s")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "planners.csv", "w", newline="") as stream:
+        writer = csv.DictWriter(stream, FIELDS + ("candidates",))
+        writer.writeheader()
+        for rows in rows_by_map.values():
+            writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()

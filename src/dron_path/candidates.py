@@ -1,0 +1,94 @@
+"""A candidate set of poses for a map and what each one sees, held as a sparse matrix.
+
+The candidates are a grid over the room's free space (x, y every ``spacing`` metres at least
+``clearance`` from the walls, at each of ``z_levels``, with ``yaw_steps`` headings), plus, for the
+points no grid pose sees, the poses facing them as recommend_pose builds them (§4.4.4).  Every
+candidate's sonar view is computed in vectorised batches and stored as a CSR matrix
+(candidates x points), so a planner's gain is a sparse product.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+
+from dron_path.recommend import facing_poses
+from dron_path.room import inside_room
+from dron_path.sonar import sonar_cone_visible
+
+_BATCH = 500  # poses per visibility batch: 500 x 10,000 booleans, 5 MB at a time
+
+
+@dataclass(frozen=True)
+class CandidateGrid:
+    """How to lay out grid candidates: spacing and clearance [m], heights [m], headings per turn."""
+
+    spacing: float = 0.25
+    clearance: float = 0.3
+    z_levels: tuple = (0.5, 1.0, 1.5, 2.0, 2.5)
+    yaw_steps: int = 16
+    standoff: float = 1.0  # of the poses facing points the grid misses [m]
+
+    def __post_init__(self):
+        if not (self.spacing > 0 and self.clearance >= 0 and self.yaw_steps >= 1 and len(self.z_levels) >= 1):
+            raise ValueError(f"bad candidate grid {self}")
+
+    @classmethod
+    def from_dict(cls, values):
+        values = dict(values or {})
+        if "z_levels" in values:
+            values["z_levels"] = tuple(float(z) for z in values["z_levels"])
+        return cls(**values)
+
+
+def grid_poses(coverage_map, grid):
+    """(P, 4) grid poses inside the room, clear of the walls, within the map's bounds."""
+    bounds = coverage_map.bounds
+    xs = np.arange(bounds[0, 0], bounds[0, 1] + 1e-9, grid.spacing)
+    ys = np.arange(bounds[1, 0], bounds[1, 1] + 1e-9, grid.spacing)
+    xy = np.array(np.meshgrid(xs, ys, indexing="ij")).reshape(2, -1).T
+    xy = xy[inside_room(xy, coverage_map.walls, grid.clearance)]
+    zs = np.array([z for z in grid.z_levels if bounds[2, 0] <= z <= bounds[2, 1]])
+    yaws = bounds[3, 0] + np.arange(grid.yaw_steps) * (2 * np.pi / grid.yaw_steps)
+    x, z, yaw = np.meshgrid(np.arange(len(xy)), zs, yaws, indexing="ij")
+    return np.column_stack([xy[x.ravel()], z.ravel(), yaw.ravel()])
+
+
+def visibility_matrix(points, normals, poses, cone):
+    """CSR (P, N) bool: which points each pose's sonar cone sees, built batch by batch."""
+    blocks = [sparse.csr_matrix(sonar_cone_visible(points, normals, poses[first:first + _BATCH], cone))
+              for first in range(0, len(poses), _BATCH)]
+    if not blocks:
+        return sparse.csr_matrix((0, len(points)), dtype=bool)
+    return sparse.vstack(blocks, format="csr")
+
+
+class CandidateSet:
+    """Candidate poses (P, 4) and their visibility (CSR P x N) over a Coverage's map."""
+
+    def __init__(self, coverage, grid=CandidateGrid()):
+        cmap = coverage.map
+        poses = grid_poses(cmap, grid)
+        visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone)
+        missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
+        if len(missed):  # the points the grid misses get their own facing poses (§4.4.4)
+            facing = facing_poses(cmap.points[missed], cmap.normals[missed], cmap.bounds, grid.standoff)
+            poses = np.vstack([poses, facing])
+            visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, facing,
+                                                                      coverage.cone)], format="csr")
+        self.poses = poses
+        self.visibility = visibility
+        self.grid_count = len(poses) - len(missed)
+        self.coverable = np.asarray(visibility.sum(axis=0)).ravel() > 0
+
+    def __len__(self):
+        return len(self.poses)
+
+    def gains(self, seen):
+        """How many unseen points every candidate sees, (P,) ints."""
+        return self.visibility @ (~seen).astype(np.int32)
+
+    def sees(self, index):
+        """Indices of the points candidate ``index`` sees."""
+        start, end = self.visibility.indptr[index], self.visibility.indptr[index + 1]
+        return self.visibility.indices[start:end]

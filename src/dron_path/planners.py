@@ -1,0 +1,187 @@
+"""Next-best-view planners over a CandidateSet, beside the thesis's optimizers: greedy and set cover.
+
+Both run the same cycle loop as dron_path.optimization.PoseOptimization and return its Cycles, so
+the bench and the optimizer node treat every method alike.  ``greedy`` takes, each cycle, the
+candidate that sees the most unseen points (lazy evaluation: gains only shrink as points get seen,
+so a stale gain is an upper bound).  ``setcover`` plans the whole covering set up front (the LP
+relaxation with HiGHS, then an integer solution on the LP's support, greedy as the fallback), orders
+it as a short tour, and flies it; anything left unseen afterwards is finished greedily.
+"""
+
+import heapq
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+
+from dron_path.optimization import Cycle
+from dron_path.tour import tour_order
+
+PLANNERS = ("greedy", "setcover")
+
+
+class _CycleLoop:
+    """The loop shared with PoseOptimization: ``step`` one cycle, ``run`` to a target."""
+
+    def __init__(self, coverage, candidates):
+        self.coverage = coverage
+        self.candidates = candidates
+        self.cycles = []
+
+    def _look(self, pose, kind, evaluations, began):
+        new = len(self.coverage.mark(pose))
+        cycle = Cycle(len(self.cycles) + 1, pose.copy(), kind, pose.copy(), new, self.coverage.fraction,
+                      evaluations, time.perf_counter() - began)
+        self.cycles.append(cycle)
+        return cycle
+
+    def run(self, max_cycles=500, target=1.0, on_cycle=None):
+        """Cycle until ``target`` coverage or ``max_cycles``; returns the list of Cycles."""
+        while len(self.cycles) < max_cycles and self.coverage.fraction < target:
+            cycle = self.step()
+            if cycle is None:
+                break
+            if on_cycle is not None:
+                on_cycle(cycle)
+        return self.cycles
+
+
+class LazyGreedy:
+    """The candidate seeing the most unseen points, under a ``seen`` mask that only ever grows."""
+
+    def __init__(self, candidates, seen):
+        gains = candidates.gains(seen)
+        self.candidates = candidates
+        self.heap = [(-int(g), i) for i, g in enumerate(gains) if g > 0]
+        heapq.heapify(self.heap)
+
+    def pick(self, seen):
+        """(index, gain, gains recomputed) of the best candidate now, or (None, 0, n) if none gains.
+
+        Ties go to the lowest index, as ``np.argmax`` of the full gains would.
+        """
+        recomputed = 0
+        while self.heap:
+            bound, index = self.heap[0]
+            gain = int(np.count_nonzero(~seen[self.candidates.sees(index)]))
+            recomputed += 1
+            if gain == -bound:
+                heapq.heappop(self.heap)
+                return index, gain, recomputed
+            heapq.heapreplace(self.heap, (-gain, index)) if gain > 0 else heapq.heappop(self.heap)
+        return None, 0, recomputed
+
+
+class GreedyPlanner(_CycleLoop):
+    """Each cycle flies to the candidate that sees the most unseen points."""
+
+    method = "greedy"
+
+    def __init__(self, coverage, candidates):
+        super().__init__(coverage, candidates)
+        self.greedy = LazyGreedy(candidates, coverage.seen)
+
+    def step(self):
+        began = time.perf_counter()
+        index, _, recomputed = self.greedy.pick(self.coverage.seen)
+        if index is None:
+            return None
+        return self._look(self.candidates.poses[index], "greedy", recomputed, began)
+
+
+@dataclass
+class CoverPlan:
+    """A set cover of the unseen coverable points: candidate indices, LP bound, how it was found."""
+
+    indices: np.ndarray
+    lp_bound: float
+    solver: str
+    seconds: float
+
+
+def set_cover_lp(candidates, seen):
+    """The LP relaxation's optimum and solution over the candidates, for the unseen coverable points.
+
+    min sum x  s.t.  every such point is seen by candidates of total weight >= 1,  0 <= x <= 1.
+    Its optimum is a lower bound on the number of candidate poses any planner needs.
+    """
+    points = np.flatnonzero(~seen & candidates.coverable)
+    if len(points) == 0:
+        return 0.0, np.zeros(len(candidates))
+    cover = candidates.visibility[:, points].T.tocsr().astype(float)  # points x candidates
+    result = linprog(np.ones(len(candidates)), A_ub=-cover, b_ub=-np.ones(len(points)), bounds=(0, 1),
+                     method="highs")
+    if result.status != 0:
+        raise RuntimeError(f"set-cover LP failed: {result.message}")
+    return float(result.fun), result.x
+
+
+def plan_set_cover(candidates, seen, time_limit=60.0):
+    """A small set of candidates seeing every unseen coverable point (CoverPlan).
+
+    The integer program runs on the LP's support under ``time_limit`` [s]; if it finds no feasible
+    solution in time, the greedy cover is returned instead.
+    """
+    began = time.perf_counter()
+    bound, x = set_cover_lp(candidates, seen)
+    points = np.flatnonzero(~seen & candidates.coverable)
+    if len(points) == 0:
+        return CoverPlan(np.zeros(0, dtype=int), 0.0, "none", time.perf_counter() - began)
+    support = np.flatnonzero(x > 1e-9)
+    cover = candidates.visibility[support][:, points].T.tocsr().astype(float)
+    remaining = max(time_limit - (time.perf_counter() - began), 1.0)
+    result = milp(np.ones(len(support)), constraints=LinearConstraint(cover, lb=1.0), integrality=np.ones(len(support)),
+                  bounds=Bounds(0, 1), options={"time_limit": remaining, "disp": False})
+    if result.x is not None:
+        chosen = support[np.flatnonzero(result.x > 0.5)]
+        solver = "milp" if result.status == 0 else "milp (time limit)"
+    else:
+        chosen, solver = greedy_cover(candidates, seen), "greedy (milp found nothing)"
+    return CoverPlan(chosen, bound, solver, time.perf_counter() - began)
+
+
+def greedy_cover(candidates, seen):
+    """The greedy set cover of the unseen coverable points: candidate indices in pick order."""
+    seen = seen.copy()
+    greedy = LazyGreedy(candidates, seen)
+    chosen = []
+    while True:
+        index, _, _ = greedy.pick(seen)
+        if index is None:
+            return np.array(chosen, dtype=int)
+        chosen.append(index)
+        seen[candidates.sees(index)] = True
+
+
+class SetCoverPlanner(_CycleLoop):
+    """Plans a set cover up front, orders it as a tour from ``start``, flies it pose by pose."""
+
+    method = "setcover"
+
+    def __init__(self, coverage, candidates, start=None, time_limit=60.0, yaw_weight=0.3):
+        super().__init__(coverage, candidates)
+        self.start = coverage.map.start_pose if start is None else np.asarray(start, float)
+        self.time_limit = float(time_limit)
+        self.yaw_weight = float(yaw_weight)
+        self.plan = None
+        self.queue = []
+        self.greedy = None
+
+    def step(self):
+        began = time.perf_counter()
+        if self.plan is None:
+            self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit)
+            order = tour_order(self.start, self.candidates.poses[self.plan.indices], self.yaw_weight)
+            self.queue = list(self.plan.indices[order])
+        while self.queue:
+            index = self.queue.pop(0)
+            if np.any(~self.coverage.seen[self.candidates.sees(index)]):
+                return self._look(self.candidates.poses[index], "setcover", 0, began)
+        # the plan is flown; whatever it left (poses not reached exactly) is finished greedily
+        if self.greedy is None:
+            self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
+        index, _, recomputed = self.greedy.pick(self.coverage.seen)
+        if index is None:
+            return None
+        return self._look(self.candidates.poses[index], "greedy", recomputed, began)

@@ -1,0 +1,104 @@
+"""Candidate sets, the greedy and set-cover planners, the LP bound and the tour (no roscore)."""
+import numpy as np
+import pytest
+
+from dron_path.candidates import CandidateGrid, CandidateSet, grid_poses
+from dron_path.coverage import Coverage
+from dron_path.experiment import load_config, make_method
+from dron_path.maps import load_map
+from dron_path.planners import GreedyPlanner, LazyGreedy, SetCoverPlanner, greedy_cover, plan_set_cover, set_cover_lp
+from dron_path.sonar import sonar_cone_visible
+from dron_path.tour import leg_costs, path_length, tour_order
+
+SMALL_GRID = CandidateGrid(spacing=0.5, clearance=0.3, z_levels=(0.6, 1.4), yaw_steps=8)
+
+
+@pytest.fixture(scope="module")
+def small_map(tmp_path_factory):
+    path = tmp_path_factory.mktemp("maps") / "small.yaml"
+    path.write_text("name: small\nheight: 2.0\nrows: 10\nspacing: 0.2\nwalls:\n"
+                    "  - {from: [0, 0], to: [2.4, 0], corners: both}\n  - {from: [2.4, 0], to: [2.4, 2.0], corners: none}\n"
+                    "  - {from: [2.4, 2.0], to: [0, 2.0], corners: both}\n  - {from: [0, 2.0], to: [0, 0], corners: none}\n")
+    return load_map(path)
+
+
+@pytest.fixture(scope="module")
+def candidates(small_map):
+    return CandidateSet(Coverage(small_map), SMALL_GRID)
+
+
+def test_grid_candidates_stay_inside_and_clear_of_walls(small_map):
+    poses = grid_poses(small_map, SMALL_GRID)
+    assert len(poses) and np.all(poses[:, 0] >= 0.3) and np.all(poses[:, 0] <= 2.1)
+    assert set(np.round(poses[:, 2], 6)) == {0.6, 1.4}
+    assert len(np.unique(np.round(poses[:, 3], 6))) == 8
+
+
+def test_every_point_is_coverable_and_visibility_matches_the_sonar(small_map, candidates):
+    assert candidates.coverable.all()  # facing poses fill what the grid misses
+    cone = Coverage(small_map).cone
+    for index in (0, len(candidates) // 2, len(candidates) - 1):
+        visible = np.flatnonzero(sonar_cone_visible(small_map.points, small_map.normals, candidates.poses[index], cone))
+        np.testing.assert_array_equal(np.sort(candidates.sees(index)), visible)
+
+
+def test_lazy_greedy_pick_equals_brute_force(small_map, candidates):
+    rng = np.random.default_rng(3)
+    seen = rng.random(len(small_map)) < 0.3
+    greedy = LazyGreedy(candidates, np.zeros(len(small_map), dtype=bool))
+    for _ in range(5):
+        index, gain, _ = greedy.pick(seen)
+        gains = candidates.gains(seen)
+        assert index == int(np.argmax(gains)) and gain == gains.max()
+        seen[candidates.sees(index)] = True
+
+
+def test_lp_bound_never_exceeds_a_feasible_cover(small_map, candidates):
+    seen = np.zeros(len(small_map), dtype=bool)
+    bound, x = set_cover_lp(candidates, seen)
+    greedy = greedy_cover(candidates, seen)
+    plan = plan_set_cover(candidates, seen, time_limit=20)
+    assert 0 < bound <= len(plan.indices) + 1e-6 <= len(greedy) + 1e-6
+    assert np.all((x >= -1e-9) & (x <= 1 + 1e-9))
+
+
+def test_set_cover_sees_every_coverable_point(small_map, candidates):
+    seen = np.zeros(len(small_map), dtype=bool)
+    plan = plan_set_cover(candidates, seen, time_limit=20)
+    for index in plan.indices:
+        seen[candidates.sees(index)] = True
+    assert np.all(seen[candidates.coverable])
+
+
+def test_planners_cover_the_map(small_map, candidates):
+    for planner in (GreedyPlanner(Coverage(small_map), candidates),
+                    SetCoverPlanner(Coverage(small_map), candidates, time_limit=20)):
+        cycles = planner.run(max_cycles=200, target=1.0)
+        assert planner.coverage.fraction == 1.0
+        assert all(c.new_points > 0 for c in cycles)
+        assert [c.index for c in cycles] == list(range(1, len(cycles) + 1))
+
+
+def test_tour_visits_every_pose_once_and_is_no_longer(small_map):
+    rng = np.random.default_rng(0)
+    poses = np.column_stack([rng.uniform(0, 5, (30, 3)), rng.uniform(0, 2 * np.pi, 30)])
+    start = np.array([2.5, 0.5, 0.0, 0.0])
+    order = tour_order(start, poses)
+    assert sorted(order) == list(range(30))
+
+    def cost(sequence):
+        nodes = np.vstack([start, poses[sequence]])
+        return sum(leg_costs(a, b)[0, 0] for a, b in zip(nodes[:-1], nodes[1:]))
+
+    assert cost(order) <= cost(np.arange(30)) + 1e-9
+    assert path_length(np.vstack([start, poses[order]])) > 0
+    assert list(tour_order(start, poses[:1])) == [0]
+
+
+def test_make_method_builds_planners_and_refuses_unknown(small_map):
+    config = load_config()
+    config["candidates"] = {"spacing": 0.5, "z_levels": [1.0], "yaw_steps": 4}
+    assert isinstance(make_method(Coverage(small_map), "greedy", config), GreedyPlanner)
+    assert isinstance(make_method(Coverage(small_map), "setcover", config), SetCoverPlanner)
+    with pytest.raises(ValueError, match="unknown method"):
+        make_method(Coverage(small_map), "simplex", config)
