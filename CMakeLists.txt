@@ -21,6 +21,7 @@ catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime std_m
 catkin_install_python(PROGRAMS
   nodes/points_acomulador
   nodes/pybullet_bridge
+  nodes/server_waypoint
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
@@ -37,4 +38,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/messages.test)
   add_rostest(test/points_acomulador.test)
   add_rostest(test/pybullet_bridge.test)
+  add_rostest(test/server_waypoint.test)
 endif()

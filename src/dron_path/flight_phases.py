@@ -1,0 +1,216 @@
+"""server_waypoint's flight plan (§3.6, §4.2.4): four PIDs driven through four flight phases.
+
+A target pose (x, y, z, yaw) in the world is reached in phases: turn to face it (when more than
+``advance_distance`` away), advance on pitch, then move in x and y at once in the drone's frame
+when near, reorient to the target's yaw once slow, and settle (hover) for ``settle_time`` before
+the pose counts as reached.  Altitude is corrected by its PID throughout.  The commands are
+ardrone_tutorials' ``SetCommand`` arguments, fractions of the driver's limits in [-1, 1].
+
+The thesis tuned Table 4.13 on tum_simulator, whose Gazebo plugin reads cmd_vel's linear x and y
+as velocity set-points [m/s] and runs its own velocity loop; the AR.Drone (and ardrone_autonomy)
+read them as tilt.  So the x and y PIDs here output a velocity set-point, and ``VelocityStage``
+(tum_simulator's velocity loop, with a braking limit) turns it into pitch and roll: the gains keep
+the meaning they had in the thesis while the drone is flown as the real one is.
+"""
+
+from dataclasses import dataclass
+from enum import Enum
+from math import atan2, cos, hypot, pi, radians, sin
+
+import numpy as np
+
+from dron_path.ardrone import GRAVITY
+from dron_path.pid import PID, PidGains
+
+AXES = ("x", "y", "z", "w")  # pitch, roll, vertical speed, yaw rate (Table 4.13's columns)
+
+
+class Phase(Enum):
+    TURN_TO_TARGET = "turn to target"
+    ADVANCE = "advance"
+    APPROACH = "move in x and y"
+    REORIENT = "reorient"
+    SETTLE = "settle"
+    ARRIVED = "arrived"
+
+
+@dataclass(frozen=True)
+class FlightTolerances:
+    """When phases change [m, rad, m/s, s] (config/pid.yaml ``tolerances``)."""
+
+    position: float = 0.2          # arrived within this distance of the target ...
+    yaw: float = radians(5.0)      # ... and this angle of its yaw
+    advance_distance: float = 2.0  # farther than this: turn to the target and advance on pitch
+    turn: float = radians(5.0)     # facing the target within this angle counts as facing it
+    slow_speed: float = 0.1        # reorient and arrive only below this horizontal speed
+    settle_time: float = 1.0       # hover this long on arrival (§4.2.4), then check again
+
+    def __post_init__(self):
+        for name, value in self.__dict__.items():
+            if not value > 0:
+                raise ValueError(f"tolerance {name} must be positive, got {value}")
+
+    @classmethod
+    def from_dict(cls, values):
+        """From config/pid.yaml's ``tolerances`` (angles in degrees there)."""
+        values = dict(values or {})
+        for key in ("yaw", "turn"):
+            if key in values:
+                values[key] = radians(float(values.pop(key)))
+        return cls(**{key: float(value) for key, value in values.items()})
+
+
+@dataclass
+class Control:
+    """One step's SetCommand arguments, the phase, and the error (dx, dy, dz [m], dyaw [rad])."""
+
+    roll: float
+    pitch: float
+    yaw_velocity: float
+    z_velocity: float
+    phase: Phase
+    error: np.ndarray
+
+
+@dataclass(frozen=True)
+class VelocityStage:
+    """Horizontal velocity set-point [m/s] -> tilt command fraction, for a tilt-commanded drone.
+
+    max_speed [m/s] caps the set-point; braking [m/s^2] caps it further to sqrt(2 braking d) at a
+    distance d from the target, so the drone can always stop in time, and approach_gain [1/s] to
+    approach_gain * d, so the last centimetres are a smooth first-order approach rather than a
+    bang-bang chase of the target (the thesis's x gain of 20 on a tilt-commanded drone);
+    time_constant [s] is how fast the set-point is tracked; drag [1/s] and euler_angle_max [rad]
+    describe the drone.
+    """
+
+    max_speed: float = 1.0
+    braking: float = 1.0
+    approach_gain: float = 1.0
+    time_constant: float = 0.3
+    drag: float = 0.58
+    euler_angle_max: float = 0.21
+
+    def __post_init__(self):
+        for name, value in self.__dict__.items():
+            if not value > 0:
+                raise ValueError(f"velocity stage {name} must be positive, got {value}")
+
+    @classmethod
+    def from_dict(cls, values):
+        return cls(**{key: float(value) for key, value in dict(values or {}).items()})
+
+    def limit(self, setpoint, distance):
+        """The set-point capped by max_speed and by the braking distance left [m/s]."""
+        distance = max(distance, 0.0)
+        cap = min(self.max_speed, (2.0 * self.braking * distance) ** 0.5, self.approach_gain * distance)
+        return min(max(setpoint, -cap), cap)
+
+    def tilt(self, setpoint, velocity):
+        """Command fraction in [-1, 1] that accelerates ``velocity`` toward ``setpoint`` [m/s]."""
+        acceleration = (setpoint - velocity) / self.time_constant + self.drag * velocity
+        fraction = atan2(acceleration, GRAVITY) / self.euler_angle_max
+        return min(max(fraction, -1.0), 1.0)
+
+
+def wrap_angle(angle):
+    """``angle`` [rad] wrapped into [-pi, pi)."""
+    return (angle + pi) % (2 * pi) - pi
+
+
+def gains_from_config(config):
+    """{axis: PidGains} from config/pid.yaml's ``pid`` mapping; all four axes are required."""
+    missing = [axis for axis in AXES if axis not in config]
+    if missing:
+        raise ValueError(f"PID gains missing for axes {missing}")
+    return {axis: PidGains.from_dict(config[axis]) for axis in AXES}
+
+
+class WaypointFollower:
+    """Flies to one target pose at a time; call ``update`` with each new odometry."""
+
+    def __init__(self, gains, tolerances=FlightTolerances(), velocity_stage=VelocityStage()):
+        self.stage = velocity_stage
+        # x and y give velocity set-points [m/s]; z and w give command fractions directly
+        limits = {"x": velocity_stage.max_speed, "y": velocity_stage.max_speed, "z": 1.0, "w": 1.0}
+        self.pids = {axis: PID(gains[axis], limits[axis]) for axis in AXES}
+        self.tolerances = tolerances
+        self.target = None
+        self.phase = None
+        self._settle_start = None
+
+    def set_target(self, pose):
+        """Aim at ``pose`` (x, y, z [m], yaw [rad]); every PID starts afresh."""
+        self.target = np.asarray(pose, dtype=float)
+        self.phase = None
+        self._settle_start = None
+        for pid in self.pids.values():
+            pid.reset()
+
+    def _enter(self, phase):
+        if phase != self.phase:
+            # the x, y and yaw errors change meaning with the phase: their PIDs restart (§4.2.4)
+            for axis in ("x", "y", "w"):
+                self.pids[axis].reset()
+            self.phase = phase
+
+    def error(self, pose):
+        """Target minus ``pose``: dx, dy, dz [m] in the world, dyaw [rad] wrapped."""
+        dx, dy, dz = self.target[:3] - pose[:3]
+        return np.array([dx, dy, dz, wrap_angle(self.target[3] - pose[3])])
+
+    def _hold(self, axis, error, velocity, stamp):
+        """Tilt fraction driving ``error`` [m] (in the drone's frame) to zero through the velocity stage."""
+        setpoint = self.stage.limit(self.pids[axis].update(error, stamp), abs(error))
+        return self.stage.tilt(setpoint, velocity)
+
+    def update(self, pose, velocity, stamp):
+        """The Control at ``stamp`` [s] for the drone at ``pose`` (x, y, z, yaw) moving at world
+        ``velocity`` (vx, vy, vz) [m/s]."""
+        tol = self.tolerances
+        pose = np.asarray(pose, dtype=float)
+        error = self.error(pose)
+        dx, dy, dz, dyaw = error
+        yaw = pose[3]
+        c, s = cos(yaw), sin(yaw)
+        forward, left = c * dx + s * dy, -s * dx + c * dy
+        v_forward, v_left = c * velocity[0] + s * velocity[1], -s * velocity[0] + c * velocity[1]
+        speed = hypot(velocity[0], velocity[1])
+        distance, bearing = hypot(dx, dy), wrap_angle(atan2(dy, dx) - yaw)
+        within = hypot(distance, dz) <= tol.position and abs(dyaw) <= tol.yaw
+
+        if self._settle_start is not None:
+            if stamp - self._settle_start < tol.settle_time:
+                return Control(0.0, 0.0, 0.0, 0.0, Phase.SETTLE, error)
+            self._settle_start = None
+            if within:
+                self.phase = Phase.ARRIVED
+                return Control(0.0, 0.0, 0.0, 0.0, Phase.ARRIVED, error)
+        if within and speed < tol.slow_speed:
+            self._enter(Phase.SETTLE)
+            self._settle_start = stamp
+            return Control(0.0, 0.0, 0.0, 0.0, Phase.SETTLE, error)
+
+        yaw_velocity = 0.0
+        # with no x or y set-point the stage brakes, as tum_simulator's zero velocity command does
+        pitch, roll = self.stage.tilt(0.0, v_forward), self.stage.tilt(0.0, v_left)
+        if distance > tol.advance_distance:
+            if abs(bearing) > tol.turn:
+                self._enter(Phase.TURN_TO_TARGET)
+                if speed < tol.slow_speed:  # turn on the spot once stopped
+                    yaw_velocity = self.pids["w"].update(bearing, stamp)
+            else:
+                self._enter(Phase.ADVANCE)
+                pitch = self._hold("x", forward, v_forward, stamp)
+                yaw_velocity = self.pids["w"].update(bearing, stamp)
+        elif distance > tol.position or speed >= tol.slow_speed or abs(dyaw) <= tol.yaw:
+            self._enter(Phase.APPROACH)
+            pitch = self._hold("x", forward, v_forward, stamp)
+            roll = self._hold("y", left, v_left, stamp)
+        else:
+            self._enter(Phase.REORIENT)
+            yaw_velocity = self.pids["w"].update(dyaw, stamp)
+            pitch = self._hold("x", forward, v_forward, stamp)
+            roll = self._hold("y", left, v_left, stamp)
+        z_velocity = self.pids["z"].update(dz, stamp)
+        return Control(roll, pitch, yaw_velocity, z_velocity, self.phase, error)

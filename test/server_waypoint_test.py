@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""rostest: server_waypoint flies the simulated drone; every terminal state of a goal is exercised."""
+import math
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Transform
+from nav_msgs.msg import Odometry
+from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
+
+from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
+from dron_path.msg import MultiDofFollowJointTrajectoryResult as Result
+
+TOLERANCE = 0.2
+
+
+class Relay:
+    """Ground truth republished as the server's odometry, until ``silent`` is set."""
+
+    def __init__(self):
+        self.silent = False
+        self.latest = None
+        self.pub = rospy.Publisher("/test/odometry", Odometry, queue_size=1)
+        rospy.Subscriber("/ground_truth/state", Odometry, self._relay, queue_size=1)
+
+    def _relay(self, odometry):
+        self.latest = odometry
+        if not self.silent:
+            self.pub.publish(odometry)
+
+    def position(self):
+        p = self.latest.pose.pose.position
+        return p.x, p.y, p.z
+
+    def speed(self):
+        v = self.latest.twist.twist.linear
+        return math.hypot(v.x, v.y)
+
+
+def goal(*poses, frame="world", time_from_start=0.0, quaternion=None):
+    """A goal through (x, y, z, yaw) poses."""
+    message = MultiDofFollowJointTrajectoryGoal()
+    message.trajectory.header.frame_id = frame
+    message.trajectory.joint_names = ["ardrone_base_link"]
+    for x, y, z, yaw in poses:
+        transform = Transform()
+        transform.translation.x, transform.translation.y, transform.translation.z = x, y, z
+        q = transform.rotation
+        q.x, q.y, q.z, q.w = quaternion or (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+        point = MultiDOFJointTrajectoryPoint(transforms=[transform])
+        point.time_from_start = rospy.Duration(time_from_start)
+        message.trajectory.points.append(point)
+    return message
+
+
+class ServerWaypointTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.relay = Relay()
+        cls.client = actionlib.SimpleActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)
+        assert cls.client.wait_for_server(rospy.Duration(60)), "no server_waypoint"
+        rospy.wait_for_message("/ground_truth/state", Odometry, timeout=30)
+
+    def run_goal(self, message, timeout=200.0, feedback=None):
+        self.client.send_goal(message, feedback_cb=feedback)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), "no result in time")
+        return self.client.get_state(), self.client.get_result(), self.client.get_goal_status_text()
+
+    def assert_at(self, x, y, z):
+        px, py, pz = self.relay.position()
+        self.assertLess(math.dist((px, py, pz), (x, y, z)), TOLERANCE + 0.05, f"at {px:.2f} {py:.2f} {pz:.2f}")
+
+    def test_1_invalid_goals_are_refused_and_the_drone_does_not_move(self):
+        before = self.relay.position()
+        cases = {"outside": goal((9.0, 2.0, 1.0, 0.0)), "nan": goal((math.nan, 2.0, 1.0, 0.0)),
+                 "quaternion": goal((2.0, 2.0, 1.0, 0.0), quaternion=(0.0, 0.0, 0.0, 2.0)),
+                 "frame": goal((2.0, 2.0, 1.0, 0.0), frame="mars"), "empty": goal()}
+        for name, message in cases.items():
+            state, result, text = self.run_goal(message, timeout=30)
+            self.assertEqual(state, GoalStatus.ABORTED, name)
+            self.assertEqual(result.error_code, Result.INVALID_GOAL, name)
+            self.assertIn("invalid goal", text, name)
+        self.assertEqual(rospy.wait_for_message("/ardrone/navdata", Navdata, timeout=10).state, 2)  # still landed
+        self.assertLess(math.dist(before, self.relay.position()), 0.01)
+
+    def test_2_takeoff_and_a_3_m_goal_along_x(self):
+        state, result, _ = self.run_goal(goal((1.0, 2.0, 1.0, 0.0)))
+        self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
+        self.assert_at(1.0, 2.0, 1.0)
+        state, result, _ = self.run_goal(goal((4.0, 2.0, 1.0, 0.0)))
+        self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
+        self.assert_at(4.0, 2.0, 1.0)
+
+    def test_3_a_multi_pose_trajectory_in_the_odom_frame(self):
+        seen = []
+        # odom is the start pose (2.5, 0.5) turned 90 deg: odom (2, 1) is world (1.5, 2.5)
+        message = goal((1.0, -1.0, 1.5, 0.0), (2.0, 1.0, 1.2, math.pi / 2), frame="odom")
+        state, result, _ = self.run_goal(message, feedback=lambda f: seen.append(f))
+        self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
+        self.assert_at(1.5, 2.5, 1.2)
+        self.assertTrue(seen and len(seen[-1].desired.transforms) == 1)
+
+    def test_4_preemption_hovers_where_it_is(self):
+        self.client.send_goal(goal((4.0, 4.0, 2.0, 0.0)))
+        rospy.sleep(3.0)
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        rospy.sleep(4.0)
+        self.assertLess(self.relay.speed(), 0.15)
+
+    def test_5_time_limit_aborts_with_goal_tolerance_violated(self):
+        state, result, text = self.run_goal(goal((1.0, 4.0, 1.0, 0.0), time_from_start=1.0), timeout=60)
+        self.assertEqual((state, result.error_code), (GoalStatus.ABORTED, Result.GOAL_TOLERANCE_VIOLATED))
+        self.assertIn("time limit", text)
+
+    def test_6_silent_odometry_hovers_and_aborts(self):
+        self.client.send_goal(goal((1.0, 1.0, 1.0, 0.0)))
+        rospy.sleep(1.0)
+        self.relay.silent = True
+        try:
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(30)))
+            self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+            self.assertEqual(self.client.get_result().error_code, Result.PATH_TOLERANCE_VIOLATED)
+        finally:
+            self.relay.silent = False
+
+
+if __name__ == "__main__":
+    rospy.init_node("server_waypoint_test")
+    rostest.rosrun("dron_path", "server_waypoint", ServerWaypointTest)
