@@ -26,6 +26,7 @@ catkin_install_python(PROGRAMS
   scripts/sonar_bench
   scripts/simulator_bench
   scripts/planners_bench
+  scripts/pid_tuning
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

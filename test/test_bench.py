@@ -52,3 +52,19 @@ def test_planners_bench_compares_with_powell_and_the_bound(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "LP bound" in printed and "setcover" in printed and "greedy" in printed
     assert (tmp_path / "planners.csv").read_text().count("\n") == 4
+
+
+def test_pid_tuning_flies_one_repetition_and_zeroes_later_terms():
+    import yaml
+
+    from dron_path.flight_phases import FlightTolerances, VelocityStage
+    from dron_path.maps import load_map
+    from dron_path.pid_tuning import CONFIG_DIR, MOVES, fly_once, swept_gains
+
+    pid = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
+    gains = swept_gains(pid["pid"], "x", "p", 2.0)
+    assert (gains["x"].kp, gains["x"].ki, gains["x"].kd) == (2.0, 0.0, 0.0)
+    assert gains["y"].ki == pid["pid"]["y"]["i"]
+    seconds, iterations = fly_once(load_map("square"), yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text()),
+                                   gains, FlightTolerances(), VelocityStage(), MOVES["w"], seed=1)
+    assert seconds is not None and 0 < seconds < 30 and iterations > 0
