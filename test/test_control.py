@@ -56,6 +56,8 @@ def test_velocity_stage_limits_and_tilt():
     assert stage.tilt(1.0, 0.0) == 1.0                        # full forward tilt to speed up
     assert stage.tilt(0.0, 0.5) < 0                           # brake
     assert abs(stage.tilt(0.0, 0.0)) == 0.0
+    assert stage.limit_yaw(1.0, 0.1) == pytest.approx(1.5 * 0.1 / 1.75)   # rad/s as a fraction
+    assert stage.limit_vertical(-1.0, -2.0) == -1.0
     with pytest.raises(ValueError):
         VelocityStage(max_speed=0.0)
 

@@ -81,15 +81,20 @@ class VelocityStage:
     approach_gain * d, so the last centimetres are a smooth first-order approach rather than a
     bang-bang chase of the target (the thesis's x gain of 20 on a tilt-commanded drone);
     time_constant [s] is how fast the set-point is tracked; drag [1/s] and euler_angle_max [rad]
-    describe the drone.
+    describe the drone.  The same first-order cap holds the z and yaw PIDs' outputs near their
+    targets (approach_gain and yaw_approach_gain [1/s], over the driver's control_vz_max [m/s] and
+    control_yaw [rad/s]), since a command sent every 0.1 s turns their high gains into a limit cycle.
     """
 
     max_speed: float = 1.0
     braking: float = 1.0
     approach_gain: float = 1.0
+    yaw_approach_gain: float = 1.5
     time_constant: float = 0.3
     drag: float = 0.58
     euler_angle_max: float = 0.21
+    control_vz_max: float = 0.7
+    control_yaw: float = 1.75
 
     def __post_init__(self):
         for name, value in self.__dict__.items():
@@ -105,6 +110,16 @@ class VelocityStage:
         distance = max(distance, 0.0)
         cap = min(self.max_speed, (2.0 * self.braking * distance) ** 0.5, self.approach_gain * distance)
         return min(max(setpoint, -cap), cap)
+
+    def limit_vertical(self, command, error):
+        """A vertical-speed fraction capped to approach_gain * |error| [m] (as m/s)."""
+        cap = min(1.0, self.approach_gain * abs(error) / self.control_vz_max)
+        return min(max(command, -cap), cap)
+
+    def limit_yaw(self, command, error):
+        """A yaw-rate fraction capped to yaw_approach_gain * |error| [rad] (as rad/s)."""
+        cap = min(1.0, self.yaw_approach_gain * abs(error) / self.control_yaw)
+        return min(max(command, -cap), cap)
 
     def tilt(self, setpoint, velocity):
         """Command fraction in [-1, 1] that accelerates ``velocity`` toward ``setpoint`` [m/s]."""
@@ -164,6 +179,10 @@ class WaypointFollower:
         setpoint = self.stage.limit(self.pids[axis].update(error, stamp), abs(error))
         return self.stage.tilt(setpoint, velocity)
 
+    def _turn(self, error, stamp):
+        """Yaw-rate fraction turning the heading ``error`` [rad] to zero."""
+        return self.stage.limit_yaw(self.pids["w"].update(error, stamp), error)
+
     def update(self, pose, velocity, stamp):
         """The Control at ``stamp`` [s] for the drone at ``pose`` (x, y, z, yaw) moving at world
         ``velocity`` (vx, vy, vz) [m/s]."""
@@ -198,19 +217,19 @@ class WaypointFollower:
             if abs(bearing) > tol.turn:
                 self._enter(Phase.TURN_TO_TARGET)
                 if speed < tol.slow_speed:  # turn on the spot once stopped
-                    yaw_velocity = self.pids["w"].update(bearing, stamp)
+                    yaw_velocity = self._turn(bearing, stamp)
             else:
                 self._enter(Phase.ADVANCE)
                 pitch = self._hold("x", forward, v_forward, stamp)
-                yaw_velocity = self.pids["w"].update(bearing, stamp)
+                yaw_velocity = self._turn(bearing, stamp)
         elif distance > tol.position or speed >= tol.slow_speed or abs(dyaw) <= tol.yaw:
             self._enter(Phase.APPROACH)
             pitch = self._hold("x", forward, v_forward, stamp)
             roll = self._hold("y", left, v_left, stamp)
         else:
             self._enter(Phase.REORIENT)
-            yaw_velocity = self.pids["w"].update(dyaw, stamp)
+            yaw_velocity = self._turn(dyaw, stamp)
             pitch = self._hold("x", forward, v_forward, stamp)
             roll = self._hold("y", left, v_left, stamp)
-        z_velocity = self.pids["z"].update(dz, stamp)
+        z_velocity = self.stage.limit_vertical(self.pids["z"].update(dz, stamp), dz)
         return Control(roll, pitch, yaw_velocity, z_velocity, self.phase, error)
