@@ -22,6 +22,7 @@ catkin_install_python(PROGRAMS
   nodes/points_acomulador
   nodes/pybullet_bridge
   nodes/server_waypoint
+  nodes/optimizer
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
@@ -40,4 +41,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/points_acomulador.test)
   add_rostest(test/pybullet_bridge.test)
   add_rostest(test/server_waypoint.test)
+  add_rostest(test/optimizer.test)
 endif()

@@ -8,6 +8,10 @@ optimizer:
   max_cycles: 500      # cycles before giving up (§4.3)
   margin: 0.0001       # a cycle gaining less than this fraction of the map is stalled: recommend_pose next (§4.3)
   target: 1.0          # fraction of the map to see before stopping
+flight_margin:         # the optimizer node plans with a cone this much smaller than the sonar's, so a pose
+  range: 0.2           # still sees what was planned when server_waypoint stops within its 0.2 m ... [m]
+  angle: 0.035         # ... and the 2-3 deg it typically ends off in yaw [rad] (5 deg, the tolerance, would
+                       #     halve the cone and double the poses); the map is marked with the full cone
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

@@ -70,6 +70,11 @@ class Coverage:
         self.seen[:] = False
         self._refresh_unseen()
 
+    def assign_seen(self, seen):
+        """Take over another Coverage's seen flags (same map), e.g. a planning copy's."""
+        self.seen[:] = seen
+        self._refresh_unseen()
+
     @property
     def graph(self):
         if self._graph is None:

@@ -62,7 +62,51 @@ class Cycle:
     seconds: float  # wall time of the cycle
 
 
-class PoseOptimization:
+class CycleLoop:
+    """§4.3's loop shared by every method: ``propose`` a pose, look from it, ``observe`` the gain.
+
+    ``step`` runs one offline cycle (the drone reaches the proposed pose exactly); the optimizer
+    node instead flies to the proposal and marks what the sonar saw from the pose actually reached.
+    Subclasses implement ``propose`` (returning (pose, start, kind, evaluations), or None when
+    nothing is left to gain) and may override ``observe``.
+    """
+
+    def __init__(self, coverage):
+        self.coverage = coverage
+        self.cycles = []
+
+    def propose(self):
+        raise NotImplementedError
+
+    def observe(self, new_points):
+        """The drone saw ``new_points`` new points from the pose it reached."""
+
+    def step(self):
+        """One cycle: propose, look from the pose found; returns the Cycle (None if nothing is left)."""
+        began = time.perf_counter()
+        proposal = self.propose()
+        if proposal is None:
+            return None
+        pose, start, kind, evaluations = proposal
+        new = len(self.coverage.mark(pose))
+        self.observe(new)
+        cycle = Cycle(len(self.cycles) + 1, start, kind, pose, new, self.coverage.fraction, evaluations,
+                      time.perf_counter() - began)
+        self.cycles.append(cycle)
+        return cycle
+
+    def run(self, max_cycles=500, target=1.0, on_cycle=None):
+        """Cycle until ``target`` coverage or ``max_cycles`` (thesis 500); returns the list of Cycles."""
+        while len(self.cycles) < max_cycles and self.coverage.fraction < target:
+            cycle = self.step()
+            if cycle is None:
+                break
+            if on_cycle is not None:
+                on_cycle(cycle)
+        return self.cycles
+
+
+class PoseOptimization(CycleLoop):
     """Runs §4.3's loop for one scipy ``method`` over a Coverage.
 
     maxiter: the method's iteration cap (thesis 4000); margin: a cycle gaining less than this fraction
@@ -74,12 +118,11 @@ class PoseOptimization:
             raise ValueError(f"unknown method {method!r}; choose from {', '.join(ALL_METHODS)}")
         if maxiter < 1:
             raise ValueError(f"maxiter must be at least 1, got {maxiter}")
-        self.coverage = coverage
+        super().__init__(coverage)
         self.method = method
         self.maxiter = int(maxiter)
         self.margin = float(margin)
         self.start_poses = thesis_start_poses(coverage.map.bounds) if start_poses is None else np.asarray(start_poses, float)
-        self.cycles = []
         self._next_cardinal = 0
         self._stalled = False
         self._evaluations = 0
@@ -134,25 +177,15 @@ class PoseOptimization:
             minimize(self.objective, start, **self._minimize_options())
         return self._best[1], self._evaluations
 
-    def step(self):
-        """One cycle: pick a start, minimize, look from the pose found; returns the Cycle."""
-        began = time.perf_counter()
+    def propose(self):
+        """(pose, start, start kind, evaluations): the method's best pose from the next start."""
         start, kind = self.next_start()
         pose, evaluations = self.plan(start)
-        new = len(self.coverage.mark(pose))
-        self._stalled = new < self.margin * len(self.coverage.seen)
-        cycle = Cycle(len(self.cycles) + 1, start, kind, pose, new, self.coverage.fraction, evaluations,
-                      time.perf_counter() - began)
-        self.cycles.append(cycle)
-        return cycle
+        return pose, start, kind, evaluations
 
-    def run(self, max_cycles=500, target=1.0, on_cycle=None):
-        """Cycle until ``target`` coverage or ``max_cycles`` (thesis 500); returns the list of Cycles."""
-        while len(self.cycles) < max_cycles and self.coverage.fraction < target:
-            cycle = self.step()
-            if on_cycle is not None:
-                on_cycle(cycle)
-        return self.cycles
+    def observe(self, new_points):
+        """A cycle gaining less than ``margin`` of the map makes the next start recommend_pose."""
+        self._stalled = new_points < self.margin * len(self.coverage.seen)
 
 
 def cycles_to_reach(coverages, levels=(0.25, 0.5, 0.75, 1.0)):

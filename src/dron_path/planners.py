@@ -1,7 +1,7 @@
 """Next-best-view planners over a CandidateSet, beside the thesis's optimizers: greedy and set cover.
 
-Both run the same cycle loop as dron_path.optimization.PoseOptimization and return its Cycles, so
-the bench and the optimizer node treat every method alike.  ``greedy`` takes, each cycle, the
+Both are dron_path.optimization.CycleLoops like PoseOptimization, so the bench and the optimizer
+node treat every method alike.  ``greedy`` takes, each cycle, the
 candidate that sees the most unseen points (lazy evaluation: gains only shrink as points get seen,
 so a stale gain is an upper bound).  ``setcover`` plans the whole covering set up front (the LP
 relaxation with HiGHS, then an integer solution on the LP's support, greedy as the fallback), orders
@@ -15,36 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
-from dron_path.optimization import Cycle
+from dron_path.optimization import CycleLoop
 from dron_path.tour import tour_order
 
 PLANNERS = ("greedy", "setcover")
-
-
-class _CycleLoop:
-    """The loop shared with PoseOptimization: ``step`` one cycle, ``run`` to a target."""
-
-    def __init__(self, coverage, candidates):
-        self.coverage = coverage
-        self.candidates = candidates
-        self.cycles = []
-
-    def _look(self, pose, kind, evaluations, began):
-        new = len(self.coverage.mark(pose))
-        cycle = Cycle(len(self.cycles) + 1, pose.copy(), kind, pose.copy(), new, self.coverage.fraction,
-                      evaluations, time.perf_counter() - began)
-        self.cycles.append(cycle)
-        return cycle
-
-    def run(self, max_cycles=500, target=1.0, on_cycle=None):
-        """Cycle until ``target`` coverage or ``max_cycles``; returns the list of Cycles."""
-        while len(self.cycles) < max_cycles and self.coverage.fraction < target:
-            cycle = self.step()
-            if cycle is None:
-                break
-            if on_cycle is not None:
-                on_cycle(cycle)
-        return self.cycles
 
 
 class LazyGreedy:
@@ -73,21 +47,22 @@ class LazyGreedy:
         return None, 0, recomputed
 
 
-class GreedyPlanner(_CycleLoop):
+class GreedyPlanner(CycleLoop):
     """Each cycle flies to the candidate that sees the most unseen points."""
 
     method = "greedy"
 
     def __init__(self, coverage, candidates):
-        super().__init__(coverage, candidates)
+        super().__init__(coverage)
+        self.candidates = candidates
         self.greedy = LazyGreedy(candidates, coverage.seen)
 
-    def step(self):
-        began = time.perf_counter()
+    def propose(self):
         index, _, recomputed = self.greedy.pick(self.coverage.seen)
         if index is None:
             return None
-        return self._look(self.candidates.poses[index], "greedy", recomputed, began)
+        pose = self.candidates.poses[index].copy()
+        return pose, pose, "greedy", recomputed
 
 
 @dataclass
@@ -154,13 +129,14 @@ def greedy_cover(candidates, seen):
         seen[candidates.sees(index)] = True
 
 
-class SetCoverPlanner(_CycleLoop):
+class SetCoverPlanner(CycleLoop):
     """Plans a set cover up front, orders it as a tour from ``start``, flies it pose by pose."""
 
     method = "setcover"
 
     def __init__(self, coverage, candidates, start=None, time_limit=60.0, yaw_weight=0.3):
-        super().__init__(coverage, candidates)
+        super().__init__(coverage)
+        self.candidates = candidates
         self.start = coverage.map.start_pose if start is None else np.asarray(start, float)
         self.time_limit = float(time_limit)
         self.yaw_weight = float(yaw_weight)
@@ -168,8 +144,7 @@ class SetCoverPlanner(_CycleLoop):
         self.queue = []
         self.greedy = None
 
-    def step(self):
-        began = time.perf_counter()
+    def propose(self):
         if self.plan is None:
             self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit)
             order = tour_order(self.start, self.candidates.poses[self.plan.indices], self.yaw_weight)
@@ -177,11 +152,13 @@ class SetCoverPlanner(_CycleLoop):
         while self.queue:
             index = self.queue.pop(0)
             if np.any(~self.coverage.seen[self.candidates.sees(index)]):
-                return self._look(self.candidates.poses[index], "setcover", 0, began)
+                pose = self.candidates.poses[index].copy()
+                return pose, pose, "setcover", 0
         # the plan is flown; whatever it left (poses not reached exactly) is finished greedily
         if self.greedy is None:
             self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
         index, _, recomputed = self.greedy.pick(self.coverage.seen)
         if index is None:
             return None
-        return self._look(self.candidates.poses[index], "greedy", recomputed, began)
+        pose = self.candidates.poses[index].copy()
+        return pose, pose, "greedy", recomputed

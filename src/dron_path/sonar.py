@@ -38,6 +38,11 @@ class SonarCone:
         known = {k: float(params[k]) for k in ("half_angle", "range", "max_incidence") if k in params}
         return cls(**known)
 
+    def shrunk(self, distance=0.0, angle=0.0):
+        """A cone ``distance`` [m] shorter and ``angle`` [rad] narrower (half-angle and incidence):
+        what a pose still sees when the drone stops up to that far off it (plan with this one)."""
+        return SonarCone(self.half_angle - angle, self.range - distance, self.max_incidence - angle)
+
 
 def sonar_cone_visible(points, normals, poses, cone=SonarCone()):
     """Boolean visibility of every point from every pose.

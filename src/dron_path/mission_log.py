@@ -1,0 +1,98 @@
+"""The record of a flown mission: one row per cycle, a summary, a CSV and a coverage plot.
+
+Rows hold the pose planned, the pose reached (the estimate the map was marked from), the ground
+truth when known, the points new, the coverage and the simulated time; the summary gives cycles
+to 25/50/75/100 %, sim and wall time, and the path flown.
+"""
+
+import csv
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from dron_path.optimization import cycles_to_reach
+from dron_path.tour import path_length
+
+LEVELS = (0.25, 0.5, 0.75, 1.0)
+
+
+@dataclass
+class MissionCycle:
+    cycle: int
+    kind: str           # how the method chose the pose (cardinal, recommended, greedy, setcover)
+    outcome: str        # the waypoint goal's end: succeeded, aborted (and why), ...
+    planned: np.ndarray  # x, y, z [m], yaw [rad]
+    reached: np.ndarray  # the estimate the map was marked from
+    truth: np.ndarray    # ground truth, or NaN without a simulator
+    new_points: int
+    coverage: float
+    sim_time: float      # [s] at the end of the cycle
+
+
+@dataclass
+class MissionLog:
+    map_name: str
+    method: str
+    start_pose: np.ndarray
+    cycles: list = field(default_factory=list)
+    wall_start: float = field(default_factory=time.monotonic)
+    sim_start: float = 0.0
+
+    def add(self, cycle):
+        self.cycles.append(cycle)
+
+    def summary(self):
+        """The mission's figures as a flat dict."""
+        coverages = [c.coverage for c in self.cycles]
+        reached = [c.reached for c in self.cycles]
+        truth = [c.truth for c in self.cycles if np.all(np.isfinite(c.truth))]
+        sim_seconds = (self.cycles[-1].sim_time - self.sim_start) if self.cycles else 0.0
+        wall_seconds = time.monotonic() - self.wall_start
+        figures = {"map": self.map_name, "method": self.method, "cycles": len(self.cycles),
+                   "coverage": coverages[-1] if coverages else 0.0,
+                   "sim_seconds": round(sim_seconds, 1), "wall_seconds": round(wall_seconds, 1),
+                   "real_time_factor": round(sim_seconds / wall_seconds, 2) if wall_seconds > 0 else 0.0,
+                   "path_m": round(path_length(np.vstack([self.start_pose] + reached)), 2) if reached else 0.0,
+                   "path_truth_m": round(path_length(np.vstack([self.start_pose] + truth)), 2) if truth else None,
+                   "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles)}
+        for level, reached_at in zip(LEVELS, cycles_to_reach(coverages, LEVELS)):
+            figures[f"cycles_to_{int(level * 100)}"] = reached_at
+        return figures
+
+    def write(self, folder):
+        """cycles.csv, summary.csv and coverage.png under ``folder``; returns the folder."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        with open(folder / "cycles.csv", "w", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(["cycle", "kind", "outcome", "planned_x", "planned_y", "planned_z", "planned_yaw",
+                             "reached_x", "reached_y", "reached_z", "reached_yaw", "truth_x", "truth_y", "truth_z",
+                             "truth_yaw", "new_points", "coverage", "sim_time"])
+            for c in self.cycles:
+                row = asdict(c)
+                writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *np.round(c.reached, 4),
+                                 *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(row["sim_time"], 3)])
+        summary = self.summary()
+        with open(folder / "summary.csv", "w", newline="") as stream:
+            writer = csv.writer(stream)
+            writer.writerow(list(summary))
+            writer.writerow(list(summary.values()))
+        self._plot(folder / "coverage.png")
+        return folder
+
+    def _plot(self, path):
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot([0] + [c.cycle for c in self.cycles], [0] + [100 * c.coverage for c in self.cycles])
+        ax.set(title=f"{self.method} on the {self.map_name} map, flown", xlabel="cycle", ylabel="points seen [%]",
+               ylim=(0, 101))
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(path, dpi=100)
+        plt.close(fig)

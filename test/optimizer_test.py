@@ -1,0 +1,37 @@
+#!/usr/bin/env python3
+"""rostest: the optimizer covers a tenth of the square map through server_waypoint and lands."""
+import unittest
+
+import rospy
+import rostest
+from std_msgs.msg import Float32
+from visualization_msgs.msg import MarkerArray
+
+from dron_path.msg import Navdata
+
+LANDED = 2
+
+
+class OptimizerTest(unittest.TestCase):
+    def test_coverage_rises_and_the_drone_lands(self):
+        coverage = {"value": 0.0}
+        rospy.Subscriber("/points_acomulador/coverage", Float32, lambda m: coverage.update(value=m.data))
+        states = []
+        rospy.Subscriber("/ardrone/navdata", Navdata, lambda m: states.append(m.state), queue_size=1)
+        deadline = rospy.get_time() + 600.0  # sim seconds
+        flew = False
+        while rospy.get_time() < deadline and not rospy.is_shutdown():
+            flew = flew or any(s != LANDED for s in states[-5:])
+            if coverage["value"] >= 0.1 and flew and states and states[-1] == LANDED:
+                break
+            rospy.sleep(1.0)
+        self.assertGreaterEqual(coverage["value"], 0.1)
+        self.assertTrue(flew, "the drone never took off")
+        self.assertEqual(states[-1], LANDED)
+        poses = rospy.wait_for_message("/optimizer/poses", MarkerArray, timeout=10)
+        self.assertTrue(any(m.ns == "reached" for m in poses.markers))
+
+
+if __name__ == "__main__":
+    rospy.init_node("optimizer_test")
+    rostest.rosrun("dron_path", "optimizer", OptimizerTest)

@@ -1,0 +1,51 @@
+"""The mission record (dron_path.mission_log) and the pieces the optimizer node adds to the core."""
+import csv
+
+import numpy as np
+import pytest
+
+from dron_path.coverage import Coverage
+from dron_path.maps import load_map
+from dron_path.mission_log import MissionCycle, MissionLog
+from dron_path.optimization import PoseOptimization
+from dron_path.sonar import SonarCone
+
+
+def test_summary_and_files(tmp_path):
+    log = MissionLog("square", "Powell", np.array([2.5, 0.5, 0.0, 0.0]), sim_start=10.0)
+    for index, (x, coverage) in enumerate([(2.5, 0.3), (3.5, 0.6), (4.5, 1.0)]):
+        log.add(MissionCycle(index + 1, "cardinal", "succeeded", np.array([x, 0.5, 0.0, 0.0]),
+                             np.array([x, 0.5, 0.0, 0.0]), np.full(4, np.nan), 100, coverage, 20.0 + 10 * index))
+    summary = log.summary()
+    assert summary["cycles"] == 3 and summary["coverage"] == 1.0
+    assert (summary["cycles_to_25"], summary["cycles_to_50"], summary["cycles_to_100"]) == (1, 2, 3)
+    assert summary["path_m"] == pytest.approx(2.0) and summary["path_truth_m"] is None
+    assert summary["sim_seconds"] == 30.0 and summary["failed_goals"] == 0
+    folder = log.write(tmp_path / "run")
+    rows = list(csv.DictReader(open(folder / "cycles.csv")))
+    assert len(rows) == 3 and rows[1]["reached_x"] == "3.5" and rows[0]["truth_x"] == "nan"
+    assert (folder / "coverage.png").stat().st_size > 0 and (folder / "summary.csv").exists()
+
+
+def test_shrunk_cone_sees_a_subset():
+    cone = SonarCone()
+    small = cone.shrunk(0.25, np.radians(5))
+    assert small.range == pytest.approx(2.75) and small.half_angle == pytest.approx(np.radians(10))
+    square = load_map("square")
+    full, planning = Coverage(square, cone), Coverage(square, small)
+    pose = np.array([2.5, 2.5, 1.5, 0.0])
+    assert 0 < planning.new_points(pose) < full.new_points(pose)
+    full.mark(pose)
+    planning.assign_seen(full.seen)
+    assert planning.new_points(pose) == 0 and planning.fraction == full.fraction
+    with pytest.raises(ValueError):
+        cone.shrunk(3.0)
+
+
+def test_propose_and_observe_split_a_cycle():
+    coverage = Coverage(load_map("square"))
+    optimization = PoseOptimization(coverage, "Powell", maxiter=50)
+    pose, start, kind, evaluations = optimization.propose()
+    assert kind == "cardinal" and evaluations > 0 and coverage.fraction == 0.0  # nothing marked yet
+    optimization.observe(0)                                                    # a stalled cycle ...
+    assert optimization.next_start()[1] == "recommended"                        # ... recommends next
