@@ -23,6 +23,7 @@ catkin_install_python(PROGRAMS
   nodes/pybullet_bridge
   nodes/server_waypoint
   nodes/optimizer
+  nodes/ekf_localization
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
@@ -42,4 +43,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pybullet_bridge.test)
   add_rostest(test/server_waypoint.test)
   add_rostest(test/optimizer.test)
+  add_rostest(test/ekf_bag2.test)
 endif()

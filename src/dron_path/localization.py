@@ -1,0 +1,88 @@
+"""robot_localization's measurement handling around the EKF: queueing, ordering, bad data, 2-D mode.
+
+Measurements are queued as they arrive and processed in stamp order at the filter's frequency.  A
+measurement whose stamp is not newer than the previous one of the same sensor is dropped (out of
+order), one older than the filter's time by more than ``sensor_timeout`` is dropped (stale), each
+with a reason kept for diagnostics; in between the filter only predicts.  In ``two_d_mode`` z,
+roll, pitch and their rates and z's acceleration are held at zero by a virtual measurement, as
+robot_localization does.
+"""
+
+import heapq
+from collections import Counter
+from itertools import count
+
+import numpy as np
+
+from dron_path.ekf import AZ, PITCH, ROLL, STATE_SIZE, VPITCH, VROLL, VZ, Z, Ekf, Measurement
+
+TWO_D_MEMBERS = (Z, ROLL, PITCH, VZ, VROLL, VPITCH, AZ)
+TWO_D_VARIANCE = 1e-6
+
+
+class LocalizationFilter:
+    """An Ekf fed from a queue of Measurements (see the module docstring)."""
+
+    def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False):
+        if not isinstance(ekf, Ekf):
+            raise TypeError("ekf must be a dron_path.ekf.Ekf")
+        if not sensor_timeout > 0:
+            raise ValueError(f"sensor_timeout must be positive, got {sensor_timeout}")
+        self.ekf = ekf
+        self.sensor_timeout = float(sensor_timeout)
+        self.two_d_mode = bool(two_d_mode)
+        self.queue = []
+        self._order = count()
+        self.last_stamp = {}
+        self.dropped = Counter()
+        self.last_problem = ""
+
+    def enqueue(self, measurement):
+        """Queue a measurement; returns (accepted, reason)."""
+        source = measurement.source
+        previous = self.last_stamp.get(source)
+        if previous is not None and measurement.time <= previous:
+            return self._drop(source, f"{source}: stamp {measurement.time:.3f} is not after the previous "
+                                      f"{previous:.3f} (out of order)")
+        if not np.isfinite(measurement.time):
+            return self._drop(source, f"{source}: non-finite stamp")
+        self.last_stamp[source] = measurement.time
+        heapq.heappush(self.queue, (measurement.time, next(self._order), measurement))
+        return True, ""
+
+    def _drop(self, source, reason):
+        self.dropped[source] += 1
+        self.last_problem = reason
+        return False, reason
+
+    def update(self):
+        """Process every queued measurement in stamp order; returns how many were used."""
+        used = 0
+        while self.queue:
+            _, _, measurement = heapq.heappop(self.queue)
+            if self.ekf.initialized and measurement.time < self.ekf.last_time - self.sensor_timeout:
+                self._drop(measurement.source, f"{measurement.source}: stamp {measurement.time:.3f} is older than "
+                                               f"the filter's {self.ekf.last_time:.3f} by more than sensor_timeout")
+                continue
+            if self.ekf.process(measurement):
+                used += 1
+            if self.two_d_mode:
+                self.ekf.correct(self._flat(measurement.time))
+        return used
+
+    def predict_to(self, time):
+        """Predict to ``time`` [s] when no sensor has spoken for sensor_timeout (robot_localization's
+        behaviour while sensors are silent); returns True when it predicted."""
+        if not self.ekf.initialized or time - self.ekf.last_time < self.sensor_timeout:
+            return False
+        self.ekf.predict(time - self.ekf.last_time)
+        self.ekf.last_time = time
+        if self.two_d_mode:
+            self.ekf.correct(self._flat(time))
+        return True
+
+    @staticmethod
+    def _flat(time):
+        update = np.zeros(STATE_SIZE, dtype=bool)
+        update[list(TWO_D_MEMBERS)] = True
+        return Measurement(time, np.zeros(STATE_SIZE), np.eye(STATE_SIZE) * TWO_D_VARIANCE, update, "two_d_mode")
