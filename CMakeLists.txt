@@ -24,6 +24,7 @@ catkin_install_python(PROGRAMS
   nodes/server_waypoint
   nodes/optimizer
   nodes/ekf_localization
+  nodes/simulador_odometry
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench

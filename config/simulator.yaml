@@ -3,6 +3,7 @@
 physics_rate: 200          # physics steps per simulated second [Hz]
 real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes
 navdata_demo: false        # true: navdata at 15 Hz (navdata_demo); false: 200 Hz, as the real drone's full navdata
+heading_reference: start   # navdata rotZ and the IMU's yaw: from the start heading, like the real drone's (or world)
 selected_camera: front     # /ardrone/image_raw at start (the driver starts on the front camera)
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate

@@ -88,7 +88,7 @@ class BridgeTest(unittest.TestCase):
     def test_1_flight_through_the_driver_topics(self):
         start = self.navdata.wait_for(what="navdata")
         self.assertEqual(start.state, LANDED)
-        self.assertAlmostEqual(start.rotZ, 90.0, delta=2.0)      # the square map's start heading
+        self.assertAlmostEqual(start.rotZ, 0.0, delta=2.0)       # the heading counts from the start pose
         self.event(self.takeoff, lambda m: m.state == HOVERING, "hover after takeoff")
         hover = self.navdata.wait_for(lambda m: abs(m.altd - 1000) < 100, what="altd near 1000 mm")
         self.assertEqual(hover.state, HOVERING)

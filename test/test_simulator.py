@@ -53,7 +53,7 @@ def test_starts_landed_at_the_start_pose(sim, square):
     assert truth.rpy[2] == pytest.approx(square.start_pose[3])
     fields = sim.navdata_fields(sim.sensors())
     assert fields["state"] == DroneState.LANDED and fields["altd"] == 0
-    assert fields["rotZ"] == pytest.approx(90.0)
+    assert fields["rotZ"] == pytest.approx(0.0)             # the heading counts from the start pose
     assert fields["az"] == pytest.approx(1.0, abs=1e-3)   # 1 g at rest
 
 
@@ -113,6 +113,14 @@ def test_emergency_cuts_the_motors(sim):
     fly(sim, 1.0)
     assert sim.state == DroneState.EMERGENCY
     assert sim.truth().position[2] == pytest.approx(0.0, abs=0.02)
+
+
+def test_world_heading_reference(square):
+    simulator = Simulator(square, config(heading_reference="world"))
+    assert simulator.navdata_fields(simulator.sensors())["rotZ"] == pytest.approx(90.0)
+    simulator.close()
+    with pytest.raises(ValueError, match="heading_reference"):
+        Simulator(square, config(heading_reference="north"))
 
 
 def test_noise_is_seeded_and_zero_noise_is_exact(square):

@@ -91,6 +91,13 @@ class Simulator:
         battery = config.get("battery", {})
         self.battery = float(battery.get("start_percent", 100.0))
         self.battery_drain = 100.0 / (60.0 * float(battery.get("flight_minutes", 12.0)))
+        # The AR.Drone's heading is relative to where it was switched on (its gyro-integrated yaw), so
+        # navdata's rotZ and the IMU read 0 at the start pose: the odom frame (world -> odom = the
+        # start pose) then agrees with them.  "world" reports the world-frame heading instead.
+        heading = config.get("heading_reference", "start")
+        if heading not in ("start", "world"):
+            raise ValueError(f"heading_reference must be 'start' or 'world', got {heading!r}")
+        self.heading_offset = float(coverage_map.start_pose[3]) if heading == "start" else 0.0
         sonar = config.get("sonar", {})
         self.sonar_range = (float(sonar.get("min_range", 0.03)), float(sonar.get("max_range", 3.0)))
         self.cameras = {name: _camera(name, spec, calibration_dir)
@@ -223,13 +230,14 @@ class Simulator:
     def sensors(self):
         """Noisy readings for navdata, the IMU and the sonar, in SI units (see ``navdata_fields``):
         rpy [rad] and its quaternion, heading_velocity [m/s], altitude [m], angular_velocity [rad/s],
-        specific_force [m/s^2], magnetic_field [mG], all in the body or heading frame."""
+        specific_force [m/s^2], magnetic_field [mG], all in the body or heading frame; the yaw is
+        relative to the start heading unless heading_reference is "world"."""
         truth = self.truth()
         dt = self.time - self._last_sensor_time
         self._last_sensor_time = self.time
         apply = self.noise.apply
         attitude = apply("attitude", truth.rpy[:2], dt)
-        yaw = float(apply("yaw", truth.rpy[2:], dt)[0])
+        yaw = float(apply("yaw", truth.rpy[2:], dt)[0]) - self.heading_offset
         altitude = float(apply("altitude", [truth.position[2]], dt)[0])
         rpy = np.array([attitude[0], attitude[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
         return {

@@ -1,0 +1,35 @@
+"""simulador_odometry's formulas (dron_path.dead_reckoning)."""
+import numpy as np
+import pytest
+
+from dron_path.dead_reckoning import DeadReckoning, DeadReckoningNoise
+
+
+def test_thesis_formulas_integrate_heading_frame_velocities():
+    odometry = DeadReckoning()
+    odometry.update(0.0, 1000.0, 0.0, 0.0, (0, 0, 90.0), 1000)
+    estimate = odometry.update(1.0, 1000.0, 500.0, 0.0, (0, 0, 90.0), 1200)
+    # facing +y: forward 1 m/s goes +y, left 0.5 m/s goes -x
+    np.testing.assert_allclose(estimate.position, [-0.5, 1.0, 1.2], atol=1e-12)
+    assert estimate.rpy[2] == pytest.approx(np.pi / 2)
+    np.testing.assert_allclose(estimate.velocity, [1.0, 0.5, 0.0])
+
+
+def test_covariance_grows_in_xy_only():
+    odometry = DeadReckoning(DeadReckoningNoise(velocity=0.1))
+    first = odometry.update(0.0, 0, 0, 0, (0, 0, 0), 0)
+    later = odometry.update(2.0, 0, 0, 0, (0, 0, 0), 0)
+    assert later.pose_covariance[0, 0] == pytest.approx(0.04) and first.pose_covariance[0, 0] == 0.0
+    assert later.pose_covariance[2, 2] == first.pose_covariance[2, 2]
+
+
+def test_nan_and_old_stamps_change_nothing():
+    odometry = DeadReckoning()
+    odometry.update(1.0, 0, 0, 0, (0, 0, 0), 500)
+    with pytest.raises(ValueError, match="non-finite"):
+        odometry.update(2.0, float("nan"), 0, 0, (0, 0, 0), 500)
+    with pytest.raises(ValueError, match="not after"):
+        odometry.update(0.5, 1000, 0, 0, (0, 0, 0), 500)
+    assert odometry.update(1.5, 0, 0, 0, (0, 0, 0), 500).position[0] == 0.0
+    with pytest.raises(ValueError):
+        DeadReckoningNoise(velocity=0)

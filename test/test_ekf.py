@@ -1,0 +1,136 @@
+"""The EKF core (dron_path.ekf, ekf_measurements, localization) without ROS, and the conformance bag."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dron_path.ekf import STATE_SIZE, VX, X, YAW, Ekf, Measurement
+from dron_path.ekf_measurements import (covariance_matrix, imu_measurement, parse_config, pose_measurement,
+                                        twist_measurement)
+from dron_path.localization import LocalizationFilter
+
+BAG = Path(__file__).resolve().parent / "data" / "robot_localization_test2.bag"
+
+
+def fresh(noise=1e-3):
+    return Ekf(np.eye(STATE_SIZE) * noise, np.eye(STATE_SIZE) * 1e-9)
+
+
+def position(time, x, y, z, variance=0.01):
+    mask = np.zeros(STATE_SIZE, dtype=bool)
+    mask[:3] = True
+    values = np.zeros(STATE_SIZE)
+    values[:3] = x, y, z
+    return Measurement(time, values, np.eye(STATE_SIZE) * variance, mask, "pose0")
+
+
+def test_first_measurement_sets_the_state_it_measures():
+    ekf = fresh()
+    ekf.process(position(1.0, 1.0, 2.0, 3.0, variance=0.04))
+    np.testing.assert_allclose(ekf.state[:3], [1, 2, 3])
+    assert ekf.covariance[0, 0] == pytest.approx(0.04) and ekf.state[VX] == 0.0
+
+
+def test_repeated_measurements_converge_and_covariance_stays_symmetric_positive():
+    ekf = Ekf(np.eye(STATE_SIZE) * 1e-3, np.eye(STATE_SIZE))
+    rng = np.random.default_rng(0)
+    ekf.process(position(0.0, 0.0, 0.0, 0.0))
+    for step in range(1, 200):
+        ekf.process(position(step * 0.02, *(np.array([2.0, -1.0, 0.5]) + rng.normal(0, 0.05, 3)), variance=0.0025))
+        P = ekf.covariance
+        assert np.allclose(P, P.T, atol=1e-12)
+        assert np.all(np.linalg.eigvalsh((P + P.T) / 2) > 0)
+    np.testing.assert_allclose(ekf.state[:3], [2.0, -1.0, 0.5], atol=0.05)
+
+
+def test_velocity_integrates_to_position_in_the_heading():
+    ekf = fresh()
+    mask = np.zeros(STATE_SIZE, dtype=bool)
+    mask[[YAW, VX]] = True
+    values = np.zeros(STATE_SIZE)
+    values[YAW], values[VX] = np.pi / 2, 1.0
+    for step in range(51):
+        ekf.process(Measurement(step * 0.02, values, np.eye(STATE_SIZE) * 1e-6, mask, "odom0"))
+    np.testing.assert_allclose(ekf.state[:2], [0.0, 1.0], atol=0.03)   # 1 m/s forward for 1 s, facing +y
+
+
+def test_nan_entries_are_dropped_one_by_one_and_bad_variances_fixed():
+    ekf = fresh()
+    ekf.process(position(0.0, 0.0, 0.0, 0.0))
+    measurement = position(0.1, 1.0, np.nan, 1.0)
+    measurement.covariance[2, 2] = -0.01                     # negative: its magnitude is used
+    assert ekf.correct(measurement) == 2                     # x and z, not y
+    assert ekf.state[1] == pytest.approx(0.0, abs=1e-6) and ekf.state[0] > 0
+    tiny = position(0.2, 5.0, 0.0, 0.0, variance=0.0)        # zero variance: floored at 1e-9, no blow-up
+    ekf.correct(tiny)
+    assert np.all(np.isfinite(ekf.covariance)) and ekf.state[0] == pytest.approx(5.0, abs=1e-3)
+
+
+def test_out_of_order_and_stale_stamps_are_dropped():
+    localization = LocalizationFilter(fresh(), sensor_timeout=0.1)
+    assert localization.enqueue(position(1.0, 0, 0, 0))[0]
+    accepted, reason = localization.enqueue(position(0.5, 1, 1, 1))
+    assert not accepted and "out of order" in reason
+    localization.update()
+    other = position(0.5, 1, 1, 1)
+    other.source = "pose1"
+    assert localization.enqueue(other)[0]                     # newer for its own sensor ...
+    localization.update()                                     # ... but older than the filter by > 0.1 s
+    assert localization.dropped["pose1"] == 1 and "older" in localization.last_problem
+    np.testing.assert_allclose(localization.ekf.state[:3], 0.0)
+
+
+def test_prediction_only_while_sensors_are_silent_and_two_d_mode():
+    localization = LocalizationFilter(fresh(), sensor_timeout=0.1, two_d_mode=True)
+    measurement = position(0.0, 0.0, 0.0, 1.0)
+    measurement.values[VX] = 1.0
+    measurement.update[VX] = True
+    localization.enqueue(measurement)
+    localization.update()
+    assert localization.ekf.state[2] == pytest.approx(0.0, abs=1e-3)  # 2-D mode holds z at zero
+    assert not localization.predict_to(0.05)                  # within sensor_timeout: nothing
+    assert localization.predict_to(1.0)
+    assert localization.ekf.state[X] == pytest.approx(1.0, rel=1e-3)
+
+
+def test_measurement_builders():
+    assert parse_config([True] * 15).all()
+    with pytest.raises(ValueError):
+        parse_config([True] * 12)
+    assert covariance_matrix([1, 2, 3], 3)[2, 2] == 3 and covariance_matrix(range(9), 3)[1, 0] == 3
+    turn = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # 90 deg about z
+    pose = pose_measurement(0.0, (1, 0, 0), (0, 0, 0, 1), np.eye(6), parse_config([True] * 6 + [False] * 9),
+                            turn, (1, 1, 0))
+    np.testing.assert_allclose(pose.values[:3], [1, 2, 0])
+    assert pose.values[5] == pytest.approx(np.pi / 2)
+    twist = twist_measurement(0.0, (1, 0, 0), (0, 0, 0), np.eye(6), parse_config([False] * 6 + [True] * 6 + [False] * 3), turn)
+    np.testing.assert_allclose(twist.values[6:9], [0, 1, 0], atol=1e-12)
+    level = imu_measurement(0.0, (0, 0, 0, 1), [0.01] + [0] * 8, (0, 0, 0), [0.01] + [0] * 8, (0, 0, 9.80665),
+                            [0.01] + [0] * 8, parse_config([True] * 15), remove_gravity=True)
+    np.testing.assert_allclose(level.values[12:15], 0.0, atol=1e-12)
+    no_orientation = imu_measurement(0.0, (0, 0, 0, 1), [-1] + [0] * 8, (0, 0, 0), [0.01] + [0] * 8, (0, 0, 0),
+                                     [0.01] + [0] * 8, parse_config([True] * 15))
+    assert not no_orientation.update[3:6].any()
+
+
+def test_robot_localization_regression_bag_offline():
+    rosbag = pytest.importorskip("rosbag")
+    odom = parse_config([False] * 6 + [True] * 3 + [False, False, True] + [False] * 3)
+    imu = parse_config([False] * 3 + [True] * 3 + [False] * 3 + [True] * 6)
+    noise = np.diag([0.03, 0.03, 0.4, 0.03, 0.03, 0.06, 0.025, 0.025, 0.05, 0.002, 0.002, 0.004, 0.01, 0.01, 0.01])
+    localization = LocalizationFilter(Ekf(noise, np.eye(STATE_SIZE) * 1e-9), sensor_timeout=0.1)
+    for topic, message, _ in rosbag.Bag(str(BAG)).read_messages():
+        stamp = message.header.stamp.to_sec()
+        if topic == "/imu/data":
+            o, w, a = message.orientation, message.angular_velocity, message.linear_acceleration
+            measurement = imu_measurement(stamp, (o.x, o.y, o.z, o.w), message.orientation_covariance, (w.x, w.y, w.z),
+                                          message.angular_velocity_covariance, (a.x, a.y, a.z),
+                                          message.linear_acceleration_covariance, imu, True, source="imu0")
+        else:
+            t = message.twist.twist
+            measurement = twist_measurement(stamp, (t.linear.x, t.linear.y, t.linear.z), (t.angular.x, t.angular.y,
+                                            t.angular.z), np.reshape(message.twist.covariance, (6, 6)), odom, source="odom0")
+        localization.enqueue(measurement)
+        localization.update()
+    final = localization.ekf.state[:3]
+    assert np.linalg.norm(final - [1.0206, 3.4292, 0.7419]) < 0.1383  # robot_localization's own tolerance
