@@ -25,6 +25,7 @@ catkin_install_python(PROGRAMS
   nodes/optimizer
   nodes/ekf_localization
   nodes/simulador_odometry
+  nodes/qr_marker
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench

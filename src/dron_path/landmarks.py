@@ -1,0 +1,34 @@
+"""qr_marker's geometry (§4.1.2): the drone's position in the world from a code it sees.
+
+The tracker gives the code's pose in the camera's optical frame (its "object" frame: origin at the
+code's centre, x along the printed image's rows to the right, y down the image, z into the code).
+A code lies face up on the floor aligned with world, so its object frame is world turned 180 deg
+about x.  The code's payload gives its position in world.  With the camera's mounting on the body,
+p_code = p_base + R_wb (R_bc t_co + t_bc), so
+
+    p_base = p_code - R_wb (R_bc t_co + t_bc)
+
+The body's attitude R_wb comes from the IMU (roll, pitch and the heading, as the thesis uses the
+heading) or from the code's own orientation (R_wb = R_wo R_co^T R_bc^T).
+"""
+
+import numpy as np
+
+OBJECT_IN_WORLD = np.diag([1.0, -1.0, -1.0])  # a floor code's object frame, in world
+
+
+def attitude_from_code(code_rotation, mount_rotation):
+    """R_wb of the body from the code's rotation in the camera (R_co) and the mounting (R_bc)."""
+    return OBJECT_IN_WORLD @ np.asarray(code_rotation).T @ np.asarray(mount_rotation).T
+
+
+def base_position(code_world, code_translation, mount_rotation, mount_translation, attitude):
+    """p_base [m] in world from the code's world position, its position in the camera (t_co), the
+    camera mounting (R_bc, t_bc) and the body's attitude R_wb."""
+    camera_to_code = np.asarray(mount_rotation) @ np.asarray(code_translation, float) + np.asarray(mount_translation, float)
+    return np.asarray(code_world, float) - np.asarray(attitude) @ camera_to_code
+
+
+def position_variance(distance, sigma_at_1m=0.01):
+    """Variance [m^2] of a landmark fix from a code ``distance`` [m] away: sigma grows with it."""
+    return (sigma_at_1m * max(distance, 0.1)) ** 2
