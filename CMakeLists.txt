@@ -4,10 +4,16 @@ project(dron_path)
 find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
   geometry_msgs
+  message_filters
   message_generation
+  roscpp
+  sensor_msgs
   std_msgs
   trajectory_msgs
 )
+# The QR tracker: Debian's ViSP 3.5 (built without zbar) for pose and tracking, libzbar to decode.
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_mbt)
+find_library(ZBAR_LIBRARY zbar REQUIRED)
 
 catkin_python_setup()
 
@@ -16,7 +22,13 @@ add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime std_msgs trajectory_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime sensor_msgs std_msgs trajectory_msgs)
+
+add_executable(visp_auto_tracker src/visp_auto_tracker.cpp)
+target_include_directories(visp_auto_tracker SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+target_link_libraries(visp_auto_tracker ${catkin_LIBRARIES} ${VISP_LIBRARIES} ${ZBAR_LIBRARY})
+add_dependencies(visp_auto_tracker ${catkin_EXPORTED_TARGETS})
+install(TARGETS visp_auto_tracker RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 catkin_install_python(PROGRAMS
   nodes/points_acomulador
@@ -46,4 +58,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/server_waypoint.test)
   add_rostest(test/optimizer.test)
   add_rostest(test/ekf_bag2.test)
+  add_rostest(test/visp_auto_tracker.test)
 endif()

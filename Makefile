@@ -23,7 +23,7 @@ export PATH := $(VENV)/bin:$(PATH)
 export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
 ROS := source $(DEVEL)/setup.bash &&
 
-BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action)
+BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action src/*.cpp)
 
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=

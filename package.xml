@@ -19,9 +19,13 @@
   <depend>std_msgs</depend>
   <depend>trajectory_msgs</depend>
   <depend>actionlib_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>message_filters</depend>
+  <depend>sensor_msgs</depend>
+  <depend>libvisp-dev</depend>
+  <depend>libzbar-dev</depend>
 
   <exec_depend>rospy</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

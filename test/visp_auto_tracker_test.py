@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""rostest: visp_auto_tracker's pose of a rendered code, and qr_marker's fix of the drone from it."""
+import math
+import threading
+import unittest
+from pathlib import Path
+
+import numpy as np
+import rospy
+import rostest
+import yaml
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import CameraInfo, Image, Imu
+from std_msgs.msg import Int8, String
+
+from dron_path.landmarks import OBJECT_IN_WORLD
+from dron_path.maps import load_map
+from dron_path.simulator import Simulator
+
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "simulator.yaml"
+START_YAW = math.pi / 2  # the square map's start heading: the IMU's yaw counts from it
+
+
+class Latest:
+    def __init__(self, topic, kind):
+        self.messages, self.event = [], threading.Event()
+        rospy.Subscriber(topic, kind, self._store, queue_size=10)
+
+    def _store(self, message):
+        self.messages.append(message)
+        self.event.set()
+
+    def after(self, stamp, timeout=5.0):
+        deadline = rospy.get_time() + timeout
+        while rospy.get_time() < deadline:
+            for message in reversed(self.messages):
+                if getattr(message, "header", None) is None or message.header.stamp >= stamp:
+                    return message
+            rospy.sleep(0.02)
+        return None
+
+
+class TrackerTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        config = yaml.safe_load(CONFIG.read_text())
+        config["noise"] = {}
+        cls.sim = Simulator(load_map("square"), config)
+        cls.camera = cls.sim.cameras["bottom"]
+        cls.image_pub = rospy.Publisher("/ardrone/bottom/image_raw", Image, queue_size=1)
+        cls.info_pub = rospy.Publisher("/ardrone/bottom/camera_info", CameraInfo, queue_size=1)
+        cls.imu_pub = rospy.Publisher("/ardrone/imu", Imu, queue_size=1)
+        cls.pose = Latest("/visp_auto_tracker/object_position", PoseStamped)
+        cls.message = Latest("/visp_auto_tracker/code_message", String)
+        cls.status = Latest("/visp_auto_tracker/status", Int8)
+        cls.landmark = Latest("/landmark_odom", Odometry)
+        rospy.sleep(2.0)
+
+    def show(self, position, yaw, repeat=3):
+        """Render the bottom camera with the drone at ``position``, ``yaw``; publish it a few times."""
+        self.sim.place(position, yaw)
+        pixels = self.sim.render("bottom")
+        calibration = self.camera.calibration
+        stamp = None
+        for _ in range(repeat):
+            stamp = rospy.Time.now()
+            image = Image(height=calibration.height, width=calibration.width, encoding="rgb8",
+                          step=3 * calibration.width, data=pixels.tobytes())
+            image.header.stamp, image.header.frame_id = stamp, "ardrone_base_bottomcam"
+            info = CameraInfo(width=calibration.width, height=calibration.height, K=calibration.K.ravel().tolist(),
+                              P=calibration.P.ravel().tolist(), R=calibration.R.ravel().tolist(), D=[0.0] * 5,
+                              distortion_model="plumb_bob")
+            info.header = image.header
+            imu = Imu()
+            imu.header.stamp = stamp
+            q = Rotation.from_euler("xyz", [0, 0, yaw - START_YAW]).as_quat()
+            imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
+            self.imu_pub.publish(imu)
+            self.image_pub.publish(image)
+            self.info_pub.publish(info)
+            rospy.sleep(0.15)
+        return stamp
+
+    def expected(self, marker):
+        """The code's true pose in the camera (cMo): translation and rotation."""
+        truth = self.sim.truth()
+        eye, rotation = self.camera.pose_in_world(truth.position, truth.rotation)
+        return rotation.T @ (np.array(marker.position) - eye), rotation.T @ OBJECT_IN_WORLD
+
+    def test_pose_of_a_code_within_2_cm_and_2_degrees(self):
+        markers = {marker.payload: marker for marker in load_map("square").qr_markers}
+        results = []
+        for payload, height, yaw in (("1.85,1.45,0.00", 1.0, 0.3), ("2.25,2.65,0.00", 1.5, -1.0),
+                                     ("3.45,4.25,0.00", 0.8, 2.0)):
+            above = markers[payload]
+            # a little off a code's centre, so the view is oblique; from higher up several codes are
+            # in view and the tracker follows one of them
+            stamp = self.show([above.position[0] + 0.05, above.position[1] - 0.04, height], yaw)
+            pose = self.pose.after(stamp)
+            self.assertIsNotNone(pose, f"no pose near code {payload}")
+            self.assertEqual(self.status.after(stamp).data, 3)
+            marker = markers[self.message.after(stamp).data]
+            t_expected, r_expected = self.expected(marker)
+            p, q = pose.pose.position, pose.pose.orientation
+            error = np.linalg.norm(np.array([p.x, p.y, p.z]) - t_expected)
+            angle = math.degrees((Rotation.from_quat([q.x, q.y, q.z, q.w]) * Rotation.from_matrix(r_expected).inv()).magnitude())
+            fix = self.landmark.after(stamp)
+            self.assertIsNotNone(fix, "no /landmark_odom")
+            self.assertEqual(fix.header.frame_id, "world")
+            f = fix.pose.pose.position
+            fix_error = np.linalg.norm(np.array([f.x, f.y, f.z]) - self.sim.truth().position)
+            rospy.loginfo("tracker: code %s from %.1f m: %.1f mm, %.2f deg; landmark fix %.1f mm", marker.payload,
+                          height, 1e3 * error, angle, 1e3 * fix_error)
+            results.append((marker.payload, height, error, angle, fix_error))
+        for payload, height, error, angle, fix_error in results:
+            self.assertLess(error, 0.02, payload)
+            self.assertLess(fix_error, 0.03, payload)
+            if height <= 1.2:
+                # farther up a 0.25 m symbol spans < 60 px and its tilt is ambiguous (the two planar
+                # pose solutions); qr_marker takes the attitude from the IMU for that reason
+                self.assertLess(angle, 2.0, payload)
+
+    def test_no_code_in_view_means_detect_status_and_empty_message(self):
+        stamp = self.show([2.5, 2.5, 0.03], 0.0)     # the camera almost on the floor: no whole code
+        self.assertIn(self.status.after(stamp).data, (1, 3, 4))
+        self.assertEqual(self.status.after(stamp).data != 3, self.message.after(stamp).data == "")
+
+
+if __name__ == "__main__":
+    rospy.init_node("visp_auto_tracker_test")
+    rostest.rosrun("dron_path", "visp_auto_tracker", TrackerTest)
