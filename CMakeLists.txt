@@ -38,11 +38,13 @@ catkin_install_python(PROGRAMS
   nodes/ekf_localization
   nodes/simulador_odometry
   nodes/qr_marker
+  nodes/world_to_odom
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
   scripts/planners_bench
   scripts/pid_tuning
+  scripts/localization_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -54,7 +54,7 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     renderer: planar
     pixel_step: 2          # one ray per 2 x 2 block, repeated: a quarter of the cost; 1 = every pixel
 noise:                     # per channel: sigma = white noise std, drift = random walk [unit/sqrt(s)]
-  velocity: {sigma: 0.02, drift: 0.0}     # navdata vx vy vz [m/s]
+  velocity: {sigma: 0.02, drift: 0.003}   # navdata vx vy vz [m/s]: the optical-flow speed's bias wanders
   attitude: {sigma: 0.002, drift: 0.0}    # rotX rotY and the IMU's roll, pitch [rad]
   yaw: {sigma: 0.002, drift: 0.0005}      # rotZ and the IMU's yaw [rad]
   altitude: {sigma: 0.005, drift: 0.0}    # altd, /sonar_height [m]

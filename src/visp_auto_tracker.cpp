@@ -12,7 +12,9 @@
 //               only this payload; empty = any), ~tracker_ref_frame (frame_id of the poses; default
 //               "/map" as lagadic's, set it to the camera frame), ~debug_display (no display here),
 //               ~max_projection_error, ~refine_projection_error [deg], ~max_refine_shift [m],
-//               ~max_refine_turn [deg] (when the model-based tracker's pose is trusted).
+//               ~max_refine_turn [deg] (when the model-based tracker's pose is trusted),
+//               ~max_frames_without_code (how long the square is followed with no zbar decode: it
+//               can slide onto a neighbouring code, whose payload differs).
 // Debian's ViSP has no zbar, so QR codes are found and decoded with libzbar; ViSP computes the pose
 // from the corners (vpPose) and tracks the code's square between detections (vpMbGenericTracker).
 // Unlike lagadic's, a pose is published only while the code is tracked.
@@ -120,6 +122,7 @@ public:
     private_.param<double>("max_projection_error", max_projection_error_, 25.0);
     private_.param<double>("refine_projection_error", refine_projection_error_, 10.0);
     private_.param<double>("max_refine_shift", max_refine_shift_, 0.05);
+    private_.param<int>("max_frames_without_code", max_frames_without_code_, 15);
     private_.param<double>("max_refine_turn", max_refine_turn_, 15.0);
     bool debug_display;
     private_.param<bool>("debug_display", debug_display, false);
@@ -230,7 +233,8 @@ private:
     Detection found;
     vpMatrix covariance(6, 6, 0.0);
     bool tracked = false;
-    if (detect(grey_, found))
+    const bool decoded = detect(grey_, found);
+    if (decoded)
     {
       cMo_ = poseFromCorners(found, covariance);
       message_ = found.message;
@@ -262,7 +266,7 @@ private:
       }
       tracked = true;
     }
-    else if (status_ == TRACK_MODEL)
+    else if (status_ == TRACK_MODEL && frames_without_code_ < max_frames_without_code_)
     {
       // zbar lost the code (too far, blurred, cut by the image edge): follow its square
       try
@@ -277,6 +281,7 @@ private:
         tracked = false;
       }
     }
+    frames_without_code_ = decoded ? 0 : frames_without_code_ + 1;
     status_ = tracked ? TRACK_MODEL : (status_ == WAITING_FOR_INPUT || status_ == DETECT_FLASHCODE ?
                                          DETECT_FLASHCODE : REDETECT_FLASHCODE);
     if (!tracked)
@@ -330,6 +335,7 @@ private:
   std::string wanted_message_, ref_frame_, message_;
   double max_projection_error_, refine_projection_error_, max_refine_shift_, max_refine_turn_;
   Status status_;
+  int frames_without_code_ = 0, max_frames_without_code_;
 };
 
 int main(int argc, char **argv)

@@ -134,3 +134,14 @@ def test_robot_localization_regression_bag_offline():
         localization.update()
     final = localization.ekf.state[:3]
     assert np.linalg.norm(final - [1.0206, 3.4292, 0.7419]) < 0.1383  # robot_localization's own tolerance
+
+
+def test_rejection_threshold_refuses_outliers_whole():
+    ekf = fresh()
+    ekf.process(position(0.0, 0.0, 0.0, 0.0, variance=0.01))
+    outlier = position(0.1, 3.0, 0.0, 0.0, variance=0.01)
+    outlier.rejection_threshold = 5.0
+    assert ekf.correct(outlier) == 0 and ekf.state[0] == pytest.approx(0.0)
+    near = position(0.1, 0.05, 0.0, 0.0, variance=0.01)
+    near.rejection_threshold = 5.0
+    assert ekf.correct(near) == 3 and ekf.state[0] > 0

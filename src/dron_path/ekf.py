@@ -37,6 +37,7 @@ class Measurement:
     covariance: np.ndarray      # (15, 15)
     update: np.ndarray          # (15,) bool: robot_localization's sensor _config
     source: str = ""
+    rejection_threshold: float = float("inf")  # Mahalanobis distance beyond which it is refused
 
 
 class Ekf:
@@ -126,7 +127,12 @@ class Ekf:
         angular = np.isin(used, ANGLES)
         innovation[angular] = wrap(innovation[angular])
         PHt = self.covariance @ H.T
-        gain = PHt @ np.linalg.inv(H @ PHt + R)
+        innovation_inverse = np.linalg.inv(H @ PHt + R)
+        # robot_localization's *_rejection_threshold: an outlier by this many sigmas is refused whole
+        if np.isfinite(measurement.rejection_threshold):
+            if innovation @ innovation_inverse @ innovation >= measurement.rejection_threshold ** 2:
+                return 0
+        gain = PHt @ innovation_inverse
         self.state = self.state + gain @ innovation
         self.state[list(ANGLES)] = wrap(self.state[list(ANGLES)])
         residual = np.eye(STATE_SIZE) - gain @ H

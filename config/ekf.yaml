@@ -1,0 +1,39 @@
+# ekf_localization with the thesis's configuration (§4.1.3), in robot_localization's parameter names
+# (see robot_localization's params/ekf_template.yaml for each key's full meaning).
+frequency: 50                  # [Hz] filter and output rate; the thesis raised it from 30 (§4.1.3)
+# sensor_timeout: 0.02         # [s] silence after which the filter predicts alone (default 1/frequency)
+two_d_mode: false              # true holds z, roll, pitch and their rates at zero
+map_frame: world               # REP 105 frames: the map (the room) ...
+odom_frame: odom               # ... the continuous odometry frame (world -> odom is the start pose) ...
+base_link_frame: ardrone_base_link  # ... and the drone
+# world_frame: odom            # the frame the filter estimates in (default odom_frame, as the thesis leaves it)
+publish_tf: true               # odom -> ardrone_base_link
+
+# Each sensor's _config selects what it updates, in this order:
+#   x, y, z, roll, pitch, yaw, vx, vy, vz, vroll, vpitch, vyaw, ax, ay, az
+odom0: /landmark_odom          # qr_marker: position from the QR codes (§4.1.2)
+odom0_config: [true,  true,  true,
+               false, false, false,
+               false, false, false,
+               false, false, false,
+               false, false, false]
+odom0_pose_rejection_threshold: 5.0   # not in the thesis: a fix this many sigmas off is refused, as when
+                                      # the tracker slides onto a neighbouring code (0.4 m away)
+odom1: /ardrone/odometry       # simulador_odometry: attitude and velocities from navdata (§4.1.1)
+odom1_config: [false, false, false,
+               true,  true,  true,
+               true,  true,  true,
+               false, false, false,
+               false, false, false]
+imu0: /ardrone/imu             # attitude and body rates
+imu0_config: [false, false, false,
+              true,  true,  true,
+              false, false, false,
+              true,  true,  true,
+              false, false, false]
+# The thesis lists 12 values; robot_localization needs 15 and ignores the parameter with a warning,
+# starting from zeros anyway (the drone starts at the origin of odom).
+initial_state: [0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0]

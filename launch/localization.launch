@@ -1,0 +1,27 @@
+<launch>
+  <!-- The thesis's localization (§4.1): dead-reckoning from navdata, QR landmarks from the bottom
+       camera through the ViSP tracker, and the EKF fusing them with the IMU.  Also the static
+       world -> odom transform (the map's start pose), so odom starts where the drone does. -->
+  <arg name="map" default="square" doc="a shipped map (square, L, H) or a path; its start_pose places odom" />
+  <arg name="ekf_config" default="$(find dron_path)/config/ekf.yaml" doc="ekf_localization's parameters" />
+  <arg name="odometry_config" default="$(find dron_path)/config/odometry.yaml" doc="simulador_odometry's parameters" />
+  <arg name="camera" default="/ardrone/bottom" doc="the camera the tracker looks through" />
+
+  <node pkg="dron_path" type="world_to_odom" name="world_to_odom" output="screen">
+    <param name="map" value="$(arg map)" />
+  </node>
+  <node pkg="dron_path" type="simulador_odometry" name="simulador_odometry" output="screen">
+    <rosparam command="load" file="$(arg odometry_config)" />
+  </node>
+  <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen">
+    <param name="model_path" value="$(find dron_path)/config/tracker" />
+    <param name="model_name" value="pattern" />
+    <param name="tracker_ref_frame" value="ardrone_base_bottomcam" />
+    <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
+    <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
+  </node>
+  <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" />
+  <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true">
+    <rosparam command="load" file="$(arg ekf_config)" />
+  </node>
+</launch>
