@@ -30,8 +30,9 @@ firmware:                  # the on-board loop's first-order response (tum_ardro
   landing_speed: 0.5       # [m/s]
   command_timeout: 0.5     # [s] no /cmd_vel for this long while flying means hover
 battery:
+  drain: false             # the thesis's missions outlast a battery (Powell on the square: 35 min of flight)
   start_percent: 100.0
-  flight_minutes: 12.0     # a full battery lasts this long with the motors on; empty means land
+  flight_minutes: 12.0     # with drain: a full battery lasts this long with the motors on; empty means land
 sonar:                     # the downward ultrasound range finder behind altd and /sonar_height
   min_range: 0.03          # [m]
   max_range: 3.0           # [m] (the thesis's 3 m limit)

@@ -115,6 +115,22 @@ def test_emergency_cuts_the_motors(sim):
     assert sim.truth().position[2] == pytest.approx(0.0, abs=0.02)
 
 
+def test_battery_drains_only_when_asked(square):
+    values = config()
+    values["battery"] = {"drain": True, "flight_minutes": 0.05}   # 3 s of flight
+    simulator = Simulator(square, values)
+    simulator.firmware.takeoff()
+    fly(simulator, 8.0)
+    assert simulator.battery == 0.0 and simulator.state == DroneState.LANDED  # empty: it landed by itself
+    simulator.close()
+    values["battery"]["drain"] = False
+    simulator = Simulator(square, values)
+    simulator.firmware.takeoff()
+    fly(simulator, 4.0)
+    assert simulator.battery == 100.0
+    simulator.close()
+
+
 def test_world_heading_reference(square):
     simulator = Simulator(square, config(heading_reference="world"))
     assert simulator.navdata_fields(simulator.sensors())["rotZ"] == pytest.approx(90.0)

@@ -90,7 +90,8 @@ class Simulator:
         self.noise = SensorNoise(config.get("noise"), seed=int(config.get("seed", 0)))
         battery = config.get("battery", {})
         self.battery = float(battery.get("start_percent", 100.0))
-        self.battery_drain = 100.0 / (60.0 * float(battery.get("flight_minutes", 12.0)))
+        self.battery_drain = (100.0 / (60.0 * float(battery.get("flight_minutes", 12.0)))
+                              if battery.get("drain", True) else 0.0)
         # The AR.Drone's heading is relative to where it was switched on (its gyro-integrated yaw), so
         # navdata's rotZ and the IMU read 0 at the start pose: the odom frame (world -> odom = the
         # start pose) then agrees with them.  "world" reports the world-frame heading instead.
