@@ -22,7 +22,7 @@ add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime sensor_msgs std_msgs trajectory_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_filters message_runtime roscpp sensor_msgs std_msgs trajectory_msgs)
 
 add_executable(visp_auto_tracker src/visp_auto_tracker.cpp)
 target_include_directories(visp_auto_tracker SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
