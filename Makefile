@@ -1,4 +1,5 @@
 # dron_path: the two commands of the README, and what they need.
+#   make mission   set up, build, fly the whole mission headless on the square map (results/<timestamp>/)
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
 #   make bench     set up, build, run the thesis's coverage experiment, the planners against it, the sonar
 #                  and simulator benchmarks
@@ -27,10 +28,13 @@ BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.ms
 
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=
+# Mission arguments, e.g. make mission MISSION_ARGS="map:=L method:=setcover"
+MISSION_ARGS ?=
 
-.PHONY: help setup build test unit-test rostest lint bench clean
+.PHONY: help setup build test unit-test rostest lint bench mission clean
 
 help:
+	@echo "make mission  set up, build and fly the whole mission headless (results/<timestamp>/)"
 	@echo "make test     set up, build and run every test"
 	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3), greedy and set-cover planners, sonar and simulator benchmarks"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
@@ -79,6 +83,12 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench_simulator
 	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench_planners --out $(RESULTS)/bench
+
+# The whole mission, headless and as fast as the machine goes; the bag, CSVs and plot land in
+# results/<timestamp>/.
+mission: $(STAMPS)/build
+	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
+	  $(ROS) roslaunch dron_path mission.launch results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS)
 
 clean:
 	rm -rf $(VENV) $(STAMPS) build

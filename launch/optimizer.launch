@@ -5,7 +5,7 @@
   <arg name="target" default="1.0" doc="coverage fraction at which the drone lands" />
   <arg name="max_cycles" default="500" doc="cycles before giving up" />
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate the map is marked from" />
-  <arg name="results_root" default="" doc="if set, the mission's CSVs and plot go to a timestamped folder in it" />
+  <arg name="results_dir" default="" doc="if set, the mission's CSVs and coverage plot are written there" />
   <arg name="config" default="$(find dron_path)/config/coverage.yaml" doc="sonar, optimizer and planner parameters" />
 
   <node pkg="dron_path" type="optimizer" name="optimizer" output="screen" required="true">
@@ -14,7 +14,7 @@
     <param name="method" value="$(arg method)" />
     <param name="target" value="$(arg target)" />
     <param name="max_cycles" value="$(arg max_cycles)" />
-    <param name="results_root" value="$(arg results_root)" />
+    <param name="results_dir" value="$(arg results_dir)" />
     <remap from="odometry/filtered" to="$(arg odometry)" />
   </node>
 </launch>

@@ -1,0 +1,44 @@
+<launch>
+  <!-- The thesis's whole mission: the simulated AR.Drone (or a real one with sim:=false), its
+       localization, the waypoint server, the map and the optimizer, on simulated time.  The
+       mission ends (and every node with it) when the optimizer lands the drone. -->
+  <arg name="map" default="square" doc="a shipped map (square, L, H) or a path to a map YAML" />
+  <arg name="method" default="Powell" doc="a scipy method (Powell, COBYLA, Nelder-Mead, ...) or greedy / setcover" />
+  <arg name="target" default="1.0" doc="coverage fraction at which the drone lands" />
+  <arg name="max_cycles" default="500" doc="cycles before giving up" />
+  <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible" />
+  <arg name="sim" default="true" doc="start pybullet_bridge; false: a real ardrone_autonomy driver is running" />
+  <arg name="rviz" default="false" doc="open rviz with config/mission.rviz" />
+  <arg name="record" default="true" doc="record the mission's topics with rosbag into results_dir" />
+  <arg name="results_dir" default="" doc="where the bag, cycles.csv, summary.csv and coverage.png go ('' = nowhere)" />
+
+  <param name="/use_sim_time" value="$(arg sim)" />
+  <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
+    <arg name="map" value="$(arg map)" />
+    <arg name="real_time_factor" value="$(arg real_time_factor)" />
+  </include>
+  <include file="$(find dron_path)/launch/localization.launch">
+    <arg name="map" value="$(arg map)" />
+  </include>
+  <include file="$(find dron_path)/launch/server_waypoint.launch">
+    <arg name="map" value="$(arg map)" />
+  </include>
+  <include file="$(find dron_path)/launch/points_acomulador.launch">
+    <arg name="map" value="$(arg map)" />
+  </include>
+  <include file="$(find dron_path)/launch/optimizer.launch">
+    <arg name="map" value="$(arg map)" />
+    <arg name="method" value="$(arg method)" />
+    <arg name="target" value="$(arg target)" />
+    <arg name="max_cycles" value="$(arg max_cycles)" />
+    <arg name="results_dir" value="$(arg results_dir)" />
+  </include>
+  <!-- the bag: everything but the camera images (a 60 fps stream would dominate it) -->
+  <node if="$(eval record and results_dir != '')" pkg="rosbag" type="record" name="record"
+        args="-O $(arg results_dir)/mission.bag /tf /tf_static /clock /ardrone/navdata /ardrone/imu /ardrone/odometry
+              /landmark_odom /odometry/filtered /ground_truth/state /cmd_vel /points_acomulador/cloud
+              /points_acomulador/coverage /points_acomulador/markers /points_acomulador/drone_cone /optimizer/poses
+              /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /visp_auto_tracker/code_message
+              /visp_auto_tracker/status" />
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find dron_path)/config/mission.rviz" />
+</launch>

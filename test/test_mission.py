@@ -1,0 +1,43 @@
+"""The whole mission.launch, run as `make mission` runs it, to a small target: coverage rises, the
+drone lands, the mission ends by itself and leaves its bag, CSVs and plot (real nodes, own master)."""
+import csv
+import os
+import shutil
+import socket
+import subprocess
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
+rosbag = pytest.importorskip("rosbag")
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_short_mission_covers_lands_and_records(tmp_path):
+    if shutil.which("roslaunch") is None:
+        pytest.skip("no roslaunch")
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    done = subprocess.run(["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=greedy", "target:=0.08",
+                           "real_time_factor:=0", f"results_dir:={tmp_path}"],
+                          env=env, capture_output=True, text=True, timeout=420)
+    assert "optimizer: done" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
+    summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert float(summary["coverage"]) >= 0.08 and int(summary["cycles"]) >= 2
+    rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
+    assert all(row["truth_x"] != "nan" for row in rows)
+    assert (tmp_path / "coverage.png").stat().st_size > 0
+    bag = rosbag.Bag(str(tmp_path / "mission.bag"))
+    topics = set(bag.get_type_and_topic_info().topics)
+    for topic in ("/odometry/filtered", "/ground_truth/state", "/ardrone/navdata", "/points_acomulador/coverage",
+                  "/optimizer/poses", "/tf", "/landmark_odom"):
+        assert topic in topics, f"{topic} not in the bag: {sorted(topics)}"
+    states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
+    assert 4 in states or 3 in states          # it flew ...
+    assert states[-1] == 2                     # ... and the bag ends with it landed
