@@ -107,8 +107,8 @@ def main(argv=None):
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         futures = {name: pool.submit(bench_map, name, args.config) for name in args.maps}
         rows_by_map = {name: future.result() for name, future in futures.items()}
-    print(f"Planners against Powell, cycles to each share of the map (targets on the square map: setcover "
-          f"100 % in <= 56 cycles, <= 1.3 x the bound, path < 50 m)")
+    print("Planners against Powell, cycles to each share of the map (targets on the square map: setcover "
+          "100 % in <= 56 cycles, <= 1.3 x the bound, path < 50 m)")
     print_table(rows_by_map)
     print(f"wall time {time.perf_counter() - began:.1f} s")
     out = Path(args.out)

@@ -14,7 +14,6 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from dron_path.ardrone import Command

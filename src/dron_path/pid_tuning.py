@@ -24,7 +24,6 @@ import yaml
 from dron_path.ardrone import Command, DroneState
 from dron_path.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
 from dron_path.maps import load_map
-from dron_path.pid import PidGains
 from dron_path.simulator import Simulator
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
