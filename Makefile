@@ -84,11 +84,12 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench_planners --out $(RESULTS)/bench
 
-# The whole mission, headless and as fast as the machine goes; the bag, CSVs and plot land in
-# results/<timestamp>/.
+# The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
+# rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.
 mission: $(STAMPS)/build
 	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
-	  $(ROS) roslaunch dron_path mission.launch results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS)
+	  $(ROS) roslaunch dron_path mission.launch results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
+	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png
 
 clean:
 	rm -rf $(VENV) $(STAMPS) build

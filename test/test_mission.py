@@ -1,12 +1,17 @@
 """The whole mission.launch, run as `make mission` runs it, to a small target: coverage rises, the
-drone lands, the mission ends by itself and leaves its bag, CSVs and plot (real nodes, own master)."""
+drone lands, the mission ends by itself and leaves its bag, CSVs and plot, and the bag renders in
+rviz (on Xvfb) to a picture showing the coverage (real nodes, own master)."""
 import csv
 import os
 import shutil
 import socket
 import subprocess
+import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
+from PIL import Image
 
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 rosbag = pytest.importorskip("rosbag")
@@ -40,3 +45,13 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
     assert 4 in states or 3 in states          # it flew ...
     assert states[-1] == 2                     # ... and the bag ends with it landed
+
+    # the rviz picture of the mission's end, rendered headless from the bag, shows the coverage
+    script = Path(__file__).resolve().parents[1] / "scripts" / "render_mission"
+    rendered = subprocess.run([sys.executable, str(script), str(tmp_path / "mission.bag"), "--rate", "50"],
+                              env=env, capture_output=True, text=True, timeout=120)
+    assert rendered.returncode == 0, rendered.stderr[-2000:]
+    pixels = np.asarray(Image.open(tmp_path / "mission.png").convert("RGB")).astype(int)
+    red = (pixels[..., 0] > 150) & (pixels[..., 1] < 80) & (pixels[..., 2] < 80)
+    green = (pixels[..., 1] > 120) & (pixels[..., 0] < 80) & (pixels[..., 2] < 80)
+    assert red.sum() > 1000 and green.sum() > 100  # unseen walls red, the seen patches green

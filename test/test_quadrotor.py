@@ -13,7 +13,7 @@ DT = 0.005
 def airborne(**kwargs):
     firmware = ArDroneFirmware(0.42, **kwargs)
     firmware.takeoff()
-    firmware.step(DT, altitude=1.0, velocity=np.zeros(3), on_floor=False)
+    firmware.step(DT, altitude=1.0, velocity=np.zeros(3), touching=False)
     assert firmware.state == DroneState.HOVERING
     return firmware
 
@@ -51,7 +51,9 @@ def test_state_machine_follows_the_driver():
     firmware.step(DT, 1.0, np.zeros(3), False)
     assert firmware.state == DroneState.FLYING
     assert firmware.land() and firmware.state == DroneState.LANDING
-    firmware.step(DT, 0.01, np.zeros(3), on_floor=True)
+    firmware.step(DT, 0.01, np.array([0.0, 0.0, -0.3]), touching=True)
+    assert firmware.state == DroneState.LANDING             # still coming down
+    firmware.step(DT, 0.01, np.zeros(3), touching=True)
     assert firmware.state == DroneState.LANDED
     firmware.takeoff()
     firmware.reset()

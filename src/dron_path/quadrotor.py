@@ -137,14 +137,15 @@ class ArDroneFirmware:
         self.land()
 
     # --- one physics step ----------------------------------------------------------------
-    def step(self, dt, altitude, velocity, on_floor):
-        """Advance dt [s] given altitude above the floor [m], world velocity [m/s], floor contact.
+    def step(self, dt, altitude, velocity, touching):
+        """Advance dt [s] given altitude above the floor [m], world velocity [m/s], and whether the
+        hull touches anything (the floor, or a wall top it came down on).
 
         Returns an Actuation; with motors off the body is left to gravity and contacts.
         """
         self._command_age += dt
         command = self._command if self._command_age <= self.response.command_timeout else HOVER
-        self._update_state(altitude, on_floor, command)
+        self._update_state(altitude, velocity, touching, command)
         if self.state in (DroneState.LANDED, DroneState.EMERGENCY):
             self.yaw_rate = 0.0
             if self.state == DroneState.LANDED:
@@ -167,13 +168,14 @@ class ArDroneFirmware:
                                                                  self.yaw_rate]))
         return Actuation(self.rpy.copy(), rates, self._force(vz_target, velocity), motors_on=True)
 
-    def _update_state(self, altitude, on_floor, command):
+    def _update_state(self, altitude, velocity, touching, command):
         response = self.response
         if self.state == DroneState.TAKING_OFF and altitude >= response.takeoff_altitude - 0.05:
             self.state = DroneState.HOVERING
             self.hold_altitude = response.takeoff_altitude
         elif self.state == DroneState.LANDING:
-            if on_floor and altitude < 0.05:
+            # down when resting on something, the floor or not
+            if touching and abs(velocity[2]) < 0.05:
                 self.state = DroneState.LANDED
                 self.hold_altitude = None
         elif self.state in (DroneState.FLYING, DroneState.HOVERING):

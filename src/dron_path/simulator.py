@@ -182,8 +182,8 @@ class Simulator:
         p = pybullet
         position, _ = self._call(p.getBasePositionAndOrientation, self.body)
         velocity, _ = self._call(p.getBaseVelocity, self.body)
-        on_floor = len(self._call(p.getContactPoints, self.body, self.floor)) > 0
-        actuation = self.firmware.step(self.dt, position[2], velocity, on_floor)
+        touching = len(self._call(p.getContactPoints, self.body)) > 0
+        actuation = self.firmware.step(self.dt, position[2], velocity, touching)
         if actuation.motors_on:
             quaternion = p.getQuaternionFromEuler(actuation.rpy.tolist())
             rotation = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
