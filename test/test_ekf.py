@@ -145,3 +145,21 @@ def test_rejection_threshold_refuses_outliers_whole():
     near = position(0.1, 0.05, 0.0, 0.0, variance=0.01)
     near.rejection_threshold = 5.0
     assert ekf.correct(near) == 3 and ekf.state[0] > 0
+
+
+def test_relative_differential_and_map_to_odom():
+    from dron_path.ekf_measurements import differential_twist, map_to_odom, relative_to
+
+    mask = parse_config([True] * 6 + [False] * 9)
+    first = pose_measurement(0.0, (1, 1, 0), (0, 0, 0, 1), np.eye(6) * 0.01, mask)
+    later = pose_measurement(0.5, (1, 2, 0), (0, 0, np.sin(np.pi / 4), np.cos(np.pi / 4)), np.eye(6) * 0.01, mask)
+    np.testing.assert_allclose(relative_to(pose_measurement(0.0, (2, 1, 0), (0, 0, 0, 1), np.eye(6), mask),
+                                           first.values[:6].copy()).values[:3], [1, 0, 0])
+    twist = differential_twist(first, later, mask)
+    np.testing.assert_allclose(twist.values[6:9], [0, 2, 0], atol=1e-12)        # 1 m in +y over 0.5 s
+    assert twist.values[11] == pytest.approx(np.pi)                              # 90 deg in 0.5 s
+    assert twist.update[6:12].all() and not twist.update[:6].any()
+    assert differential_twist(later, first, mask) is None
+    translation, quaternion = map_to_odom((2, 0, 0), (0, 0, 0, 1), (1, 0, 0), (0, 0, 0, 1))
+    np.testing.assert_allclose(translation, [1, 0, 0])
+    np.testing.assert_allclose(np.abs(quaternion), [0, 0, 0, 1], atol=1e-12)  # the identity (either sign)

@@ -58,3 +58,11 @@ def test_wall_outline_draws_three_segments_a_wall():
     outline = wall_outline(square.walls, square.height)
     assert outline.shape == (4 * 6, 3)
     np.testing.assert_allclose(outline[:6], [[0, 0, 0], [5, 0, 0], [0, 0, 3], [5, 0, 3], [0, 0, 0], [0, 0, 3]])
+
+
+def test_inset_bounds_keep_the_hull_off_walls_and_their_tops():
+    from dron_path.poses import inset_bounds
+
+    bounds = np.array([[0.0, 5.0], [0.0, 5.0], [0.0, 3.0], [0.0, 6.28]])
+    np.testing.assert_allclose(inset_bounds(bounds, 0.3)[:3], [[0.3, 4.7], [0.3, 4.7], [0.0, 2.7]])
+    assert bounds[0, 0] == 0.0  # the input is left alone

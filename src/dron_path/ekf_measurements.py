@@ -104,3 +104,31 @@ def _normalised(quaternion):
     if not np.isfinite(norm) or norm == 0:
         return np.array([0.0, 0.0, 0.0, 1.0]) * np.nan
     return q / norm
+
+
+def relative_to(measurement, first_pose):
+    """robot_localization's ``_relative``: the pose part (x y z roll pitch yaw) less the first one's."""
+    measurement.values[:6] = measurement.values[:6] - first_pose
+    return measurement
+
+
+def differential_twist(previous, current, mask):
+    """robot_localization's ``_differential``: two consecutive pose measurements as one body-frame
+    velocity measurement (the position change turned into the earlier pose's frame, over dt), with
+    their summed covariance over dt^2; ``mask`` is the sensor's 15-element config.  None if dt <= 0."""
+    dt = current.time - previous.time
+    if dt <= 0:
+        return None
+    turn = Rotation.from_euler("xyz", previous.values[3:6]).as_matrix()
+    update = np.concatenate([[False] * 6, np.asarray(mask, dtype=bool)[:6], [False] * 3])
+    return twist_measurement(current.time, turn.T @ (current.values[:3] - previous.values[:3]) / dt,
+                             (current.values[3:6] - previous.values[3:6]) / dt,
+                             (previous.covariance[:6, :6] + current.covariance[:6, :6]) / (dt * dt), update,
+                             source=current.source)
+
+
+def map_to_odom(map_base_position, map_base_quaternion, odom_base_position, odom_base_quaternion):
+    """REP 105's map -> odom = (map -> base) * (odom -> base)^-1: (translation, quaternion x y z w)."""
+    map_odom = Rotation.from_quat(map_base_quaternion) * Rotation.from_quat(odom_base_quaternion).inv()
+    translation = np.asarray(map_base_position, float) - map_odom.apply(np.asarray(odom_base_position, float))
+    return translation, map_odom.as_quat()

@@ -34,3 +34,12 @@ def require_inside(pose, bounds):
 def quaternion_from_yaw(yaw):
     """The (x, y, z, w) quaternion of a rotation of ``yaw`` [rad] about z."""
     return np.array([0.0, 0.0, sin(yaw / 2.0), cos(yaw / 2.0)])
+
+
+def inset_bounds(bounds, clearance):
+    """``bounds`` (4 x [min, max]) with x and y moved ``clearance`` [m] inward and z's top lowered by
+    it: where a drone's hull of that half-width fits clear of the walls and their tops."""
+    inset = np.array(bounds, dtype=float)
+    inset[:2] += [clearance, -clearance]
+    inset[2, 1] -= clearance
+    return inset
