@@ -35,6 +35,7 @@
   <exec_depend>tf2_geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rosservice</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-pil</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

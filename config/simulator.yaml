@@ -2,12 +2,16 @@
 # otherwise; the `limits` keep ardrone_autonomy's own names and units so its launch values carry over.
 physics_rate: 200          # physics steps per simulated second [Hz]
 real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes
+clock: sim                 # sim: publish /clock, stamp with simulated time; wall: stamp with the wall clock at
+                           # real time and publish no /clock (the drone as hardware, for mission.launch sim:=false)
 navdata_demo: false        # true: navdata at 15 Hz (navdata_demo); false: 200 Hz, as the real drone's full navdata
 heading_reference: start   # navdata rotZ and the IMU's yaw: from the start heading, like the real drone's (or world)
 selected_camera: front     # /ardrone/image_raw at start (the driver starts on the front camera)
+camera_streams: both       # both: front and bottom topics stream together (tum_simulator); selected: only the
+                           # selected camera's topic updates, as ardrone_autonomy on a real AR.Drone 2.0
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
-  ground_truth: 100.0
+  ground_truth: 100.0      # 0: no /ground_truth/state (as with a real drone)
   sonar: 25.0
 seed: 0                    # random seed of the sensor noise (a run is repeatable)
 drone:

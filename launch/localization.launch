@@ -6,6 +6,10 @@
   <arg name="ekf_config" default="$(find dron_path)/config/ekf.yaml" doc="ekf_localization's parameters" />
   <arg name="odometry_config" default="$(find dron_path)/config/odometry.yaml" doc="simulador_odometry's parameters" />
   <arg name="camera" default="/ardrone/bottom" doc="the camera the tracker looks through" />
+  <arg name="select_bottom_camera" default="true" doc="call /ardrone/setcamchannel 1 at start: a real AR.Drone 2.0 streams one camera at a time" />
+
+  <node if="$(arg select_bottom_camera)" pkg="rosservice" type="rosservice" name="select_bottom_camera"
+        args="call --wait /ardrone/setcamchannel 1" />
 
   <node pkg="dron_path" type="world_to_odom" name="world_to_odom" output="screen">
     <param name="map" value="$(arg map)" />

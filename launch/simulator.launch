@@ -1,17 +1,24 @@
 <launch>
-  <!-- pybullet_bridge: the simulated AR.Drone 2.0 on the ardrone_autonomy interface, on simulated time. -->
+  <!-- pybullet_bridge: the simulated AR.Drone 2.0 on the ardrone_autonomy interface, on simulated time
+       (or, with clock:=wall, in real time as the drone it stands in for). -->
   <arg name="map" default="square" doc="a shipped map (square, L, H) or a path to a map YAML" />
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible" />
   <arg name="navdata_demo" default="false" doc="true: navdata at 15 Hz; false: 200 Hz" />
   <arg name="config" default="$(find dron_path)/config/simulator.yaml" doc="the simulator's parameters" />
+  <arg name="clock" default="sim" doc="sim: simulated time on /clock; wall: real time, wall-clock stamps (a stand-in for the real drone)" />
+  <arg name="ground_truth" default="true" doc="publish /ground_truth/state (a real drone has none)" />
+  <arg name="camera_streams" default="both" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
   <arg name="calibration_dir" default="$(find dron_path)/config/cameras" doc="the cameras' calibration files" />
 
-  <param name="/use_sim_time" value="true" />
+  <param name="/use_sim_time" value="$(eval clock == 'sim')" />
   <node pkg="dron_path" type="pybullet_bridge" name="pybullet_bridge" output="screen" required="true">
     <rosparam command="load" file="$(arg config)" />
     <param name="map" value="$(arg map)" />
     <param name="real_time_factor" value="$(arg real_time_factor)" />
     <param name="navdata_demo" value="$(arg navdata_demo)" />
     <param name="calibration_dir" value="$(arg calibration_dir)" />
+    <param name="clock" value="$(arg clock)" />
+    <param name="camera_streams" value="$(arg camera_streams)" />
+    <param unless="$(arg ground_truth)" name="publish_rates/ground_truth" value="0" />
   </node>
 </launch>

@@ -23,15 +23,21 @@ def free_port():
         return probe.getsockname()[1]
 
 
-def test_short_mission_covers_lands_and_records(tmp_path):
+def roslaunch(*args, timeout):
+    """Run roslaunch with ``args`` against a master of its own; returns (completed process, env)."""
     if shutil.which("roslaunch") is None:
         pytest.skip("no roslaunch")
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    done = subprocess.run(["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=greedy", "target:=0.08",
-                           "real_time_factor:=0", f"results_dir:={tmp_path}"],
-                          env=env, capture_output=True, text=True, timeout=420)
+    done = subprocess.run(["roslaunch", "-p", str(port), *args], env=env, capture_output=True, text=True,
+                          timeout=timeout)
     assert "optimizer: done" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
+    return done, env
+
+
+def test_short_mission_covers_lands_and_records(tmp_path):
+    _, env = roslaunch("dron_path", "mission.launch", "method:=greedy", "target:=0.08", "real_time_factor:=0",
+                       f"results_dir:={tmp_path}", timeout=420)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
     assert float(summary["coverage"]) >= 0.08 and int(summary["cycles"]) >= 2
     rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
@@ -55,3 +61,22 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     red = (pixels[..., 0] > 150) & (pixels[..., 1] < 80) & (pixels[..., 2] < 80)
     green = (pixels[..., 1] > 120) & (pixels[..., 0] < 80) & (pixels[..., 2] < 80)
     assert red.sum() > 1000 and green.sum() > 100  # unseen walls red, the seen patches green
+
+
+def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
+    """sim:=false: nothing of the mission needs /clock or ground truth; the simulated drone, started
+    apart as hardware (wall clock, no /ground_truth/state), is flown, mapped and landed."""
+    launch = Path(__file__).resolve().parent / "real_driver_mission.launch"
+    done, _ = roslaunch(str(launch), f"results_dir:={tmp_path}", "target:=0.05", timeout=420)
+    summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert float(summary["coverage"]) >= 0.05
+    rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
+    assert rows and all(row["truth_x"] == "nan" for row in rows)  # no ground truth on a real drone
+    # stamps are wall-clock time, not simulated seconds since start
+    assert all(float(row["sim_time"]) > 1e9 for row in rows)
+    bag = rosbag.Bag(str(tmp_path / "mission.bag"))
+    topics = set(bag.get_type_and_topic_info().topics)
+    assert "/ground_truth/state" not in topics and "/clock" not in topics
+    assert "/odometry/filtered" in topics and "/landmark_odom" in topics
+    states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
+    assert states[-1] == 2
