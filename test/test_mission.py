@@ -4,9 +4,11 @@ rviz (on Xvfb) to a picture showing the coverage (real nodes, own master)."""
 import csv
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -80,3 +82,31 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     assert "/odometry/filtered" in topics and "/landmark_odom" in topics
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
     assert states[-1] == 2
+
+
+def test_stopped_mission_keeps_its_record(tmp_path):
+    """Ctrl-C during the flight: the cycles flown so far, the summary and the plot are written."""
+    if shutil.which("roslaunch") is None:
+        pytest.skip("no roslaunch")
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    mission = subprocess.Popen(["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=greedy",
+                                "real_time_factor:=0", "record:=false", f"results_dir:={tmp_path}"],
+                               env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline and mission.poll() is None:
+            cycles = tmp_path / "cycles.csv"
+            if cycles.exists() and len(cycles.read_text().splitlines()) >= 3:  # header + 2 cycles
+                break
+            time.sleep(1.0)
+        assert mission.poll() is None, "the mission ended before it was stopped"
+        mission.send_signal(signal.SIGINT)
+        output, _ = mission.communicate(timeout=60)
+    finally:
+        if mission.poll() is None:
+            mission.kill()
+    assert "optimizer: stopped" in output, output[-3000:]
+    summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert int(summary["cycles"]) >= 2 and 0 < float(summary["coverage"]) < 1
+    assert (tmp_path / "coverage.png").stat().st_size > 0

@@ -25,6 +25,11 @@ def test_summary_and_files(tmp_path):
     rows = list(csv.DictReader(open(folder / "cycles.csv")))
     assert len(rows) == 3 and rows[1]["reached_x"] == "3.5" and rows[0]["truth_x"] == "nan"
     assert (folder / "coverage.png").stat().st_size > 0 and (folder / "summary.csv").exists()
+    # the per-cycle rewrite skips the plot and keeps the rows
+    log.add(MissionCycle(4, "recommended", "aborted (time limit)", np.zeros(4), np.zeros(4), np.zeros(4), 0, 1.0, 60.0))
+    log.write(tmp_path / "quick", plot=False)
+    assert len(list(csv.DictReader(open(tmp_path / "quick" / "cycles.csv")))) == 4
+    assert not (tmp_path / "quick" / "coverage.png").exists()
 
 
 def test_shrunk_cone_sees_a_subset():

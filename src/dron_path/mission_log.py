@@ -7,7 +7,7 @@ to 25/50/75/100 %, sim and wall time, and the path flown.
 
 import csv
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -61,8 +61,11 @@ class MissionLog:
             figures[f"cycles_to_{int(level * 100)}"] = reached_at
         return figures
 
-    def write(self, folder):
-        """cycles.csv, summary.csv and coverage.png under ``folder``; returns the folder."""
+    def write(self, folder, plot=True):
+        """cycles.csv, summary.csv and (with ``plot``) coverage.png under ``folder``; returns the folder.
+
+        Cheap without the plot, so a mission can rewrite its record every cycle and lose nothing
+        when it is stopped."""
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / "cycles.csv", "w", newline="") as stream:
@@ -71,15 +74,15 @@ class MissionLog:
                              "reached_x", "reached_y", "reached_z", "reached_yaw", "truth_x", "truth_y", "truth_z",
                              "truth_yaw", "new_points", "coverage", "sim_time"])
             for c in self.cycles:
-                row = asdict(c)
                 writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *np.round(c.reached, 4),
-                                 *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(row["sim_time"], 3)])
+                                 *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(c.sim_time, 3)])
         summary = self.summary()
         with open(folder / "summary.csv", "w", newline="") as stream:
             writer = csv.writer(stream)
             writer.writerow(list(summary))
             writer.writerow(list(summary.values()))
-        self._plot(folder / "coverage.png")
+        if plot:
+            self._plot(folder / "coverage.png")
         return folder
 
     def _plot(self, path):
