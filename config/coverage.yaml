@@ -12,7 +12,8 @@ flight_margin:         # the optimizer node plans with a cone this much smaller 
   range: 0.2           # still sees what was planned when server_waypoint stops within its 0.2 m ... [m]
   angle: 0.035         # ... and the 2-3 deg it typically ends off in yaw [rad] (5 deg, the tolerance, would
                        #     halve the cone and double the poses); the map is marked with the full cone
-  wall_clearance: 0.3  # goals are kept this far inside the bounds and below the walls' top [m] (the hull is 0.52 m)
+  wall_clearance: 0.3  # goals and the routes to them keep this far from the walls and below their tops [m]
+                       #     (the hull is 0.52 m wide; the H map's 1 m door leaves a 0.4 m lane)
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

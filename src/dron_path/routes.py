@@ -1,0 +1,133 @@
+"""Collision-free routes in plan view, so a flown mission can cross an L's corner or an H's door.
+
+The thesis flies every goal in a straight line, which only works in a convex room (its square):
+in the L and H maps a straight line between two poses can run through a wall, where the drone
+stops against it until the goal times out.  ``FreeSpace`` rasterises where the hull may be (inside
+the walls, ``clearance`` from them) and routes through it: Dijkstra over the 8-connected grid
+(scipy.sparse.csgraph), then line-of-sight shortcuts, so a route is the straight line when that is
+free and a few corner points otherwise.
+"""
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from dron_path.room import inside_room
+
+NEIGHBOURS = [(1, 0), (0, 1), (1, 1), (1, -1)]  # each undirected 8-connected edge once
+
+
+class NoRoute(ValueError):
+    """The goal cannot be reached from the start through free space."""
+
+
+class FreeSpace:
+    """Where the drone may fly in plan view, on a grid of ``resolution`` [m] over ``bounds``.
+
+    walls: the map's Wall list; bounds: ((x_min, x_max), (y_min, y_max)) [m]; clearance [m]: the
+    distance the hull's centre keeps from every wall.
+    """
+
+    def __init__(self, walls, bounds, clearance, resolution=0.1):
+        if not resolution > 0:
+            raise ValueError(f"resolution must be positive, got {resolution}")
+        (x0, x1), (y0, y1) = bounds
+        self.origin = np.array([x0, y0], dtype=float)
+        self.resolution = float(resolution)
+        self.shape = (max(int(np.ceil((x1 - x0) / resolution)), 1), max(int(np.ceil((y1 - y0) / resolution)), 1))
+        ix, iy = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
+        self.centres = self.origin + (np.stack([ix.ravel(), iy.ravel()], axis=1) + 0.5) * self.resolution
+        self.free = inside_room(self.centres, list(walls), clearance).reshape(self.shape)
+        if not self.free.any():
+            raise ValueError(f"no free space {clearance} m from the walls at {resolution} m resolution")
+        self.graph = self._grid_graph()
+
+    def _grid_graph(self):
+        """Sparse symmetric graph of free cells, edge weight = the centres' distance [m]."""
+        index = np.arange(self.free.size).reshape(self.shape)
+        free = self.free.ravel()
+        (nx, ny), rows, cols, weights = self.shape, [], [], []
+        for dx, dy in NEIGHBOURS:  # dx >= 0: pair cell (i, j) with (i + dx, j + dy)
+            a = index[:nx - dx, max(0, -dy):ny - max(0, dy)].ravel()
+            b = index[dx:, max(0, dy):ny - max(0, -dy)].ravel()
+            both = free[a] & free[b]
+            rows.append(a[both])
+            cols.append(b[both])
+            weights.append(np.full(both.sum(), np.hypot(dx, dy) * self.resolution))
+        rows, cols, weights = (np.concatenate(part) for part in (rows, cols, weights))
+        n = self.free.size
+        return coo_matrix((np.r_[weights, weights], (np.r_[rows, cols], np.r_[cols, rows])), shape=(n, n)).tocsr()
+
+    def _cells(self, xy):
+        """Grid indices (N, 2) of points (N, 2), and which of them fall on the grid."""
+        cells = np.floor((np.atleast_2d(xy) - self.origin) / self.resolution).astype(int)
+        on_grid = np.all((cells >= 0) & (cells < self.shape), axis=1)
+        return cells, on_grid
+
+    def is_free(self, xy):
+        """Which points (N, 2) lie in a free cell."""
+        cells, on_grid = self._cells(xy)
+        free = np.zeros(len(cells), dtype=bool)
+        free[on_grid] = self.free[cells[on_grid, 0], cells[on_grid, 1]]
+        return free
+
+    def nearest_free(self, xy):
+        """``xy`` itself when free, else the centre of the nearest free cell."""
+        xy = np.asarray(xy, dtype=float)
+        if self.is_free(xy[None])[0]:
+            return xy
+        free = self.centres[self.free.ravel()]
+        return free[np.argmin(np.sum((free - xy) ** 2, axis=1))]
+
+    def segment_free(self, start, end):
+        """True when the straight segment from ``start`` to ``end`` stays in free space."""
+        start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+        samples = max(int(np.ceil(np.linalg.norm(end - start) / (self.resolution / 2))), 1) + 1
+        return bool(np.all(self.is_free(np.linspace(start, end, samples))))
+
+    def route(self, start, goal):
+        """Points (K, 2) to fly through from ``start`` to ``goal``, both first moved into free space.
+
+        One point (the goal) when the straight line is free; raises NoRoute when the goal's free
+        region is not connected to the start's.
+        """
+        start, goal = self.nearest_free(start), self.nearest_free(goal)
+        if self.segment_free(start, goal):
+            return goal[None]
+        (first, last), _ = self._cells(np.stack([start, goal]))
+        first, last = np.ravel_multi_index(first, self.shape), np.ravel_multi_index(last, self.shape)
+        distance, previous = dijkstra(self.graph, indices=first, return_predecessors=True)
+        if not np.isfinite(distance[last]):
+            raise NoRoute(f"no free path from {np.round(start, 2).tolist()} to {np.round(goal, 2).tolist()}")
+        cells = [last]
+        while cells[-1] != first:
+            cells.append(previous[cells[-1]])
+        path = np.vstack([start, self.centres[cells[::-1][1:-1]], goal])
+        return self._shortcut(path)
+
+    def _shortcut(self, path):
+        """Drop every point the drone can skip by flying straight to a later one (the path's start
+        excluded from the result)."""
+        kept, current = [], 0
+        while current < len(path) - 1:
+            following = len(path) - 1
+            while following > current + 1 and not self.segment_free(path[current], path[following]):
+                following -= 1
+            kept.append(path[following])
+            current = following
+        return np.array(kept)
+
+
+def route_poses(free_space, start_pose, goal_pose):
+    """Poses (K, 4) x, y, z [m], yaw [rad] from ``start_pose`` to ``goal_pose`` around the walls.
+
+    Via points keep the goal's height and face along the leg that leaves them; the last pose is
+    the goal (moved into free space if needed) with its own yaw.
+    """
+    start_pose, goal_pose = np.asarray(start_pose, dtype=float), np.asarray(goal_pose, dtype=float)
+    points = free_space.route(start_pose[:2], goal_pose[:2])
+    poses = np.empty((len(points), 4))
+    poses[:, :2], poses[:, 2], poses[-1, 3] = points, goal_pose[2], goal_pose[3]
+    legs = np.diff(points, axis=0)
+    poses[:-1, 3] = np.arctan2(legs[:, 1], legs[:, 0])
+    return poses

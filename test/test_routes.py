@@ -1,0 +1,66 @@
+"""Routes around the walls (dron_path.routes): straight in a convex room, around the L's corner
+and through the H's door, never through a wall."""
+import numpy as np
+import pytest
+
+from dron_path.maps import load_map
+from dron_path.routes import FreeSpace, NoRoute, route_poses
+from dron_path.room import wall_distance
+
+
+def free_space(name, clearance=0.3):
+    room = load_map(name)
+    return room, FreeSpace(room.walls, room.bounds[:2], clearance)
+
+
+def flown_segments(start, points):
+    path = np.vstack([start, points])
+    return zip(path[:-1], path[1:])
+
+
+def test_a_convex_room_is_crossed_in_a_straight_line():
+    _, space = free_space("square")
+    assert np.allclose(space.route([1.0, 1.0], [4.0, 4.0]), [[4.0, 4.0]])
+
+
+@pytest.mark.parametrize("name, start, goal", [("L", [5.0, 1.2], [1.2, 5.0]),   # one arm to the other
+                                               ("H", [2.0, 2.5], [7.0, 1.0]),   # through the door
+                                               ("H", [1.0, 4.5], [8.0, 4.5])])
+def test_routes_go_around_the_walls(name, start, goal):
+    room, space = free_space(name)
+    assert not space.segment_free(start, goal)          # the straight line would hit a wall
+    points = space.route(start, goal)
+    assert 2 <= len(points) <= 4 and np.allclose(points[-1], goal)
+    for a, b in flown_segments(start, points):
+        samples = np.linspace(a, b, 50)
+        assert wall_distance(samples, room.walls).min() >= 0.3 - space.resolution
+        assert space.segment_free(a, b)
+
+
+def test_goals_in_walls_or_outside_are_moved_into_free_space():
+    room, space = free_space("L")
+    outside = np.array([5.0, 5.0])                      # in the L's bounding box, outside its walls
+    moved = space.route([1.0, 1.0], outside)[-1]
+    assert space.is_free(moved[None])[0] and np.linalg.norm(moved - outside) < 2.8 + 0.1
+    near_wall = space.nearest_free([0.05, 3.0])         # inside the clearance
+    assert wall_distance(near_wall[None], room.walls)[0] >= 0.3
+
+
+def test_route_poses_face_along_their_legs_and_end_on_the_goal():
+    _, space = free_space("H")
+    poses = route_poses(space, [2.0, 2.5, 1.0, 0.0], [7.0, 1.0, 1.5, 2.0])
+    assert np.allclose(poses[-1], [7.0, 1.0, 1.5, 2.0]) and np.all(poses[:, 2] == 1.5)
+    legs = np.diff(poses[:, :2], axis=0)
+    assert np.allclose(poses[:-1, 3], np.arctan2(legs[:, 1], legs[:, 0]))
+
+
+def test_disconnected_free_space_and_bad_config_are_refused():
+    room = load_map("H")
+    # 0.6 m from every wall closes the 1 m door: the two rooms are no longer connected
+    space = FreeSpace(room.walls, room.bounds[:2], 0.6)
+    with pytest.raises(NoRoute):
+        space.route([2.0, 2.5], [7.0, 2.5])
+    with pytest.raises(ValueError):
+        FreeSpace(room.walls, room.bounds[:2], 0.3, resolution=0.0)
+    with pytest.raises(ValueError):
+        FreeSpace(room.walls, room.bounds[:2], 3.0)      # nothing is 3 m from every wall
