@@ -19,10 +19,10 @@ odom0_config: [true,  true,  true,
                false, false, false]
 odom0_pose_rejection_threshold: 5.0   # not in the thesis: a fix this many sigmas off is refused, as when
                                       # the tracker slides onto a neighbouring code (0.4 m away)
-odom1: /ardrone/odometry       # simulador_odometry: attitude and velocities from navdata (§4.1.1)
-odom1_config: [false, false, false,
-               true,  true,  true,
-               true,  true,  true,
+odom1: /ardrone/odometry       # simulador_odometry: height, attitude and velocities from navdata (§4.1.1)
+odom1_config: [false, false, true,     # z: not in the thesis (which takes z from the codes alone): altd,
+               true,  true,  true,     #    the altimeter; above ~2 m no code is read and z integrated
+               true,  true,  true,     #    from vz drifted until the z PID flew the drone over the walls
                false, false, false,
                false, false, false]
 imu0: /ardrone/imu             # attitude and body rates
