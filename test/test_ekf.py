@@ -163,3 +163,25 @@ def test_relative_differential_and_map_to_odom():
     translation, quaternion = map_to_odom((2, 0, 0), (0, 0, 0, 1), (1, 0, 0), (0, 0, 0, 1))
     np.testing.assert_allclose(translation, [1, 0, 0])
     np.testing.assert_allclose(np.abs(quaternion), [0, 0, 0, 1], atol=1e-12)  # the identity (either sign)
+
+
+def test_shipped_config_holds_the_height_on_the_altimeter_without_codes():
+    """config/ekf.yaml fuses altd: a climb to 2.7 m with no code in view (the thesis's z came from
+    the codes alone) keeps z on the altimeter even when navdata's vz reads 20 % low."""
+    import yaml
+
+    config = yaml.safe_load(open(Path(__file__).resolve().parents[1] / "config" / "ekf.yaml"))
+    mask = parse_config(config["odom1_config"])
+    thesis_mask = mask.copy()
+    thesis_mask[2] = False
+    heights = {}
+    for name, odometry_mask in (("shipped", mask), ("thesis", thesis_mask)):
+        ekf = Ekf(np.diag([0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04] + [0.01] * 6), np.eye(STATE_SIZE) * 1e-9)
+        for step in range(600):                            # 12 s at 50 Hz: climb at 0.3 m/s, then hold
+            t = step * 0.02
+            z, vz = (0.3 * t, 0.3) if t < 9.0 else (2.7, 0.0)
+            ekf.process(pose_measurement(t, (0, 0, z), (0, 0, 0, 1), np.eye(6) * 2.5e-5, odometry_mask))
+            ekf.process(twist_measurement(t + 0.01, (0, 0, 0.8 * vz), (0, 0, 0), np.eye(6) * 4e-4, odometry_mask))
+        heights[name] = ekf.state[2]
+    assert heights["shipped"] == pytest.approx(2.7, abs=0.02)
+    assert heights["thesis"] < 2.3                         # vz alone: 20 % short of the climb
