@@ -66,18 +66,18 @@ def test_nan_entries_are_dropped_one_by_one_and_bad_variances_fixed():
     assert np.all(np.isfinite(ekf.covariance)) and ekf.state[0] == pytest.approx(5.0, abs=1e-3)
 
 
-def test_out_of_order_and_stale_stamps_are_dropped():
+def test_out_of_order_stamps_are_dropped_and_late_ones_correct_without_prediction():
     localization = LocalizationFilter(fresh(), sensor_timeout=0.1)
     assert localization.enqueue(position(1.0, 0, 0, 0))[0]
     accepted, reason = localization.enqueue(position(0.5, 1, 1, 1))
     assert not accepted and "out of order" in reason
     localization.update()
-    other = position(0.5, 1, 1, 1)
-    other.source = "pose1"
-    assert localization.enqueue(other)[0]                     # newer for its own sensor ...
-    localization.update()                                     # ... but older than the filter by > 0.1 s
-    assert localization.dropped["pose1"] == 1 and "older" in localization.last_problem
-    np.testing.assert_allclose(localization.ekf.state[:3], 0.0)
+    late = position(0.5, 1, 1, 1)
+    late.source = "pose1"
+    assert localization.enqueue(late)[0]                      # newer for its own sensor ...
+    assert localization.update() == 1                         # ... older than the filter: used, as robot_localization
+    assert np.all(localization.ekf.state[:3] > 0.1) and localization.ekf.last_time == 1.0
+    assert localization.dropped["pose1"] == 0
 
 
 def test_prediction_only_while_sensors_are_silent_and_two_d_mode():

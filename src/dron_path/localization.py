@@ -2,8 +2,10 @@
 
 Measurements are queued as they arrive and processed in stamp order at the filter's frequency.  A
 measurement whose stamp is not newer than the previous one of the same sensor is dropped (out of
-order), one older than the filter's time by more than ``sensor_timeout`` is dropped (stale), each
-with a reason kept for diagnostics; in between the filter only predicts.  In ``two_d_mode`` z,
+order), with the reason kept for diagnostics.  One older than the filter's time (a camera fix that
+took 50 ms to compute while the IMU kept the filter current) corrects the state without a
+prediction, as robot_localization does without smooth_lagged_data.  While no sensor speaks for
+``sensor_timeout`` the filter only predicts.  In ``two_d_mode`` z,
 roll, pitch and their rates and z's acceleration are held at zero by a virtual measurement, as
 robot_localization does.
 """
@@ -60,10 +62,6 @@ class LocalizationFilter:
         used = 0
         while self.queue:
             _, _, measurement = heapq.heappop(self.queue)
-            if self.ekf.initialized and measurement.time < self.ekf.last_time - self.sensor_timeout:
-                self._drop(measurement.source, f"{measurement.source}: stamp {measurement.time:.3f} is older than "
-                                               f"the filter's {self.ekf.last_time:.3f} by more than sensor_timeout")
-                continue
             if self.ekf.process(measurement):
                 used += 1
             if self.two_d_mode:
