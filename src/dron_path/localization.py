@@ -5,9 +5,8 @@ measurement whose stamp is not newer than the previous one of the same sensor is
 order), with the reason kept for diagnostics.  One older than the filter's time (a camera fix that
 took 50 ms to compute while the IMU kept the filter current) corrects the state without a
 prediction, as robot_localization does without smooth_lagged_data.  While no sensor speaks for
-``sensor_timeout`` the filter only predicts.  In ``two_d_mode`` z,
-roll, pitch and their rates and z's acceleration are held at zero by a virtual measurement, as
-robot_localization does.
+``sensor_timeout`` the filter only predicts.  In ``two_d_mode`` z, roll, pitch and their rates and
+z's acceleration are held at zero by a virtual measurement, as robot_localization does.
 """
 
 import heapq
