@@ -1,4 +1,4 @@
-"""A node given a missing map stops at start with exit code 1 and the fault named.
+"""A node given a missing map or an unknown mode stops at start with exit code 1 and the fault named.
 
 Each node runs as a real process against a private rosmaster on a free port.
 """
@@ -47,3 +47,12 @@ def test_missing_map_stops_the_node_with_the_fault_named(master, node):
                           env=env, capture_output=True, text=True, timeout=60)
     assert done.returncode == 1
     assert "/no/such/room.yaml" in done.stdout + done.stderr
+
+
+@pytest.mark.parametrize("setting, named", [("_clock:=sundial", "~clock"), ("_camera_streams:=all", "~camera_streams")])
+def test_bridge_refuses_unknown_modes_by_name(master, setting, named):
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    name = f"pybullet_bridge_bad_{named[1:]}"  # one node name per case: private parameters stay on the master
+    done = subprocess.run([str(DEVEL_BIN / "pybullet_bridge"), setting, f"__name:={name}"],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1 and named in done.stdout + done.stderr
