@@ -14,6 +14,9 @@ flight_margin:         # the optimizer node plans with a cone this much smaller 
                        #     halve the cone and double the poses); the map is marked with the full cone
   wall_clearance: 0.3  # goals and the routes to them keep this far from the walls and below their tops [m]
                        #     (the hull is 0.52 m wide; the H map's 1 m door leaves a 0.4 m lane)
+  min_height: 0.5      # goals are flown at least this high [m] (the thesis's bounds reach the floor, where
+                       #     the bottom camera sees no whole code and the estimate drifts); the optimizer
+                       #     plans inside these flight bounds, so its poses are flown as planned
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

@@ -66,3 +66,6 @@ def test_inset_bounds_keep_the_hull_off_walls_and_their_tops():
     bounds = np.array([[0.0, 5.0], [0.0, 5.0], [0.0, 3.0], [0.0, 6.28]])
     np.testing.assert_allclose(inset_bounds(bounds, 0.3)[:3], [[0.3, 4.7], [0.3, 4.7], [0.0, 2.7]])
     assert bounds[0, 0] == 0.0  # the input is left alone
+    np.testing.assert_allclose(inset_bounds(bounds, 0.3, min_height=0.5)[2], [0.5, 2.7])
+    with pytest.raises(ValueError):
+        inset_bounds(bounds, 0.3, min_height=2.8)   # above the lowered top: nowhere to fly

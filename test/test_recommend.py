@@ -91,3 +91,32 @@ def test_coverage_recommend_uses_the_lazy_graph():
     cov.mark([4.07, 2.98, 1.85, 4.71])
     pose = cov.recommend()
     assert cov.new_points(pose) > 0
+
+
+def test_recommended_pose_sees_its_point_from_flight_bounds():
+    """Bounds kept off the walls and the floor (a flown drone's) clip §4.4.4's pose so it misses a
+    corner's foot; the fan around the point then gives a pose inside them that sees it."""
+    from dataclasses import replace
+
+    from dron_path.poses import inset_bounds
+    from dron_path.recommend import fan_poses, facing_poses
+
+    m = load_map("square")
+    flown = replace(m, bounds=inset_bounds(m.bounds, 0.3, min_height=0.5))
+    coverage = Coverage(flown)
+    corner_foot = int(np.argmin(np.linalg.norm(m.points - [0.0, 0.0, 0.0], axis=1)))
+    coverage.seen[:] = True
+    coverage.seen[corner_foot] = False
+    coverage.assign_seen(coverage.seen)
+    point, normal = m.points[corner_foot], m.normals[corner_foot]
+    clipped = facing_poses(point[None], normal[None], flown.bounds)[0]
+    assert not sonar_cone_visible(point[None], normal[None], clipped, coverage.cone)[0]
+    pose = coverage.recommend()
+    assert np.all(pose[:3] >= flown.bounds[:3, 0]) and np.all(pose[:3] <= flown.bounds[:3, 1])
+    assert sonar_cone_visible(point[None], normal[None], pose, coverage.cone)[0]
+    fan = fan_poses(point, normal, flown.bounds, reach=2.8, spread=0.7)
+    assert fan.shape == (6 * 9 * 6, 4)
+    # with the thesis's bounds §4.4.4's own pose is kept
+    thesis = Coverage(m)
+    thesis.assign_seen(coverage.seen)
+    np.testing.assert_allclose(thesis.recommend(), facing_poses(point[None], normal[None], m.bounds)[0])

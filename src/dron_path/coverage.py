@@ -3,7 +3,7 @@
 import numpy as np
 
 from dron_path.neighbours import neighbour_graph
-from dron_path.recommend import clip_pose, recommend_pose
+from dron_path.recommend import clip_pose, facing_poses, fan_poses, recommended_point
 from dron_path.sonar import SonarCone, sonar_cone_visible
 
 
@@ -82,6 +82,19 @@ class Coverage:
         return self._graph
 
     def recommend(self):
-        """The §4.4.4 pose facing the largest unseen patch, or None when all is seen."""
-        return recommend_pose(self.map.points, self.map.normals, self.seen, self.graph, self.map.bounds,
-                              depth=self.recommend_depth, standoff=self.recommend_standoff)
+        """The §4.4.4 pose facing the largest unseen patch, or None when all is seen.
+
+        When the bounds clip that pose so that it no longer sees its own point (a drone kept 0.3 m
+        off the walls cannot stand in front of a corner), the pose of a fan around the point that
+        sees it and the most other unseen points is taken instead; the thesis's bounds, which reach
+        the walls, rarely need it."""
+        best = recommended_point(self.graph, self.seen, self.recommend_depth)
+        if best is None:
+            return None
+        point, normal = self.map.points[best], self.map.normals[best]
+        pose = facing_poses(point[None], normal[None], self.map.bounds, self.recommend_standoff)[0]
+        if sonar_cone_visible(point[None], normal[None], pose, self.cone)[0]:
+            return pose
+        fan = fan_poses(point, normal, self.map.bounds, 0.95 * self.cone.range, 0.9 * self.cone.max_incidence)
+        fan = fan[sonar_cone_visible(point[None], normal[None], fan, self.cone)[:, 0]]
+        return fan[np.argmax(self.new_points(fan))] if len(fan) else pose

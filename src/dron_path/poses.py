@@ -36,10 +36,15 @@ def quaternion_from_yaw(yaw):
     return np.array([0.0, 0.0, sin(yaw / 2.0), cos(yaw / 2.0)])
 
 
-def inset_bounds(bounds, clearance):
-    """``bounds`` (4 x [min, max]) with x and y moved ``clearance`` [m] inward and z's top lowered by
-    it: where a drone's hull of that half-width fits clear of the walls and their tops."""
+def inset_bounds(bounds, clearance, min_height=0.0):
+    """``bounds`` (4 x [min, max]) with x and y moved ``clearance`` [m] inward, z's top lowered by it
+    and z's bottom raised to ``min_height`` [m]: where a drone's hull of that half-width fits clear of
+    the walls and their tops, high enough to fly (and to see the floor's codes)."""
     inset = np.array(bounds, dtype=float)
     inset[:2] += [clearance, -clearance]
     inset[2, 1] -= clearance
+    inset[2, 0] = max(inset[2, 0], float(min_height))
+    if np.any(inset[:, 0] > inset[:, 1]):
+        raise ValueError(f"clearance {clearance} m and min_height {min_height} m leave no room in "
+                         f"{np.asarray(bounds).tolist()}")
     return inset

@@ -37,17 +37,38 @@ def unseen_patch_sizes(graph, seen, depth=10):
     return counts
 
 
+def recommended_point(graph, seen, depth=10):
+    """§4.4.4's choice: the index of the unseen point with the largest unseen patch, or None."""
+    counts = unseen_patch_sizes(graph, seen, depth)
+    if counts.max() < 0:
+        return None
+    return int(np.argmax(counts))  # first of the highest, as the thesis's strict '<' keeps it
+
+
 def recommend_pose(points, normals, seen, graph, bounds, depth=10, standoff=1.0):
     """The §4.4.4 pose (x, y, z, yaw) facing the unseen point with the largest unseen patch.
 
     Returns None when every point is seen.  The pose is ``standoff`` metres out along the point's
     normal at the point's height, yaw facing the point, clipped into ``bounds`` (4 x [min, max]).
     """
-    counts = unseen_patch_sizes(graph, seen, depth)
-    if counts.max() < 0:
+    best = recommended_point(graph, seen, depth)
+    if best is None:
         return None
-    best = int(np.argmax(counts))  # first of the highest, as the thesis's strict '<' keeps it
     return facing_poses(points[best:best + 1], normals[best:best + 1], bounds, standoff)[0]
+
+
+def fan_poses(point, normal, bounds, reach, spread, standoffs=6, bearings=9, heights=5):
+    """Poses around ``point`` facing it, clipped into ``bounds``: ``standoffs`` distances from 0.5 m to
+    ``reach`` [m], ``bearings`` directions within ``spread`` [rad] of its normal, at ``heights``
+    levels across the bounds' z range and at the point's own height.  Returns (K, 4)."""
+    distance = np.linspace(0.5, reach, standoffs)
+    along = np.arctan2(normal[1], normal[0]) + np.linspace(-spread, spread, bearings)
+    z = np.append(np.linspace(bounds[2, 0], bounds[2, 1], heights), np.clip(point[2], *bounds[2]))
+    d, b, h = (grid.ravel() for grid in np.meshgrid(distance, along, z, indexing="ij"))
+    poses = np.column_stack([point[0] + d * np.cos(b), point[1] + d * np.sin(b), h, b + np.pi])
+    poses = clip_pose(poses, bounds)
+    poses[:, 3] = np.arctan2(point[1] - poses[:, 1], point[0] - poses[:, 0])  # face it from where it landed
+    return clip_pose(poses, bounds)
 
 
 def facing_poses(points, normals, bounds, standoff=1.0):
