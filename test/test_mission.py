@@ -25,14 +25,18 @@ def free_port():
         return probe.getsockname()[1]
 
 
-def roslaunch(*args, timeout):
-    """Run roslaunch with ``args`` against a master of its own; returns (completed process, env)."""
+def own_master():
+    """(roslaunch command start, env) for a roslaunch with a master of its own on a free port."""
     if shutil.which("roslaunch") is None:
         pytest.skip("no roslaunch")
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    done = subprocess.run(["roslaunch", "-p", str(port), *args], env=env, capture_output=True, text=True,
-                          timeout=timeout)
+    return ["roslaunch", "-p", str(port)], dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+
+
+def roslaunch(*args, timeout):
+    """Run roslaunch with ``args`` against a master of its own; returns (completed process, env)."""
+    command, env = own_master()
+    done = subprocess.run([*command, *args], env=env, capture_output=True, text=True, timeout=timeout)
     assert "optimizer: done" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
     return done, env
 
@@ -86,11 +90,8 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
 
 def test_stopped_mission_keeps_its_record(tmp_path):
     """Ctrl-C during the flight: the cycles flown so far, the summary and the plot are written."""
-    if shutil.which("roslaunch") is None:
-        pytest.skip("no roslaunch")
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    mission = subprocess.Popen(["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=greedy",
+    command, env = own_master()
+    mission = subprocess.Popen([*command, "dron_path", "mission.launch", "method:=greedy",
                                 "real_time_factor:=0", "record:=false", f"results_dir:={tmp_path}"],
                                env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:

@@ -65,8 +65,8 @@ def fan_poses(point, normal, bounds, reach, spread, standoffs=6, bearings=9, hei
     along = np.arctan2(normal[1], normal[0]) + np.linspace(-spread, spread, bearings)
     z = np.append(np.linspace(bounds[2, 0], bounds[2, 1], heights), np.clip(point[2], *bounds[2]))
     d, b, h = (grid.ravel() for grid in np.meshgrid(distance, along, z, indexing="ij"))
-    poses = np.column_stack([point[0] + d * np.cos(b), point[1] + d * np.sin(b), h, b + np.pi])
-    poses = clip_pose(poses, bounds)
+    poses = np.column_stack([point[0] + d * np.cos(b), point[1] + d * np.sin(b), h, np.zeros_like(d)])
+    poses[:, :3] = np.clip(poses[:, :3], bounds[:3, 0], bounds[:3, 1])
     poses[:, 3] = np.arctan2(point[1] - poses[:, 1], point[0] - poses[:, 0])  # face it from where it landed
     return clip_pose(poses, bounds)
 
