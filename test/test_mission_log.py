@@ -21,6 +21,8 @@ def test_summary_and_files(tmp_path):
     assert (summary["cycles_to_25"], summary["cycles_to_50"], summary["cycles_to_100"]) == (1, 2, 3)
     assert summary["path_m"] == pytest.approx(2.0) and summary["path_truth_m"] is None
     assert summary["sim_seconds"] == 30.0 and summary["failed_goals"] == 0
+    # wall time ends with the last cycle too, however long after it the summary is written
+    assert summary["wall_seconds"] == pytest.approx(log.wall_end - log.wall_start, abs=0.1)
     folder = log.write(tmp_path / "run")
     rows = list(csv.DictReader(open(folder / "cycles.csv")))
     assert len(rows) == 3 and rows[1]["reached_x"] == "3.5" and rows[0]["truth_x"] == "nan"

@@ -2,7 +2,7 @@
 
 Rows hold the pose planned, the pose reached (the estimate the map was marked from), the ground
 truth when known, the points new, the coverage and the simulated time; the summary gives cycles
-to 25/50/75/100 %, sim and wall time, and the path flown.
+to 25/50/75/100 %, sim and wall time (both from the start to the last cycle), and the path flown.
 """
 
 import csv
@@ -39,9 +39,11 @@ class MissionLog:
     cycles: list = field(default_factory=list)
     wall_start: float = field(default_factory=time.monotonic)
     sim_start: float = 0.0
+    wall_end: float = None  # monotonic time of the last cycle's end
 
     def add(self, cycle):
         self.cycles.append(cycle)
+        self.wall_end = time.monotonic()
 
     def summary(self):
         """The mission's figures as a flat dict."""
@@ -49,7 +51,8 @@ class MissionLog:
         reached = [c.reached for c in self.cycles]
         truth = [c.truth for c in self.cycles if np.all(np.isfinite(c.truth))]
         sim_seconds = (self.cycles[-1].sim_time - self.sim_start) if self.cycles else 0.0
-        wall_seconds = time.monotonic() - self.wall_start
+        # both to the last cycle, so a stopped mission's real-time factor is not diluted by the stop
+        wall_seconds = (self.wall_end - self.wall_start) if self.cycles else 0.0
         figures = {"map": self.map_name, "method": self.method, "cycles": len(self.cycles),
                    "coverage": coverages[-1] if coverages else 0.0,
                    "sim_seconds": round(sim_seconds, 1), "wall_seconds": round(wall_seconds, 1),
