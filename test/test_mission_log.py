@@ -20,6 +20,7 @@ def test_summary_and_files(tmp_path):
     assert summary["cycles"] == 3 and summary["coverage"] == 1.0
     assert (summary["cycles_to_25"], summary["cycles_to_50"], summary["cycles_to_100"]) == (1, 2, 3)
     assert summary["path_m"] == pytest.approx(2.0) and summary["path_truth_m"] is None
+    assert summary["estimate_error_median_m"] is None  # no ground truth, no localization error
     assert summary["sim_seconds"] == 30.0 and summary["failed_goals"] == 0
     # wall time ends with the last cycle too, however long after it the summary is written
     assert summary["wall_seconds"] == pytest.approx(log.wall_end - log.wall_start, abs=0.1)
@@ -30,6 +31,7 @@ def test_summary_and_files(tmp_path):
     # the per-cycle rewrite skips the plot and keeps the rows
     log.add(MissionCycle(4, "recommended", "aborted (time limit)", np.zeros(4), np.zeros(4), np.zeros(4), 0, 1.0, 60.0))
     log.write(tmp_path / "quick", plot=False)
+    assert log.summary()["estimate_error_max_m"] == 0.0  # cycle 4's truth is its estimate
     assert len(list(csv.DictReader(open(tmp_path / "quick" / "cycles.csv")))) == 4
     assert not (tmp_path / "quick" / "coverage.png").exists()
 
@@ -56,3 +58,16 @@ def test_propose_and_observe_split_a_cycle():
     assert kind == "cardinal" and evaluations > 0 and coverage.fraction == 0.0  # nothing marked yet
     optimization.observe(0)                                                    # a stalled cycle ...
     assert optimization.next_start()[1] == "recommended"                        # ... recommends next
+
+
+def test_estimate_errors_against_ground_truth():
+    log = MissionLog("square", "setcover", np.zeros(4))
+    for index, error in enumerate([0.1, 0.2, 0.4]):
+        reached = np.array([1.0, 1.0, 1.0, 0.0])
+        log.add(MissionCycle(index + 1, "setcover", "succeeded", reached, reached, reached + [0.0, error, 0.0, 0.5],
+                             10, 0.1 * (index + 1), 10.0 * index))
+    log.add(MissionCycle(4, "setcover", "succeeded", np.ones(4), np.ones(4), np.full(4, np.nan), 0, 0.5, 40.0))
+    summary = log.summary()  # the cycle without truth is left out; yaw does not count
+    assert summary["estimate_error_median_m"] == pytest.approx(0.2)
+    assert summary["estimate_error_max_m"] == pytest.approx(0.4)
+    assert 0.2 < summary["estimate_error_p95_m"] < 0.4

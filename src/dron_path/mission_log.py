@@ -2,7 +2,8 @@
 
 Rows hold the pose planned, the pose reached (the estimate the map was marked from), the ground
 truth when known, the points new, the coverage and the simulated time; the summary gives cycles
-to 25/50/75/100 %, sim and wall time (both from the start to the last cycle), and the path flown.
+to 25/50/75/100 %, sim and wall time (both from the start to the last cycle), the path flown, and
+how far the estimate was from the ground truth at the cycles' ends.
 """
 
 import csv
@@ -12,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dron_path.error_stats import position_errors
 from dron_path.optimization import cycles_to_reach
 from dron_path.tour import path_length
 
@@ -60,9 +62,21 @@ class MissionLog:
                    "path_m": round(path_length(np.vstack([self.start_pose] + reached)), 2) if reached else 0.0,
                    "path_truth_m": round(path_length(np.vstack([self.start_pose] + truth)), 2) if truth else None,
                    "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles)}
+        figures.update(self._estimate_errors())
         for level, reached_at in zip(LEVELS, cycles_to_reach(coverages, LEVELS)):
             figures[f"cycles_to_{int(level * 100)}"] = reached_at
         return figures
+
+    def _estimate_errors(self):
+        """Median, 95th percentile and max [m] of the estimate's distance from the ground truth at the
+        cycles' ends (None without a simulator): how well the localization held over the mission."""
+        pairs = [(c.reached[:3], c.truth[:3]) for c in self.cycles if np.all(np.isfinite(c.truth))]
+        if not pairs:
+            return {"estimate_error_median_m": None, "estimate_error_p95_m": None, "estimate_error_max_m": None}
+        errors = position_errors(*map(np.array, zip(*pairs)))
+        return {"estimate_error_median_m": round(float(np.median(errors)), 3),
+                "estimate_error_p95_m": round(float(np.percentile(errors, 95)), 3),
+                "estimate_error_max_m": round(float(errors.max()), 3)}
 
     def write(self, folder, plot=True):
         """cycles.csv, summary.csv and (with ``plot``) coverage.png under ``folder``; returns the folder.
