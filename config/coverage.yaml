@@ -17,6 +17,10 @@ flight_margin:         # the optimizer node plans with a cone this much smaller 
   min_height: 0.5      # goals are flown at least this high [m] (the thesis's bounds reach the floor, where
                        #     the bottom camera sees no whole code and the estimate drifts); the optimizer
                        #     plans inside these flight bounds, so its poses are flown as planned
+mission:               # the optimizer node's flight around the cycles [s of ROS time]
+  goal_timeout: 180.0  # a goal (its route's poses) still running after this is cancelled, the next one planned
+  takeoff_timeout: 60.0  # the mission fails when the drone has not taken off by then
+  land_timeout: 30.0   # land is requested until navdata says landed, or for this long
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]
