@@ -42,6 +42,32 @@ def test_stalled_cycle_switches_to_recommend_pose():
     assert kind == "recommended" and cov.new_points(start) > 0
 
 
+def test_a_recommended_view_that_saw_nothing_is_not_asked_for_again():
+    """Flown, a recommended pose reached within the tolerance can miss its point; asking for the
+    same view again would repeat forever (a Powell mission did, 99.9 % covered).  The failed point
+    waits for the others, and its next turn takes its next view."""
+    cov = Coverage(load_map("square"))
+    cov.seen[:] = True
+    cov.seen[[3000, 7000]] = False                  # one point on wall 2 (x = 5), one on wall 4 (x = 0)
+    cov.assign_seen(cov.seen)
+    po = PoseOptimization(cov, "Powell", maxiter=1)
+    starts = []
+    for _ in range(4):
+        po._stalled = True
+        start, kind = po.next_start()
+        assert kind == "recommended" and cov.new_points(start) > 0
+        starts.append((po._recommended_point, start))
+        po.observe(0)                               # the drone saw nothing from there
+    points = [point for point, _ in starts]
+    assert points[0] != points[1] and sorted(points[:2]) == sorted(points[2:])  # taken in turn
+    assert not np.allclose(starts[0][1], starts[2][1])  # the second try at a point is another view
+    assert po.view_failures[[3000, 7000]].tolist() == [2, 2]
+    po._stalled = True
+    po.next_start()
+    po.observe(3)                                   # a view that saw something is no failure
+    assert po.view_failures.sum() == 4
+
+
 def test_unknown_method_and_bad_maxiter_are_refused():
     cov = Coverage(load_map("square"))
     with pytest.raises(ValueError, match="unknown method 'Simplex'"):

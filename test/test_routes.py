@@ -46,6 +46,16 @@ def test_goals_in_walls_or_outside_are_moved_into_free_space():
     assert wall_distance(near_wall[None], room.walls)[0] >= 0.3
 
 
+@pytest.mark.parametrize("name, start, goal", [("square", [2.5, 2.5], [0.3, 1.0]),  # straight
+                                               ("L", [5.0, 1.2], [0.3, 4.7])])      # around the corner
+def test_a_goal_on_the_clearance_edge_is_flown_as_planned(name, start, goal):
+    # the flight bounds put goals exactly 0.3 m from a wall; their 0.1 m cells' centres are nearer
+    # (0.25 m) and not free, which once moved every such goal 5-7 cm and out of its planned view
+    _, space = free_space(name)
+    assert space.is_free(np.array([goal]))[0]
+    assert np.array_equal(space.route(start, goal)[-1], goal)
+
+
 def test_route_poses_face_along_their_legs_and_end_on_the_goal():
     _, space = free_space("H")
     poses = route_poses(space, [2.0, 2.5, 1.0, 0.0], [7.0, 1.0, 1.5, 2.0])

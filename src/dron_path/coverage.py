@@ -81,20 +81,33 @@ class Coverage:
             self._graph = neighbour_graph(self.map.points)
         return self._graph
 
-    def recommend(self):
+    def recommend(self, failures=None):
         """The §4.4.4 pose facing the largest unseen patch, or None when all is seen.
 
         When the bounds clip that pose so that it no longer sees its own point (a drone kept 0.3 m
         off the walls cannot stand in front of a corner), the pose of a fan around the point that
         sees it and the most other unseen points is taken instead; the thesis's bounds, which reach
-        the walls, rarely need it."""
-        best = recommended_point(self.graph, self.seen, self.recommend_depth)
+        the walls, rarely need it.  ``failures``: see ``recommend_view``."""
+        view = self.recommend_view(failures)
+        return None if view is None else view[1]
+
+    def recommend_view(self, failures=None):
+        """(point index, pose) of ``recommend``, or None when all is seen.
+
+        ``failures`` (N,) counts, per point, the recommended views flown that saw nothing (a pose
+        reached within the flight tolerance can miss a point on the cone's edge).  The point is
+        chosen among those with the fewest, and its k-th failure moves on to its k-th next view:
+        §4.4.4's pose when it sees the point, then the fan's poses by how many unseen points they see."""
+        best = recommended_point(self.graph, self.seen, self.recommend_depth, failures)
         if best is None:
             return None
         point, normal = self.map.points[best], self.map.normals[best]
         pose = facing_poses(point[None], normal[None], self.map.bounds, self.recommend_standoff)[0]
-        if sonar_cone_visible(point[None], normal[None], pose, self.cone)[0]:
-            return pose
+        attempt = 0 if failures is None else int(failures[best])
+        sees_point = sonar_cone_visible(point[None], normal[None], pose, self.cone)[0]
+        if sees_point and attempt == 0:
+            return best, pose
         fan = fan_poses(point, normal, self.map.bounds, 0.95 * self.cone.range, 0.9 * self.cone.max_incidence)
         fan = fan[sonar_cone_visible(point[None], normal[None], fan, self.cone)[:, 0]]
-        return fan[np.argmax(self.new_points(fan))] if len(fan) else pose
+        views = np.vstack([pose[None]] * bool(sees_point) + [fan[np.argsort(-self.new_points(fan), kind="stable")]])
+        return best, (views[attempt % len(views)] if len(views) else pose)

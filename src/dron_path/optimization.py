@@ -125,6 +125,8 @@ class PoseOptimization(CycleLoop):
         self.start_poses = thesis_start_poses(coverage.map.bounds) if start_poses is None else np.asarray(start_poses, float)
         self._next_cardinal = 0
         self._stalled = False
+        self.view_failures = np.zeros(len(coverage.seen), dtype=int)  # per point: recommended views that saw nothing
+        self._recommended_point = None
         self._evaluations = 0
         self._best = (np.inf, None)
 
@@ -154,9 +156,11 @@ class PoseOptimization(CycleLoop):
 
     def next_start(self):
         """(start pose, kind): recommend_pose after a stalled cycle, else the next cardinal pose."""
+        self._recommended_point = None
         if self._stalled:
-            recommended = self.coverage.recommend()
-            if recommended is not None:
+            view = self.coverage.recommend_view(self.view_failures)
+            if view is not None:
+                self._recommended_point, recommended = view
                 return recommended, "recommended"
         start = self.start_poses[self._next_cardinal % len(self.start_poses)]
         self._next_cardinal += 1
@@ -184,8 +188,11 @@ class PoseOptimization(CycleLoop):
         return pose, start, kind, evaluations
 
     def observe(self, new_points):
-        """A cycle gaining less than ``margin`` of the map makes the next start recommend_pose."""
+        """A cycle gaining less than ``margin`` of the map makes the next start recommend_pose; a
+        recommended cycle that saw nothing (flown, not reached exactly) counts against its point."""
         self._stalled = new_points < self.margin * len(self.coverage.seen)
+        if new_points == 0 and self._recommended_point is not None:
+            self.view_failures[self._recommended_point] += 1
 
 
 def cycles_to_reach(coverages, levels=(0.25, 0.5, 0.75, 1.0)):

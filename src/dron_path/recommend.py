@@ -37,11 +37,19 @@ def unseen_patch_sizes(graph, seen, depth=10):
     return counts
 
 
-def recommended_point(graph, seen, depth=10):
-    """§4.4.4's choice: the index of the unseen point with the largest unseen patch, or None."""
+def recommended_point(graph, seen, depth=10, failures=None):
+    """§4.4.4's choice: the index of the unseen point with the largest unseen patch, or None.
+
+    ``failures`` (N,) counts the views of each point that saw nothing when flown; when given, the
+    choice is among the unseen points with the fewest, so a point the drone failed to see waits
+    until the others have had as many tries (without it a flown mission can ask for the same view
+    forever).  Offline every recommended view is reached exactly and no count grows."""
     counts = unseen_patch_sizes(graph, seen, depth)
     if counts.max() < 0:
         return None
+    if failures is not None:
+        unseen = counts >= 0
+        counts = np.where(unseen & (failures == failures[unseen].min()), counts, -1)
     return int(np.argmax(counts))  # first of the highest, as the thesis's strict '<' keeps it
 
 

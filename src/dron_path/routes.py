@@ -37,7 +37,8 @@ class FreeSpace:
         self.shape = (max(int(np.ceil((x1 - x0) / resolution)), 1), max(int(np.ceil((y1 - y0) / resolution)), 1))
         ix, iy = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         self.centres = self.origin + (np.stack([ix.ravel(), iy.ravel()], axis=1) + 0.5) * self.resolution
-        self.free = inside_room(self.centres, list(walls), clearance).reshape(self.shape)
+        self.walls, self.clearance = list(walls), float(clearance)
+        self.free = inside_room(self.centres, self.walls, clearance).reshape(self.shape)
         if not self.free.any():
             raise ValueError(f"no free space {clearance} m from the walls at {resolution} m resolution")
         self.graph = self._grid_graph()
@@ -65,10 +66,14 @@ class FreeSpace:
         return cells, on_grid
 
     def is_free(self, xy):
-        """Which points (N, 2) lie in a free cell."""
-        cells, on_grid = self._cells(xy)
-        free = np.zeros(len(cells), dtype=bool)
-        free[on_grid] = self.free[cells[on_grid, 0], cells[on_grid, 1]]
+        """Which points (N, 2) lie on the grid, inside the walls and ``clearance`` from them.
+
+        Tested on the points themselves, not their cells: a goal exactly ``clearance`` from a wall
+        (the flight bounds' edge) is free, though its cell's centre may not be."""
+        xy = np.atleast_2d(np.asarray(xy, dtype=float))
+        _, on_grid = self._cells(xy)
+        free = np.zeros(len(xy), dtype=bool)
+        free[on_grid] = inside_room(xy[on_grid], self.walls, self.clearance - 1e-9)
         return free
 
     def nearest_free(self, xy):
@@ -76,8 +81,15 @@ class FreeSpace:
         xy = np.asarray(xy, dtype=float)
         if self.is_free(xy[None])[0]:
             return xy
-        free = self.centres[self.free.ravel()]
-        return free[np.argmin(np.sum((free - xy) ** 2, axis=1))]
+        return self.centres[self._nearest_free_cell(xy)]
+
+    def _nearest_free_cell(self, xy):
+        """Flat index of the free cell holding ``xy``, or of the free cell nearest to it."""
+        cell, on_grid = self._cells(xy)
+        if on_grid[0] and self.free[tuple(cell[0])]:
+            return int(np.ravel_multi_index(cell[0], self.shape))
+        free = np.flatnonzero(self.free.ravel())
+        return int(free[np.argmin(np.sum((self.centres[free] - xy) ** 2, axis=1))])
 
     def segment_free(self, start, end):
         """True when the straight segment from ``start`` to ``end`` stays in free space."""
@@ -94,8 +106,7 @@ class FreeSpace:
         start, goal = self.nearest_free(start), self.nearest_free(goal)
         if self.segment_free(start, goal):
             return goal[None]
-        (first, last), _ = self._cells(np.stack([start, goal]))
-        first, last = np.ravel_multi_index(first, self.shape), np.ravel_multi_index(last, self.shape)
+        first, last = self._nearest_free_cell(start), self._nearest_free_cell(goal)
         distance, previous = dijkstra(self.graph, indices=first, return_predecessors=True)
         if not np.isfinite(distance[last]):
             raise NoRoute(f"no free path from {np.round(start, 2).tolist()} to {np.round(goal, 2).tolist()}")
