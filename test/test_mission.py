@@ -54,6 +54,8 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     for topic in ("/odometry/filtered", "/ground_truth/state", "/ardrone/navdata", "/points_acomulador/coverage",
                   "/optimizer/poses", "/tf", "/landmark_odom"):
         assert topic in topics, f"{topic} not in the bag: {sorted(topics)}"
+    assert "/clock" not in topics              # rosbag play --clock makes it from the bag's sim-time stamps
+    assert bag.get_end_time() < 1e6            # ... which they are
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
     assert 4 in states or 3 in states          # it flew ...
     assert states[-1] == 2                     # ... and the bag ends with it landed
