@@ -109,5 +109,7 @@ class Coverage:
             return best, pose
         fan = fan_poses(point, normal, self.map.bounds, 0.95 * self.cone.range, 0.9 * self.cone.max_incidence)
         fan = fan[sonar_cone_visible(point[None], normal[None], fan, self.cone)[:, 0]]
-        views = np.vstack([pose[None]] * bool(sees_point) + [fan[np.argsort(-self.new_points(fan), kind="stable")]])
+        views = fan[np.argsort(-self.new_points(fan), kind="stable")]
+        if sees_point:
+            views = np.vstack([pose, views])
         return best, (views[attempt % len(views)] if len(views) else pose)
