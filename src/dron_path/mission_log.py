@@ -10,6 +10,7 @@ import csv
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 
@@ -41,7 +42,7 @@ class MissionLog:
     cycles: list = field(default_factory=list)
     wall_start: float = field(default_factory=time.monotonic)
     sim_start: float = 0.0
-    wall_end: float = None  # monotonic time of the last cycle's end
+    wall_end: Optional[float] = None  # monotonic time of the last cycle's end
 
     def add(self, cycle):
         self.cycles.append(cycle)
