@@ -22,6 +22,10 @@ SYSTEM_PY := /usr/bin/python3
 # sees Debian's ROS modules, must come before pyenv's python3 on PATH.
 export PATH := $(VENV)/bin:$(PATH)
 export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
+# Nodes advertise and bind to this address: loopback unless a user opens the graph
+# (make mission ROS_IP=<this machine's LAN address>, README "The ROS graph").
+ROS_IP ?= 127.0.0.1
+export ROS_IP
 ROS := source $(DEVEL)/setup.bash &&
 
 BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv action/*.action src/*.cpp)
@@ -69,14 +73,23 @@ unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
 	$(ROS) python -m pytest test -q --junitxml=$(TEST_OUT)/pytest.xml
 
+# Every .test file runs, whatever the one before it did; the failing ones are named at the end.
 rostest: $(STAMPS)/build
-	@shopt -s nullglob; for t in test/*.test; do \
+	@shopt -s nullglob; failed=(); for t in test/*.test; do \
 	  echo "rostest $$t"; \
-	  $(ROS) rostest dron_path $$(basename $$t) || exit 1; \
-	done
+	  $(ROS) rostest dron_path $$(basename $$t) || failed+=("$$t"); \
+	done; \
+	if [ $${#failed[@]} -gt 0 ]; then echo "rostest failed: $${failed[*]}"; exit 1; fi
 
-test: lint unit-test rostest
-	@python tools/test_summary.py $(TEST_OUT)
+# lint, the unit tests and every rostest all run; then one summary counts every test, and the
+# target fails if any part failed.
+test: $(STAMPS)/build
+	@status=0; \
+	$(MAKE) --no-print-directory lint || { echo "lint failed"; status=1; }; \
+	$(MAKE) --no-print-directory unit-test || status=1; \
+	$(MAKE) --no-print-directory rostest || status=1; \
+	python tools/test_summary.py $(TEST_OUT) || status=1; \
+	exit $$status
 
 bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench_sonar
@@ -86,9 +99,14 @@ bench: $(STAMPS)/build
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.
+# The graph is closed: a master of its own on a free port, and every node (rospy and roscpp) bound
+# to the loopback interface, so neither another shell's `rosnode kill -a` nor a host on the network
+# reaches the flying drone.  ROS 1 has no authentication; the README says how to open it for a LAN.
 mission: $(STAMPS)/build
 	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
-	  $(ROS) roslaunch dron_path mission.launch results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
+	  port=$$(python tools/free_port.py) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \
+	  $(ROS) ROS_MASTER_URI=http://$(ROS_IP):$$port roslaunch -p $$port dron_path mission.launch \
+	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
 	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png
 
 clean:

@@ -30,7 +30,42 @@ def own_master():
     if shutil.which("roslaunch") is None:
         pytest.skip("no roslaunch")
     port = free_port()
-    return ["roslaunch", "-p", str(port)], dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    return ["roslaunch", "-p", str(port)], dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+                                                 ROS_IP="127.0.0.1")
+
+
+def process_tree(pid):
+    """``pid`` and every process below it (from /proc's children lists)."""
+    tree, todo = [], [pid]
+    while todo:
+        current = todo.pop()
+        tree.append(current)
+        for children in Path(f"/proc/{current}/task").glob("*/children"):
+            try:
+                todo += [int(child) for child in children.read_text().split()]
+            except OSError:  # the process ended meanwhile
+                pass
+    return tree
+
+
+def listening_addresses(pids):
+    """The local IP addresses (hex, as /proc/net/tcp* writes them) of the TCP sockets ``pids`` listen on."""
+    inodes = set()
+    for pid in pids:
+        for fd in Path(f"/proc/{pid}/fd").glob("*"):
+            try:
+                target = os.readlink(fd)
+            except OSError:
+                continue
+            if target.startswith("socket:["):
+                inodes.add(target[8:-1])
+    addresses = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[3] == "0A" and fields[9] in inodes:  # 0A: LISTEN
+                addresses.add(fields[1].split(":")[0])
+    return addresses
 
 
 def roslaunch(*args, timeout):
@@ -104,12 +139,16 @@ def test_stopped_mission_keeps_its_record(tmp_path):
                 break
             time.sleep(1.0)
         assert mission.poll() is None, "the mission ended before it was stopped"
+        # a closed graph: the master and every node (rospy and roscpp) listen on loopback only
+        addresses = listening_addresses(process_tree(mission.pid))
+        assert addresses and addresses <= {"0100007F", "00000000000000000000000001000000"}, addresses
         mission.send_signal(signal.SIGINT)
         output, _ = mission.communicate(timeout=60)
     finally:
         if mission.poll() is None:
             mission.kill()
     assert "optimizer: stopped" in output, output[-3000:]
+    assert "Traceback" not in output, output[output.index("Traceback") - 500:][:3000]  # clean shutdown
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
     assert int(summary["cycles"]) >= 2 and 0 < float(summary["coverage"]) < 1
     assert (tmp_path / "coverage.png").stat().st_size > 0

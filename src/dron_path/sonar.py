@@ -4,6 +4,11 @@ A point is seen from pose (x, y, z, yaw) when it lies in the cone whose apex is 
 axis is the heading and whose half-angle and range are the sonar's, and when the sonar meets its
 surface nearly head-on: the angle between the point's normal and the heading is within
 ``max_incidence`` of 180° (echoes from glancing surfaces do not return, §4.4.3.2).
+
+Boundaries are inclusive, within ``BOUNDARY_TOLERANCE``: a point on the cone's surface, at its
+range or at the incidence limit counts as seen.  The thesis's grids put many points exactly there
+(a heading at 45° to a wall, a pose 3 m from a column), where the last bit of cos and sin, which
+differs between yaw and yaw + 2 pi, the quaternion round trip and CPUs' SIMD paths, would decide.
 """
 
 from dataclasses import dataclass
@@ -14,6 +19,13 @@ import numpy as np
 # Pose x point elements per vectorised block: small enough for the temporaries to stay in cache
 # (measured here: 1,000 poses x 10,000 points take 0.7 s in 2M-element blocks, 0.08 s in 50k).
 _BLOCK_ELEMENTS = 50_000
+
+# How far past a limit a point still counts as seen: metres for the range, cosines for the
+# incidence, m^2 for the cone inequality (magnitudes up to ~10).  Rounding errors of the pose's
+# cos/sin and of the products are ~1e-15 (measured: at most 4e-16 between yaw and yaw + 2 pi over
+# the thesis's maps), so 1e-9 decides every boundary case the same way with a wide margin, and
+# moves a true boundary by a nanometre.  The apex is excluded: a point must lie ahead of the drone.
+BOUNDARY_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -34,9 +46,14 @@ class SonarCone:
 
     @classmethod
     def from_params(cls, params):
-        """Build from a mapping with ``half_angle``, ``range``, ``max_incidence`` (any subset)."""
-        known = {k: float(params[k]) for k in ("half_angle", "range", "max_incidence") if k in params}
-        return cls(**known)
+        """Build from a mapping with ``half_angle``, ``range``, ``max_incidence`` (any subset).
+
+        Raises ValueError naming an unknown key (a misspelt key would silently keep a default)."""
+        fields = ("half_angle", "range", "max_incidence")
+        unknown = sorted(set(params) - set(fields))
+        if unknown:
+            raise ValueError(f"unknown sonar parameter(s) {unknown}; expected any of {list(fields)}")
+        return cls(**{k: float(params[k]) for k in fields if k in params})
 
     def shrunk(self, distance=0.0, angle=0.0):
         """A cone ``distance`` [m] shorter and ``angle`` [rad] narrower (half-angle and incidence):
@@ -68,7 +85,7 @@ def _visible_block(points, normals, poses, cone):
     # incidence first, it needs no translation: angle(normal, heading) within max_incidence of 180°
     visible = normals[:, 0] * cos_yaw
     visible += normals[:, 1] * sin_yaw
-    visible = visible < -cos(cone.max_incidence)
+    visible = visible <= BOUNDARY_TOLERANCE - cos(cone.max_incidence)
     # the point in the drone's frame (§3.8.1): `along` the heading, `across` it, and dz; the rotation
     # of the fixed points is done before subtracting the rotated drone position, one op fewer each
     along = points[:, 0] * cos_yaw
@@ -82,9 +99,10 @@ def _visible_block(points, normals, poses, cone):
     np.multiply(across, across, out=across)
     across += np.multiply(dz, dz, out=dz)
     across *= cos(cone.half_angle) ** 2
-    visible &= (along > 0) & (along < cone.range)
+    visible &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + BOUNDARY_TOLERANCE)
     np.multiply(along, along, out=along)
     along *= sin(cone.half_angle) ** 2
+    along += BOUNDARY_TOLERANCE
     visible &= across <= along
     return visible
 
