@@ -66,8 +66,11 @@ $(STAMPS)/build: $(STAMPS)/venv $(BUILD_INPUTS)
 	  > $(CMAKE_DIR)/build.log 2>&1 || { tail -n 40 $(CMAKE_DIR)/build.log; exit 1; }
 	@touch $@
 
+# catkin_lint for the package's build files, ruff (ruff.toml) for every Python file: the nodes and
+# scripts have no .py suffix, so they are named.
 lint: $(STAMPS)/build
 	$(ROS) catkin_lint -W2 --strict --ignore package_path_name $(ROOT)
+	ruff check src test tools nodes/* scripts/*
 
 unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
@@ -92,10 +95,10 @@ test: $(STAMPS)/build
 	exit $$status
 
 bench: $(STAMPS)/build
-	$(ROS) python -m dron_path.bench_sonar
-	$(ROS) python -m dron_path.bench_simulator
-	$(ROS) python -m dron_path.bench_coverage --out $(RESULTS)/bench $(BENCH_ARGS)
-	$(ROS) python -m dron_path.bench_planners --out $(RESULTS)/bench
+	$(ROS) python -m dron_path.bench.sonar
+	$(ROS) python -m dron_path.bench.simulator
+	$(ROS) python -m dron_path.bench.coverage --out $(RESULTS)/bench $(BENCH_ARGS)
+	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.

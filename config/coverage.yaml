@@ -1,4 +1,4 @@
-# The offline coverage experiment of the thesis's chapter 5 (python -m dron_path.bench_coverage).
+# The offline coverage experiment of the thesis's chapter 5 (python -m dron_path.bench.coverage).
 sonar:
   half_angle: 0.2617993877991494    # cone half-angle [rad] (15 deg, §4.4.1 theta)
   range: 3.0                        # cone height along the heading [m] (§4.4.1 h)
@@ -24,7 +24,7 @@ mission:               # the optimizer node's flight around the cycles [s of ROS
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]
-candidates:            # the candidate poses of the greedy and setcover planners (dron_path.candidates)
+candidates:            # the candidate poses of the greedy and setcover planners (dron_path.coverage.candidates)
   spacing: 0.25        # grid step in x and y [m]
   clearance: 0.3       # least distance from a wall [m]
   z_levels: [0.5, 1.0, 1.5, 2.0, 2.5]   # heights [m]

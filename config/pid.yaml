@@ -5,7 +5,7 @@ pid:                 # Table 4.13 (the text of §4.2.3 picks y p = 2.718 and z d
   z: {p: 7.422, i: 1.000, d: 0.018}    # height error [m] -> vertical speed fraction (the text picks d = 0)
   w: {p: 7.422, i: 0.0183, d: 0.018}   # heading error [rad] -> yaw rate fraction
 velocity_stage:      # x and y PIDs give velocity set-points, as tum_simulator (where Table 4.13 was tuned)
-                     # read cmd_vel; this stage turns them into tilt for the AR.Drone (dron_path.flight_phases)
+                     # read cmd_vel; this stage turns them into tilt for the AR.Drone (dron_path.control.flight_phases)
   max_speed: 1.0       # [m/s] cap on the set-point
   braking: 1.0         # [m/s^2] the set-point is also capped to sqrt(2 * braking * distance left)
   approach_gain: 1.0   # [1/s] ... and to approach_gain * distance left: a smooth last approach

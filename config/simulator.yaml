@@ -1,4 +1,4 @@
-# pybullet_bridge: the simulated AR.Drone 2.0 (dron_path.simulator).  SI units unless the key says
+# pybullet_bridge: the simulated AR.Drone 2.0 (dron_path.sim.simulator).  SI units unless the key says
 # otherwise; the `limits` keep ardrone_autonomy's own names and units so its launch values carry over.
 physics_rate: 200          # physics steps per simulated second [Hz]
 real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes

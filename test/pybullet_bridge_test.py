@@ -16,8 +16,8 @@ from std_msgs.msg import Empty
 from std_srvs.srv import Empty as EmptyService
 
 from dron_path.msg import Navdata
-from dron_path.qr_markers import parse_payload
 from dron_path.srv import CamSelect
+from dron_path.world.qr_markers import parse_payload
 
 LANDED, FLYING, HOVERING = 2, 3, 4
 

@@ -3,8 +3,8 @@ import csv
 
 import yaml
 
-from dron_path import bench_coverage
-from dron_path.experiment import load_config
+from dron_path.bench import coverage as bench_coverage
+from dron_path.planning.experiment import load_config
 
 
 def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
@@ -30,8 +30,8 @@ def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
 
 
 def test_simulator_bench_runs_each_kind_of_case():
-    from dron_path.bench_simulator import CONFIG, run_case
-    from dron_path.maps import load_map
+    from dron_path.bench.simulator import CONFIG, run_case
+    from dron_path.world.maps import load_map
 
     config = yaml.safe_load(CONFIG.read_text())
     factor, per_frame = run_case(load_map("square"), config, {"bottom": 20.0}, "planar", seconds=0.5)
@@ -41,7 +41,7 @@ def test_simulator_bench_runs_each_kind_of_case():
 
 
 def test_planners_bench_compares_with_powell_and_the_bound(tmp_path, capsys):
-    from dron_path.bench_planners import main
+    from dron_path.bench.planners import main
 
     config = load_config()
     config["optimizer"]["target"] = 0.25
@@ -57,9 +57,9 @@ def test_planners_bench_compares_with_powell_and_the_bound(tmp_path, capsys):
 def test_pid_tuning_flies_one_repetition_and_zeroes_later_terms():
     import yaml
 
-    from dron_path.flight_phases import FlightTolerances, VelocityStage
-    from dron_path.maps import load_map
-    from dron_path.pid_tuning import CONFIG_DIR, MOVES, fly_once, swept_gains
+    from dron_path.bench.pid_tuning import CONFIG_DIR, MOVES, fly_once, swept_gains
+    from dron_path.control.flight_phases import FlightTolerances, VelocityStage
+    from dron_path.world.maps import load_map
 
     pid = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
     gains = swept_gains(pid["pid"], "x", "p", 2.0)

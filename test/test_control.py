@@ -4,11 +4,11 @@ from math import pi, radians
 import numpy as np
 import pytest
 
+from dron_path.angles import wrap_angle
 from dron_path.ardrone import DroneState
-from dron_path.drone_commands import DroneCommander
-from dron_path.flight_phases import (FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config,
-                                     wrap_angle)
-from dron_path.pid import PID, PidGains
+from dron_path.control.drone_commands import DroneCommander
+from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
+from dron_path.control.pid import PID, PidGains
 
 TABLE_4_13 = {"x": {"p": 20.118, "i": 0.135, "d": 0.367}, "y": {"p": 0.367, "i": 7.389, "d": 0.049},
               "z": {"p": 7.422, "i": 1.0, "d": 0.018}, "w": {"p": 7.422, "i": 0.0183, "d": 0.018}}

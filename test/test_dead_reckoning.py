@@ -1,8 +1,8 @@
-"""simulador_odometry's formulas (dron_path.dead_reckoning)."""
+"""simulador_odometry's formulas (dron_path.localization.dead_reckoning)."""
 import numpy as np
 import pytest
 
-from dron_path.dead_reckoning import DeadReckoning, DeadReckoningNoise
+from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 
 
 def test_thesis_formulas_integrate_heading_frame_velocities():

@@ -1,13 +1,12 @@
-"""The EKF core (dron_path.ekf, ekf_measurements, localization) without ROS, and the conformance bag."""
+"""The EKF core (dron_path.localization.ekf, ekf_measurements, localization) without ROS, and the conformance bag."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from dron_path.ekf import STATE_SIZE, VX, X, YAW, Ekf, Measurement
-from dron_path.ekf_measurements import (covariance_matrix, imu_measurement, parse_config, pose_measurement,
-                                        twist_measurement)
-from dron_path.localization import LocalizationFilter
+from dron_path.localization.ekf import STATE_SIZE, VX, YAW, Ekf, Measurement, X
+from dron_path.localization.measurements import covariance_matrix, imu_measurement, parse_config, pose_measurement, twist_measurement
+from dron_path.localization.pipeline import LocalizationFilter
 
 BAG = Path(__file__).resolve().parent / "data" / "robot_localization_test2.bag"
 
@@ -148,7 +147,7 @@ def test_rejection_threshold_refuses_outliers_whole():
 
 
 def test_relative_differential_and_map_to_odom():
-    from dron_path.ekf_measurements import differential_twist, map_to_odom, relative_to
+    from dron_path.localization.measurements import differential_twist, map_to_odom, relative_to
 
     mask = parse_config([True] * 6 + [False] * 9)
     first = pose_measurement(0.0, (1, 1, 0), (0, 0, 0, 1), np.eye(6) * 0.01, mask)

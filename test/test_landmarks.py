@@ -1,9 +1,9 @@
-"""qr_marker's geometry (dron_path.landmarks) against a simulated view of a code."""
+"""qr_marker's geometry (dron_path.localization.landmarks) against a simulated view of a code."""
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from dron_path.landmarks import OBJECT_IN_WORLD, attitude_from_code, base_position, position_variance
+from dron_path.localization.landmarks import OBJECT_IN_WORLD, attitude_from_code, base_position, position_variance
 
 MOUNT_ROTATION = Rotation.from_euler("xyz", [np.pi, 0.0, np.pi / 2]).as_matrix()  # ardrone_base_bottomcam
 MOUNT_TRANSLATION = np.array([0.0, -0.02, 0.0])

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from dron_path.maps import MapFileError, load_map
+from dron_path.world.maps import MapFileError, load_map
 
 SQ = np.sqrt(0.5)
 

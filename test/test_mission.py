@@ -49,8 +49,8 @@ def process_tree(pid):
 
 
 def listening_addresses(pids):
-    """The local IP addresses (hex, as /proc/net/tcp* writes them) of the TCP sockets ``pids`` listen on."""
-    inodes = set()
+    """{pid: the local IP addresses (hex, as /proc/net/tcp* writes them) its TCP sockets listen on}."""
+    owner = {}
     for pid in pids:
         for fd in Path(f"/proc/{pid}/fd").glob("*"):
             try:
@@ -58,20 +58,31 @@ def listening_addresses(pids):
             except OSError:
                 continue
             if target.startswith("socket:["):
-                inodes.add(target[8:-1])
-    addresses = set()
+                owner[target[8:-1]] = pid
+    addresses = {}
     for table in ("/proc/net/tcp", "/proc/net/tcp6"):
         for line in Path(table).read_text().splitlines()[1:]:
             fields = line.split()
-            if fields[3] == "0A" and fields[9] in inodes:  # 0A: LISTEN
-                addresses.add(fields[1].split(":")[0])
+            if fields[3] == "0A" and fields[9] in owner:  # 0A: LISTEN
+                addresses.setdefault(owner[fields[9]], set()).add(fields[1].split(":")[0])
     return addresses
+
+
+LOOPBACK = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1 in /proc/net's hex
 
 
 def roslaunch(*args, timeout):
     """Run roslaunch with ``args`` against a master of its own; returns (completed process, env)."""
     command, env = own_master()
-    done = subprocess.run([*command, *args], env=env, capture_output=True, text=True, timeout=timeout)
+    launch = subprocess.Popen([*command, *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True, start_new_session=True)
+    try:
+        stdout, stderr = launch.communicate(timeout=timeout)
+    finally:
+        if launch.poll() is None:  # timed out: end the launch and every node it started
+            os.killpg(launch.pid, signal.SIGKILL)
+            launch.communicate()
+    done = subprocess.CompletedProcess(launch.args, launch.returncode, stdout, stderr)
     assert "optimizer: done" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
     return done, env
 
@@ -130,7 +141,8 @@ def test_stopped_mission_keeps_its_record(tmp_path):
     command, env = own_master()
     mission = subprocess.Popen([*command, "dron_path", "mission.launch", "method:=greedy",
                                 "real_time_factor:=0", "record:=false", f"results_dir:={tmp_path}"],
-                               env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                               env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               start_new_session=True)
     try:
         deadline = time.monotonic() + 300
         while time.monotonic() < deadline and mission.poll() is None:
@@ -139,14 +151,18 @@ def test_stopped_mission_keeps_its_record(tmp_path):
                 break
             time.sleep(1.0)
         assert mission.poll() is None, "the mission ended before it was stopped"
-        # a closed graph: the master and every node (rospy and roscpp) listen on loopback only
+        # a closed graph: the master and the Python nodes listen on loopback only (roscpp's XML-RPC
+        # server binds every interface whatever ROS_IP says: README, "The ROS graph")
         addresses = listening_addresses(process_tree(mission.pid))
-        assert addresses and addresses <= {"0100007F", "00000000000000000000000001000000"}, addresses
+        python = {pid: found for pid, found in addresses.items()
+                  if "python" in Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[0].decode()}
+        assert len(python) >= 8 and all(found <= LOOPBACK for found in python.values()), python
         mission.send_signal(signal.SIGINT)
         output, _ = mission.communicate(timeout=60)
     finally:
-        if mission.poll() is None:
-            mission.kill()
+        if mission.poll() is None:  # failed before the stop: end the launch and every node it started
+            os.killpg(mission.pid, signal.SIGKILL)
+            mission.wait()
     assert "optimizer: stopped" in output, output[-3000:]
     assert "Traceback" not in output, output[output.index("Traceback") - 500:][:3000]  # clean shutdown
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))

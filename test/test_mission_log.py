@@ -1,14 +1,14 @@
-"""The mission record (dron_path.mission_log) and the pieces the optimizer node adds to the core."""
+"""The mission record (dron_path.mission.log) and the pieces the optimizer node adds to the core."""
 import csv
 
 import numpy as np
 import pytest
 
-from dron_path.coverage import Coverage
-from dron_path.maps import load_map
-from dron_path.mission_log import MissionCycle, MissionLog
-from dron_path.optimization import PoseOptimization
-from dron_path.sonar import SonarCone
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.sonar import SonarCone
+from dron_path.mission.log import MissionCycle, MissionLog
+from dron_path.planning.optimization import PoseOptimization
+from dron_path.world.maps import load_map
 
 
 def test_summary_and_files(tmp_path):

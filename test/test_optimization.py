@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from dron_path.coverage import Coverage
-from dron_path.experiment import load_config, run_experiment
-from dron_path.maps import load_map
-from dron_path.optimization import ALL_METHODS, PoseOptimization, cycles_to_reach, thesis_start_poses
+from dron_path.coverage.coverage import Coverage
+from dron_path.planning.experiment import load_config, run_experiment
+from dron_path.planning.optimization import ALL_METHODS, PoseOptimization, cycles_to_reach, thesis_start_poses
+from dron_path.world.maps import load_map
 
 
 def test_thesis_start_poses_for_the_square_room():

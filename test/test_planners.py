@@ -2,13 +2,13 @@
 import numpy as np
 import pytest
 
-from dron_path.candidates import CandidateGrid, CandidateSet, grid_poses
-from dron_path.coverage import Coverage
-from dron_path.experiment import load_config, make_method
-from dron_path.maps import load_map
-from dron_path.planners import GreedyPlanner, LazyGreedy, SetCoverPlanner, greedy_cover, plan_set_cover, set_cover_lp
-from dron_path.sonar import sonar_cone_visible
-from dron_path.tour import leg_costs, path_length, tour_order
+from dron_path.coverage.candidates import CandidateGrid, CandidateSet, grid_poses
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.sonar import sonar_cone_visible
+from dron_path.planning.experiment import load_config, make_method
+from dron_path.planning.planners import GreedyPlanner, LazyGreedy, SetCoverPlanner, greedy_cover, plan_set_cover, set_cover_lp
+from dron_path.planning.tour import leg_costs, path_length, tour_order
+from dron_path.world.maps import load_map
 
 SMALL_GRID = CandidateGrid(spacing=0.5, clearance=0.3, z_levels=(0.6, 1.4), yaw_steps=8)
 

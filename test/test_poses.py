@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from dron_path.display import seen_colours
+from dron_path.coverage.display import seen_colours
+from dron_path.coverage.sonar import SonarCone, sonar_cone_mesh
 from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw
-from dron_path.sonar import SonarCone, sonar_cone_mesh
 
 
 @pytest.mark.parametrize("yaw", [0.0, 1.0, np.pi / 2, -2.5, 3.0])
@@ -51,8 +51,8 @@ def test_require_inside_names_the_position_outside_the_bounds():
 
 
 def test_wall_outline_draws_three_segments_a_wall():
-    from dron_path.display import wall_outline
-    from dron_path.maps import load_map
+    from dron_path.coverage.display import wall_outline
+    from dron_path.world.maps import load_map
 
     square = load_map("square")
     outline = wall_outline(square.walls, square.height)

@@ -1,9 +1,10 @@
-"""QR landmark layout, payloads and modules (dron_path.qr_markers)."""
+"""QR landmark layout, payloads and modules (dron_path.world.qr_markers)."""
 import numpy as np
 import pytest
 
-from dron_path.maps import MapFileError, load_map
-from dron_path.qr_markers import format_payload, marker_layout, parse_payload, qr_modules
+from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.qr_images import qr_modules
+from dron_path.world.qr_markers import format_payload, marker_layout, parse_payload
 
 BOX = np.array([[0.0, 2.0], [0.0, 1.0], [0.0, 3.0], [0.0, 6.3]])
 

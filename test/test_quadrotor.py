@@ -1,11 +1,11 @@
-"""The firmware model and flight states (dron_path.quadrotor, dron_path.ardrone), no physics engine."""
+"""The firmware model and flight states (dron_path.sim.quadrotor, dron_path.ardrone), no physics engine."""
 from math import exp
 
 import numpy as np
 import pytest
 
 from dron_path.ardrone import GRAVITY, Command, CommandLimits, DroneState
-from dron_path.quadrotor import ArDroneFirmware, FirmwareResponse, body_rates_from_euler_rates
+from dron_path.sim.quadrotor import ArDroneFirmware, FirmwareResponse, body_rates_from_euler_rates
 
 DT = 0.005
 

@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from dron_path.coverage import Coverage
-from dron_path.maps import load_map
-from dron_path.neighbours import neighbour_graph
-from dron_path.recommend import clip_pose, recommend_pose, unseen_patch_sizes
-from dron_path.sonar import sonar_cone_visible
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.neighbours import neighbour_graph
+from dron_path.coverage.recommend import clip_pose, recommend_pose, unseen_patch_sizes
+from dron_path.coverage.sonar import sonar_cone_visible
+from dron_path.world.maps import load_map
 
 
 @pytest.fixture(scope="module")
@@ -98,8 +98,8 @@ def test_recommended_pose_sees_its_point_from_flight_bounds():
     corner's foot; the fan around the point then gives a pose inside them that sees it."""
     from dataclasses import replace
 
+    from dron_path.coverage.recommend import facing_poses, fan_poses
     from dron_path.poses import inset_bounds
-    from dron_path.recommend import fan_poses, facing_poses
 
     m = load_map("square")
     flown = replace(m, bounds=inset_bounds(m.bounds, 0.3, min_height=0.5))

@@ -1,11 +1,11 @@
-"""Routes around the walls (dron_path.routes): straight in a convex room, around the L's corner
+"""Routes around the walls (dron_path.planning.routes): straight in a convex room, around the L's corner
 and through the H's door, never through a wall."""
 import numpy as np
 import pytest
 
-from dron_path.maps import load_map
-from dron_path.routes import FreeSpace, NoRoute, route_poses
-from dron_path.room import wall_distance
+from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
+from dron_path.world.maps import load_map
+from dron_path.world.room import wall_distance
 
 
 def free_space(name, clearance=0.3):

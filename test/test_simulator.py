@@ -1,4 +1,4 @@
-"""The simulated AR.Drone (dron_path.simulator) in pybullet, without ROS: flight, sensors, cameras."""
+"""The simulated AR.Drone (dron_path.sim.simulator) in pybullet, without ROS: flight, sensors, cameras."""
 from pathlib import Path
 
 import numpy as np
@@ -7,9 +7,9 @@ import yaml
 from pyzbar import pyzbar
 
 from dron_path.ardrone import Command, DroneState
-from dron_path.cameras import Calibration, CalibrationError
-from dron_path.maps import MapFileError, load_map
-from dron_path.simulator import CameraSelection, Periodic, Simulator
+from dron_path.sim.cameras import Calibration, CalibrationError
+from dron_path.sim.simulator import CameraSelection, Periodic, Simulator
+from dron_path.world.maps import MapFileError, load_map
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "simulator.yaml"
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dron_path.maps import load_map
+from dron_path.coverage.sonar import BOUNDARY_TOLERANCE, SonarCone, sonar_cone_visible, sonar_cone_visible_loop
 from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw
-from dron_path.sonar import BOUNDARY_TOLERANCE, SonarCone, sonar_cone_visible, sonar_cone_visible_loop
+from dron_path.world.maps import load_map
 
 FACING_X = np.array([[-1.0, 0.0, 0.0]])  # a wall point whose surface faces a drone looking along +x
 POSE = np.array([0.0, 0.0, 1.0, 0.0])     # at (0, 0, 1) looking along +x
@@ -132,8 +132,8 @@ _FINGERPRINT = """
 import hashlib, sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
-from dron_path.maps import load_map
-from dron_path.sonar import sonar_cone_visible
+from dron_path.world.maps import load_map
+from dron_path.coverage.sonar import sonar_cone_visible
 m = load_map("square")
 rng = np.random.default_rng(5)
 poses = rng.uniform(m.bounds[:, 0], m.bounds[:, 1], size=(400, 4))

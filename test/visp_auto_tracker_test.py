@@ -15,9 +15,9 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, Image, Imu
 from std_msgs.msg import Int8, String
 
-from dron_path.landmarks import OBJECT_IN_WORLD
-from dron_path.maps import load_map
-from dron_path.simulator import Simulator
+from dron_path.localization.landmarks import OBJECT_IN_WORLD
+from dron_path.sim.simulator import Simulator
+from dron_path.world.maps import load_map
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "simulator.yaml"
 START_YAW = math.pi / 2  # the square map's start heading: the IMU's yaw counts from it

@@ -1,6 +1,6 @@
 """Speed of the sonar check and of recommend_pose, vectorised against the thesis's per-point loop.
 
-    python -m dron_path.bench_sonar [--loop-poses 5]
+    python -m dron_path.bench.sonar [--loop-poses 5]
 
 Cases, side by side in one run: one pose over the 10,000-point square map; 1,000 poses in one batch
 over it; one pose over a 1,000,000-point square room (the same walls sampled 10 x finer each way).
@@ -13,10 +13,10 @@ import time
 
 import numpy as np
 
-from dron_path.coverage import Coverage
-from dron_path.maps import load_map, sample_walls
-from dron_path.neighbours import neighbour_graph
-from dron_path.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_loop
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.neighbours import neighbour_graph
+from dron_path.coverage.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_loop
+from dron_path.world.maps import load_map, sample_walls
 
 
 def _best_time(function, repeat):

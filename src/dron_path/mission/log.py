@@ -14,9 +14,9 @@ from typing import Optional
 
 import numpy as np
 
-from dron_path.error_stats import position_errors
-from dron_path.optimization import cycles_to_reach
-from dron_path.tour import path_length
+from dron_path.localization.error_stats import position_errors
+from dron_path.planning.optimization import cycles_to_reach
+from dron_path.planning.tour import path_length
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 

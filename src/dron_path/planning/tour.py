@@ -7,12 +7,14 @@ start pose (the drone's), visiting every pose once.
 
 import numpy as np
 
+from dron_path.angles import wrap_angle
+
 
 def leg_costs(poses_a, poses_b, yaw_weight=0.3):
     """(A, B) cost of flying from each pose of ``poses_a`` to each of ``poses_b`` ((N, 4) arrays)."""
     a, b = np.atleast_2d(poses_a), np.atleast_2d(poses_b)
     distance = np.linalg.norm(a[:, None, :3] - b[None, :, :3], axis=2)
-    turn = np.abs((a[:, None, 3] - b[None, :, 3] + np.pi) % (2 * np.pi) - np.pi)
+    turn = np.abs(wrap_angle(a[:, None, 3] - b[None, :, 3]))
     return distance + yaw_weight * turn
 
 

@@ -1,6 +1,6 @@
 """The thesis's chapter 5 experiment: methods x maps, cycles to 25/50/75/100 % (Tables 5.1-5.3).
 
-    python -m dron_path.bench_coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
+    python -m dron_path.bench.coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
 
 Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
 ``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
@@ -14,8 +14,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from dron_path.experiment import DEFAULT_CONFIG, METHODS, load_config, run_experiment
-from dron_path.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
+from dron_path.planning.experiment import DEFAULT_CONFIG, METHODS, load_config, run_experiment
+from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 # Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in 500 cycles).
@@ -77,8 +77,8 @@ def write_outputs(results, out, maps, methods):
     with open(out / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
         writer.writerow(["map", "method", "points", "cycles", "coverage", "wall_seconds"]
-                        + [f"cycles_to_{int(l * 100)}" for l in LEVELS]
-                        + [f"thesis_cycles_to_{int(l * 100)}" for l in LEVELS])
+                        + [f"cycles_to_{int(level * 100)}" for level in LEVELS]
+                        + [f"thesis_cycles_to_{int(level * 100)}" for level in LEVELS])
         for map_name in maps:
             for method in methods:
                 r = results[(map_name, method)]

@@ -1,22 +1,22 @@
 """One run of the offline coverage experiment (chapter 5): a map, a method, the §4.3 loop.
 
-A method is one of scipy's (dron_path.optimization.ALL_METHODS) or a planner over a candidate set
-(dron_path.planners.PLANNERS: greedy, setcover); all of them run the same cycle loop.
+A method is one of scipy's (dron_path.planning.optimization.ALL_METHODS) or a planner over a candidate set
+(dron_path.planning.planners.PLANNERS: greedy, setcover); all of them run the same cycle loop.
 """
 
-from pathlib import Path
 
 import yaml
 
-from dron_path.candidates import CandidateGrid, CandidateSet
-from dron_path.coverage import Coverage
-from dron_path.maps import load_map
-from dron_path.optimization import ALL_METHODS, PoseOptimization
-from dron_path.planners import PLANNERS, GreedyPlanner, SetCoverPlanner
+from dron_path.coverage.candidates import CandidateGrid, CandidateSet
+from dron_path.coverage.coverage import Coverage
+from dron_path.planning.optimization import ALL_METHODS, PoseOptimization
+from dron_path.planning.planners import PLANNERS, GreedyPlanner, SetCoverPlanner
+from dron_path.resources import config_path
+from dron_path.world.maps import load_map
 
 METHODS = ALL_METHODS + PLANNERS
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "config" / "coverage.yaml"
+DEFAULT_CONFIG = config_path("coverage.yaml")
 
 
 def load_config(path=DEFAULT_CONFIG):

@@ -16,16 +16,13 @@ from math import cos, sin, tan
 
 import numpy as np
 
+from dron_path.angles import wrap_angle
+
 STATE_SIZE = 15
 X, Y, Z, ROLL, PITCH, YAW, VX, VY, VZ, VROLL, VPITCH, VYAW, AX, AY, AZ = range(STATE_SIZE)
 STATE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll", "vpitch", "vyaw", "ax", "ay", "az")
 ANGLES = (ROLL, PITCH, YAW)
 MIN_VARIANCE = 1e-9
-
-
-def wrap(angle):
-    """``angle`` [rad] into [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
 @dataclass
@@ -105,7 +102,7 @@ class Ekf:
             return
         F, J = self.transfer(dt)
         self.state = F @ self.state
-        self.state[list(ANGLES)] = wrap(self.state[list(ANGLES)])
+        self.state[list(ANGLES)] = wrap_angle(self.state[list(ANGLES)])
         self.covariance = J @ self.covariance @ J.T + self.process_noise * dt
 
     # --- correction --------------------------------------------------------------------------
@@ -125,7 +122,7 @@ class Ekf:
         H[np.arange(len(used)), used] = 1.0
         innovation = values[used] - self.state[used]
         angular = np.isin(used, ANGLES)
-        innovation[angular] = wrap(innovation[angular])
+        innovation[angular] = wrap_angle(innovation[angular])
         PHt = self.covariance @ H.T
         innovation_inverse = np.linalg.inv(H @ PHt + R)
         # robot_localization's *_rejection_threshold: an outlier by this many sigmas is refused whole
@@ -134,7 +131,7 @@ class Ekf:
                 return 0
         gain = PHt @ innovation_inverse
         self.state = self.state + gain @ innovation
-        self.state[list(ANGLES)] = wrap(self.state[list(ANGLES)])
+        self.state[list(ANGLES)] = wrap_angle(self.state[list(ANGLES)])
         residual = np.eye(STATE_SIZE) - gain @ H
         self.covariance = residual @ self.covariance @ residual.T + gain @ R @ gain.T
         return len(used)

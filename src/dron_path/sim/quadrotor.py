@@ -13,6 +13,7 @@ from math import atan, cos, exp, sin
 
 import numpy as np
 
+from dron_path.angles import wrap_angle
 from dron_path.ardrone import AIRBORNE, GRAVITY, HOVER, CommandLimits, DroneState
 
 
@@ -162,7 +163,7 @@ class ArDroneFirmware:
         self.rpy[0] = _toward(self.rpy[0], roll_target, gain, dt)
         self.rpy[1] = _toward(self.rpy[1], pitch_target, gain, dt)
         self.yaw_rate = _toward(self.yaw_rate, yaw_rate_target, self.response.yaw_rate_gain, dt)
-        self.rpy[2] = (self.rpy[2] + self.yaw_rate * dt + np.pi) % (2 * np.pi) - np.pi
+        self.rpy[2] = wrap_angle(self.rpy[2] + self.yaw_rate * dt)
         rates = body_rates_from_euler_rates(self.rpy, np.array([(self.rpy[0] - previous[0]) / dt,
                                                                  (self.rpy[1] - previous[1]) / dt,
                                                                  self.yaw_rate]))

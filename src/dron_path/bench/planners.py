@@ -1,9 +1,9 @@
 """Next-best-view planners against the thesis's best method, with the LP lower bound beside them.
 
-    python -m dron_path.bench_planners [--maps square L H] [--jobs 2]
+    python -m dron_path.bench.planners [--maps square L H] [--jobs 2]
 
 For each map: Powell (the thesis's best, §4.3's loop), ``greedy`` and ``setcover`` over one shared
-candidate set (dron_path.candidates).  Prints cycles to 25/50/75/100 %, the path flown from the
+candidate set (dron_path.coverage.candidates).  Prints cycles to 25/50/75/100 %, the path flown from the
 start pose [m], planning time, the set-cover LP's lower bound on the poses any planner needs over
 those candidates, and each planner's ratio to Powell's cycles and to the bound.  Writes
 ``planners.csv`` under ``--out``.
@@ -19,16 +19,16 @@ from pathlib import Path
 
 import numpy as np
 
-from dron_path.candidates import CandidateGrid, CandidateSet
-from dron_path.coverage import Coverage
-from dron_path.experiment import DEFAULT_CONFIG, load_config, make_method
-from dron_path.maps import load_map
-from dron_path.optimization import cycles_to_reach
-from dron_path.planners import GreedyPlanner, SetCoverPlanner
-from dron_path.tour import path_length
+from dron_path.coverage.candidates import CandidateGrid, CandidateSet
+from dron_path.coverage.coverage import Coverage
+from dron_path.planning.experiment import DEFAULT_CONFIG, load_config, make_method
+from dron_path.planning.optimization import cycles_to_reach
+from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
+from dron_path.planning.tour import path_length
+from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
-FIELDS = ("map", "method", "cycles", "coverage", *(f"cycles_to_{int(l * 100)}" for l in LEVELS), "path_m",
+FIELDS = ("map", "method", "cycles", "coverage", *(f"cycles_to_{int(level * 100)}" for level in LEVELS), "path_m",
           "precompute_s", "plan_s", "cycle_ms_mean", "cycle_ms_max", "lp_bound", "solver")
 
 
@@ -87,7 +87,7 @@ def print_table(rows_by_map):
         bound = next(row["lp_bound"] for row in rows if row["method"] == "setcover")
         bound_poses = ceil(bound - 1e-6)
         for row in rows:
-            reached = [row[f"cycles_to_{int(l * 100)}"] for l in LEVELS]
+            reached = [row[f"cycles_to_{int(level * 100)}"] for level in LEVELS]
             cells = "".join(f"{'-' if r is None else r:>5}" for r in reached[:3]) + f"{'-' if reached[3] is None else reached[3]:>6}"
             print(f"{map_name:<7}{row['method']:<10}{cells}{row['path_m']:>8.1f}{row['precompute_s']:>7.1f}"
                   f"{row['plan_s']:>8.1f}{row['cycle_ms_mean']:>10.1f}{_ratio(reached[3], powell):>10}"

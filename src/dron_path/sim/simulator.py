@@ -3,7 +3,7 @@
 This is the core of the ``pybullet_bridge`` node (no ROS here): the node turns ``Simulator``'s
 readings into ardrone_autonomy's messages.  The world is the map's walls and floor, with the map's
 QR codes printed on the floor; the body is the AR.Drone's hull with its mass, moved by the force the
-firmware model (``dron_path.quadrotor``) commands, stopped by walls and the floor.  The body frame
+firmware model (``dron_path.sim.quadrotor``) commands, stopped by walls and the floor.  The body frame
 ``ardrone_base_link`` sits at the underside of the hull, so a landed drone is at z = 0.
 """
 
@@ -17,14 +17,16 @@ import pybullet
 from PIL import Image
 from scipy.spatial.transform import Rotation
 
+from dron_path.angles import wrap_angle
 from dron_path.ardrone import GRAVITY, CommandLimits, DroneState
-from dron_path.cameras import Calibration, MountedCamera
-from dron_path.planar_render import FLOOR_GREY, WALL_GREY, PlanarScene
-from dron_path.qr_markers import qr_modules
-from dron_path.quadrotor import ArDroneFirmware, FirmwareResponse
-from dron_path.sensor_noise import SensorNoise
+from dron_path.resources import config_path
+from dron_path.sim.cameras import Calibration, MountedCamera
+from dron_path.sim.planar_render import FLOOR_GREY, WALL_GREY, PlanarScene
+from dron_path.sim.quadrotor import ArDroneFirmware, FirmwareResponse
+from dron_path.sim.sensor_noise import SensorNoise
+from dron_path.world.qr_images import qr_modules
 
-CALIBRATION_DIR = Path(__file__).resolve().parents[2] / "config" / "cameras"
+CALIBRATION_DIR = config_path("cameras")
 RENDERERS = ("planar", "pybullet")
 WALL_THICKNESS = 0.1  # [m], outside the room
 # Earth's field in world (ENU, x east, y north), in milligauss: what magX..magZ report, rotated
@@ -70,7 +72,7 @@ def _camera(name, spec, calibration_dir):
 
 
 class Simulator:
-    """One drone in the world of ``coverage_map`` (dron_path.maps.CoverageMap), config as in
+    """One drone in the world of ``coverage_map`` (dron_path.world.maps.CoverageMap), config as in
     config/simulator.yaml.  Advance it with ``step``; read it with ``truth``, ``sensors``, ``render``."""
 
     def __init__(self, coverage_map, config, calibration_dir=CALIBRATION_DIR):
@@ -240,7 +242,7 @@ class Simulator:
         attitude = apply("attitude", truth.rpy[:2], dt)
         yaw = float(apply("yaw", truth.rpy[2:], dt)[0]) - self.heading_offset
         altitude = float(apply("altitude", [truth.position[2]], dt)[0])
-        rpy = np.array([attitude[0], attitude[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
+        rpy = np.array([attitude[0], attitude[1], wrap_angle(yaw)])
         return {
             "rpy": rpy,
             "quaternion": Rotation.from_euler("xyz", rpy).as_quat(),

@@ -1,6 +1,6 @@
 """Speed of the simulated AR.Drone: real-time factor with and without cameras, cost per frame.
 
-    python -m dron_path.bench_simulator [--seconds 10] [--map square]
+    python -m dron_path.bench.simulator [--seconds 10] [--map square]
 
 Flies one scripted flight (takeoff, forward legs, turns, hover) per case, side by side in one run,
 rendering each camera at its rate as the bridge does when someone subscribes:
@@ -12,15 +12,15 @@ not included (the bridge adds it).
 
 import argparse
 import time
-from pathlib import Path
 
 import yaml
 
 from dron_path.ardrone import Command
-from dron_path.maps import load_map
-from dron_path.simulator import Periodic, Simulator
+from dron_path.resources import config_path
+from dron_path.sim.simulator import Periodic, Simulator
+from dron_path.world.maps import load_map
 
-CONFIG = Path(__file__).resolve().parents[2] / "config" / "simulator.yaml"
+CONFIG = config_path("simulator.yaml")
 # the flight: (seconds, command) legs after takeoff
 LEGS = [(2.0, Command(forward=0.4)), (1.0, Command(yaw=0.6)), (2.0, Command(forward=0.3, left=0.2)),
         (1.0, Command()), (1.0, Command(yaw=-0.6)), (2.0, Command(forward=-0.3)), (1.0, Command(up=0.3))]

@@ -1,16 +1,17 @@
-"""QR landmarks on the floor: their layout in a map file, their payload, their module matrix.
+"""QR landmarks on the floor: their layout in a map file and their payload.
 
 A code's payload is its own centre in ``world``, "x,y,z" in metres with two decimals (the thesis's
 qr_code, §4.1.2).  Codes lie flat on the floor, aligned with ``world`` as the thesis lays them out: the top edge of
-the printed image faces +y and its left edge -x, so the code's own axes are world's.
+the printed image faces +y and its left edge -x, so the code's own axes are world's.  Drawing a
+code (its module matrix) is ``dron_path.world.qr_images``'s job, so that reading a map needs no
+QR library.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
-import qrcode
 
-from dron_path.room import inside_room
+from dron_path.world.room import inside_room
 
 
 @dataclass(frozen=True)
@@ -44,14 +45,6 @@ def parse_payload(text):
     if not np.all(np.isfinite(values)):
         raise ValueError(f"QR payload {text!r} has non-finite values")
     return values
-
-
-def qr_modules(payload, border=2):
-    """The code's modules as a square bool array, True = dark, with a quiet zone of ``border``."""
-    code = qrcode.QRCode(border=border, error_correction=qrcode.constants.ERROR_CORRECT_M)
-    code.add_data(payload)
-    code.make(fit=True)
-    return np.array(code.get_matrix(), dtype=bool)
 
 
 def marker_layout(spec, bounds, walls=()):

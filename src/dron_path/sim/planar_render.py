@@ -4,12 +4,12 @@ pybullet's CPU renderer costs 15-80 ms a frame here; casting one ray per pixel a
 plane and the wall rectangles in numpy draws the same scene in a few milliseconds, so the bottom
 camera can run at the real drone's 60 fps.  The floor with its codes is a texture sampled at a
 fraction of a code's module, so a module edge is placed to about a millimetre.  Colours match the
-pybullet scene of ``dron_path.simulator`` (grey floor, light walls, black-on-white codes).
+pybullet scene of ``dron_path.sim.simulator`` (grey floor, light walls, black-on-white codes).
 """
 
 import numpy as np
 
-from dron_path.qr_markers import qr_modules
+from dron_path.world.qr_images import qr_modules
 
 FLOOR_GREY = 128
 WALL_GREY = 205

@@ -13,10 +13,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from dron_path import cloud_io
-from dron_path.qr_markers import marker_layout
+from dron_path.resources import config_path
+from dron_path.world import cloud_io
+from dron_path.world.qr_markers import marker_layout
 
-PACKAGE_MAPS = Path(__file__).resolve().parents[2] / "config" / "maps"
+PACKAGE_MAPS = config_path("maps")
 _CORNER_RULES = {"both": (True, True), "start": (True, False), "end": (False, True), "none": (False, False)}
 
 

@@ -15,7 +15,7 @@ from itertools import count
 
 import numpy as np
 
-from dron_path.ekf import AZ, PITCH, ROLL, STATE_SIZE, VPITCH, VROLL, VZ, Z, Ekf, Measurement
+from dron_path.localization.ekf import AZ, PITCH, ROLL, STATE_SIZE, VPITCH, VROLL, VZ, Ekf, Measurement, Z
 
 TWO_D_MEMBERS = (Z, ROLL, PITCH, VZ, VROLL, VPITCH, AZ)
 TWO_D_VARIANCE = 1e-6
@@ -26,7 +26,7 @@ class LocalizationFilter:
 
     def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False):
         if not isinstance(ekf, Ekf):
-            raise TypeError("ekf must be a dron_path.ekf.Ekf")
+            raise TypeError("ekf must be a dron_path.localization.ekf.Ekf")
         if not sensor_timeout > 0:
             raise ValueError(f"sensor_timeout must be positive, got {sensor_timeout}")
         self.ekf = ekf

@@ -15,12 +15,13 @@ the meaning they had in the thesis while the drone is flown as the real one is.
 
 from dataclasses import dataclass
 from enum import Enum
-from math import atan2, cos, hypot, pi, radians, sin
+from math import atan2, cos, hypot, radians, sin
 
 import numpy as np
 
+from dron_path.angles import wrap_angle
 from dron_path.ardrone import GRAVITY
-from dron_path.pid import PID, PidGains
+from dron_path.control.pid import PID, PidGains
 
 AXES = ("x", "y", "z", "w")  # pitch, roll, vertical speed, yaw rate (Table 4.13's columns)
 
@@ -126,11 +127,6 @@ class VelocityStage:
         acceleration = (setpoint - velocity) / self.time_constant + self.drag * velocity
         fraction = atan2(acceleration, GRAVITY) / self.euler_angle_max
         return min(max(fraction, -1.0), 1.0)
-
-
-def wrap_angle(angle):
-    """``angle`` [rad] wrapped into [-pi, pi)."""
-    return (angle + pi) % (2 * pi) - pi
 
 
 def gains_from_config(config):

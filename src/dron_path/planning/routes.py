@@ -12,7 +12,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from dron_path.room import inside_room
+from dron_path.world.room import inside_room
 
 NEIGHBOURS = [(1, 0), (0, 1), (1, 1), (1, -1)]  # each undirected 8-connected edge once
 

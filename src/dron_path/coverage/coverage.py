@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from dron_path.neighbours import neighbour_graph
-from dron_path.recommend import clip_pose, facing_poses, fan_poses, recommended_point
-from dron_path.sonar import SonarCone, sonar_cone_visible
+from dron_path.coverage.neighbours import neighbour_graph
+from dron_path.coverage.recommend import clip_pose, facing_poses, fan_poses, recommended_point
+from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
 
 
 class Coverage:

@@ -8,9 +8,9 @@ Covariances are rotated with the values.  Orientation is roll, pitch, yaw about 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dron_path.ekf import STATE_SIZE, Measurement
+from dron_path.ardrone import GRAVITY
+from dron_path.localization.ekf import STATE_SIZE, Measurement
 
-GRAVITY = 9.80665
 IDENTITY = np.eye(3)
 
 

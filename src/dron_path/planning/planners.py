@@ -1,6 +1,6 @@
 """Next-best-view planners over a CandidateSet, beside the thesis's optimizers: greedy and set cover.
 
-Both are dron_path.optimization.CycleLoops like PoseOptimization, so the bench and the optimizer
+Both are dron_path.planning.optimization.CycleLoops like PoseOptimization, so the bench and the optimizer
 node treat every method alike.  ``greedy`` takes, each cycle, the
 candidate that sees the most unseen points (lazy evaluation: gains only shrink as points get seen,
 so a stale gain is an upper bound).  ``setcover`` plans the whole covering set up front (the LP
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
-from dron_path.optimization import CycleLoop
-from dron_path.tour import tour_order
+from dron_path.planning.optimization import CycleLoop
+from dron_path.planning.tour import tour_order
 
 PLANNERS = ("greedy", "setcover")
 

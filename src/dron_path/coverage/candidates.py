@@ -12,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import sparse
 
-from dron_path.recommend import facing_poses
-from dron_path.room import inside_room
-from dron_path.sonar import sonar_cone_visible
+from dron_path.coverage.recommend import facing_poses
+from dron_path.coverage.sonar import sonar_cone_visible
+from dron_path.world.room import inside_room
 
 _BATCH = 500  # poses per visibility batch: 500 x 10,000 booleans, 5 MB at a time
 

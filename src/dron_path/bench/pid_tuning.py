@@ -1,6 +1,6 @@
 """§4.2.3's tuning experiment: sweep one PID term of one axis, fly to a target, time the arrival.
 
-    python -m dron_path.pid_tuning --axis x --term p [--repetitions 10] [--out results/pid_tuning]
+    python -m dron_path.bench.pid_tuning --axis x --term p [--repetitions 10] [--out results/pid_tuning]
 
 As the thesis does: gains e^k over k = -5 .. 4 for P (10 values) and k = -5 .. 9 for I and D
 (15 values); the swept axis's later terms are zero while an earlier one is swept (P with I = D = 0,
@@ -22,11 +22,12 @@ import numpy as np
 import yaml
 
 from dron_path.ardrone import Command, DroneState
-from dron_path.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
-from dron_path.maps import load_map
-from dron_path.simulator import Simulator
+from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
+from dron_path.resources import config_path
+from dron_path.sim.simulator import Simulator
+from dron_path.world.maps import load_map
 
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
+CONFIG_DIR = config_path()
 TERMS = ("p", "i", "d")
 EXPONENTS = {"p": range(-5, 5), "i": range(-5, 10), "d": range(-5, 10)}
 # start pose and target per axis in the square room (x, y, z [m], yaw [rad])
