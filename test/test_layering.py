@@ -19,7 +19,7 @@ MAY_IMPORT = {
     "sim": {"world", "control"},
     "mission": {"world", "coverage", "planning", "control", "localization"},
 }
-TOP_LEVEL = {"ardrone", "poses", "resources", "angles"}
+TOP_LEVEL = {"ardrone", "poses", "resources", "angles", "settings"}
 
 
 def modules():

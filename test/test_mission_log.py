@@ -54,8 +54,9 @@ def test_shrunk_cone_sees_a_subset():
 def test_propose_and_observe_split_a_cycle():
     coverage = Coverage(load_map("square"))
     optimization = PoseOptimization(coverage, "Powell", maxiter=50)
-    pose, start, kind, evaluations = optimization.propose()
-    assert kind == "cardinal" and evaluations > 0 and coverage.fraction == 0.0  # nothing marked yet
+    proposal = optimization.propose()
+    assert proposal.kind == "cardinal" and proposal.evaluations > 0
+    assert coverage.fraction == 0.0                                            # nothing marked yet
     optimization.observe(0)                                                    # a stalled cycle ...
     assert optimization.next_start()[1] == "recommended"                        # ... recommends next
 

@@ -10,7 +10,7 @@ from dron_path.planning.planners import GreedyPlanner, LazyGreedy, SetCoverPlann
 from dron_path.planning.tour import leg_costs, path_length, tour_order
 from dron_path.world.maps import load_map
 
-SMALL_GRID = CandidateGrid(spacing=0.5, clearance=0.3, z_levels=(0.6, 1.4), yaw_steps=8)
+SMALL_GRID = CandidateGrid.from_dict({"spacing": 0.5, "clearance": 0.3, "z_levels": [0.6, 1.4], "yaw_steps": 8})
 
 
 @pytest.fixture(scope="module")

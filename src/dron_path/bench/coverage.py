@@ -123,7 +123,7 @@ def main(argv=None):
     if unknown:
         parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(METHODS)}")
     config = load_config(args.config)
-    max_cycles = int(config["optimizer"].get("max_cycles", 500))
+    max_cycles = config["optimizer"]["max_cycles"]
 
     from tqdm import tqdm
 

@@ -45,7 +45,7 @@ def bench_map(map_name, config_path):
     """Powell, greedy and setcover on one map; a list of result rows."""
     config = load_config(config_path)
     optimizer = config["optimizer"]
-    max_cycles, target = int(optimizer.get("max_cycles", 500)), float(optimizer.get("target", 1.0))
+    max_cycles, target = optimizer["max_cycles"], optimizer["target"]
     coverage = Coverage.from_config(load_map(map_name), config)
     rows = []
 
@@ -55,7 +55,7 @@ def bench_map(map_name, config_path):
     rows.append(_result(map_name, "Powell", coverage, cycles, 0.0, time.perf_counter() - began))
 
     began = time.perf_counter()
-    candidates = CandidateSet(coverage, CandidateGrid.from_dict(config.get("candidates")))
+    candidates = CandidateSet(coverage, CandidateGrid.from_dict(config["candidates"]))
     precompute = time.perf_counter() - began
 
     coverage.reset()
@@ -63,9 +63,8 @@ def bench_map(map_name, config_path):
     rows.append(_result(map_name, "greedy", coverage, cycles, precompute, sum(c.seconds for c in cycles)))
 
     coverage.reset()
-    setcover = config.get("setcover", {})
-    planner = SetCoverPlanner(coverage, candidates, time_limit=float(setcover.get("time_limit", 60.0)),
-                              yaw_weight=float(setcover.get("yaw_weight", 0.3)))
+    setcover = config["setcover"]
+    planner = SetCoverPlanner(coverage, candidates, time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"])
     cycles = planner.run(max_cycles, target)
     rows.append(_result(map_name, "setcover", coverage, cycles, precompute, planner.plan.seconds,
                         round(planner.plan.lp_bound, 2), planner.plan.solver))

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import sparse
 
+from dron_path import settings
 from dron_path.coverage.recommend import facing_poses
 from dron_path.coverage.sonar import sonar_cone_visible
 from dron_path.world.room import inside_room
@@ -21,23 +22,24 @@ _BATCH = 500  # poses per visibility batch: 500 x 10,000 booleans, 5 MB at a tim
 
 @dataclass(frozen=True)
 class CandidateGrid:
-    """How to lay out grid candidates: spacing and clearance [m], heights [m], headings per turn."""
+    """How to lay out grid candidates: spacing and clearance [m], heights [m], headings per turn
+    (defaults: config/coverage.yaml's ``candidates``, through ``from_dict``)."""
 
-    spacing: float = 0.25
-    clearance: float = 0.3
-    z_levels: tuple = (0.5, 1.0, 1.5, 2.0, 2.5)
-    yaw_steps: int = 16
-    standoff: float = 1.0  # of the poses facing points the grid misses [m]
+    spacing: float
+    clearance: float
+    z_levels: tuple
+    yaw_steps: int
+    standoff: float  # of the poses facing points the grid misses [m]
 
     def __post_init__(self):
         if not (self.spacing > 0 and self.clearance >= 0 and self.yaw_steps >= 1 and len(self.z_levels) >= 1):
             raise ValueError(f"bad candidate grid {self}")
 
     @classmethod
-    def from_dict(cls, values):
-        values = dict(values or {})
-        if "z_levels" in values:
-            values["z_levels"] = tuple(float(z) for z in values["z_levels"])
+    def from_dict(cls, values=None):
+        """``values`` (any subset of config/coverage.yaml's ``candidates``) over its defaults."""
+        values = settings.merged(settings.defaults("coverage.yaml")["candidates"], values, "candidates")
+        values["z_levels"] = tuple(float(z) for z in values["z_levels"])
         return cls(**values)
 
 
@@ -66,7 +68,8 @@ def visibility_matrix(points, normals, poses, cone):
 class CandidateSet:
     """Candidate poses (P, 4) and their visibility (CSR P x N) over a Coverage's map."""
 
-    def __init__(self, coverage, grid=CandidateGrid()):
+    def __init__(self, coverage, grid=None):
+        grid = CandidateGrid.from_dict() if grid is None else grid
         cmap = coverage.map
         poses = grid_poses(cmap, grid)
         visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone)

@@ -26,11 +26,11 @@ class Coverage:
 
     @classmethod
     def from_config(cls, coverage_map, config):
-        """A Coverage with the ``sonar`` and ``recommend`` sections of config/coverage.yaml's layout."""
-        recommend = config.get("recommend", {})
-        return cls(coverage_map, SonarCone.from_params(config.get("sonar", {})),
-                   recommend_depth=int(recommend.get("depth", 10)),
-                   recommend_standoff=float(recommend.get("standoff", 1.0)))
+        """A Coverage with the ``sonar`` and ``recommend`` sections of config/coverage.yaml's layout
+        (complete: read through dron_path.settings)."""
+        recommend = config["recommend"]
+        return cls(coverage_map, SonarCone.from_params(config["sonar"]), recommend_depth=int(recommend["depth"]),
+                   recommend_standoff=float(recommend["standoff"]))
 
     def _refresh_unseen(self):
         # the optimizer's objective only ever needs the unseen points: keep them contiguous

@@ -7,6 +7,7 @@ A method is one of scipy's (dron_path.planning.optimization.ALL_METHODS) or a pl
 
 import yaml
 
+from dron_path import settings
 from dron_path.coverage.candidates import CandidateGrid, CandidateSet
 from dron_path.coverage.coverage import Coverage
 from dron_path.planning.optimization import ALL_METHODS, PoseOptimization
@@ -20,14 +21,12 @@ DEFAULT_CONFIG = config_path("coverage.yaml")
 
 
 def load_config(path=DEFAULT_CONFIG):
-    """The experiment's parameters (config/coverage.yaml layout) as a dict of sections."""
+    """The experiment's parameters: the YAML file at ``path`` (config/coverage.yaml's layout, any
+    subset of it) over the package's config/coverage.yaml; ConfigError names an unknown or
+    mistyped key."""
     with open(path) as stream:
-        config = yaml.safe_load(stream) or {}
-    for section in ("sonar", "optimizer", "recommend", "candidates", "setcover"):
-        if not isinstance(config.get(section, {}), dict):
-            raise ValueError(f"{path}: {section} must be a mapping")
-        config.setdefault(section, {})
-    return config
+        given = yaml.safe_load(stream) or {}
+    return settings.merged(settings.defaults("coverage.yaml"), given, str(path))
 
 
 def make_method(coverage, method, config):
@@ -36,17 +35,15 @@ def make_method(coverage, method, config):
     A planner's candidate set is computed here (seconds for a 10,000-point map).
     """
     if method in PLANNERS:
-        candidates = CandidateSet(coverage, CandidateGrid.from_dict(config.get("candidates")))
+        candidates = CandidateSet(coverage, CandidateGrid.from_dict(config["candidates"]))
         if method == "greedy":
             return GreedyPlanner(coverage, candidates)
-        setcover = config.get("setcover", {})
-        return SetCoverPlanner(coverage, candidates, time_limit=float(setcover.get("time_limit", 60.0)),
-                               yaw_weight=float(setcover.get("yaw_weight", 0.3)))
+        setcover = config["setcover"]
+        return SetCoverPlanner(coverage, candidates, time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"])
     if method not in ALL_METHODS:
         raise ValueError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
     optimizer = config["optimizer"]
-    return PoseOptimization(coverage, method, maxiter=int(optimizer.get("maxiter", 4000)),
-                            margin=float(optimizer.get("margin", 1e-4)))
+    return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"])
 
 
 def make_optimization(map_name, method, config):
@@ -58,6 +55,5 @@ def run_experiment(map_name, method, config, on_cycle=None):
     """Run one map x method to the configured target; returns (PoseOptimization, its Cycles)."""
     optimization = make_optimization(map_name, method, config)
     optimizer = config["optimizer"]
-    cycles = optimization.run(max_cycles=int(optimizer.get("max_cycles", 500)),
-                              target=float(optimizer.get("target", 1.0)), on_cycle=on_cycle)
+    cycles = optimization.run(max_cycles=optimizer["max_cycles"], target=optimizer["target"], on_cycle=on_cycle)
     return optimization, cycles

@@ -17,6 +17,8 @@ import numpy as np
 import scipy
 from scipy.optimize import OptimizeWarning, approx_fprime, minimize
 
+from dron_path import settings
+
 THESIS_METHODS = ("Powell", "COBYLA", "Nelder-Mead")
 ALL_METHODS = THESIS_METHODS + ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr",
                                 "dogleg", "trust-ncg", "trust-exact", "trust-krylov")
@@ -48,6 +50,16 @@ def thesis_start_poses(bounds):
     return np.array(poses)
 
 
+@dataclass(frozen=True)
+class Proposal:
+    """A method's choice for the next cycle."""
+
+    pose: np.ndarray  # x, y, z [m], yaw [rad]: where to look from
+    start: np.ndarray  # where the method started from (the pose itself for the candidate planners)
+    kind: str  # how it was chosen: cardinal, recommended, greedy, setcover
+    evaluations: int  # objective evaluations (or gains recomputed) it cost
+
+
 @dataclass
 class Cycle:
     """One optimizer cycle: where it started, the pose it chose and what that pose saw."""
@@ -67,8 +79,8 @@ class CycleLoop:
 
     ``step`` runs one offline cycle (the drone reaches the proposed pose exactly); the optimizer
     node instead flies to the proposal and marks what the sonar saw from the pose actually reached.
-    Subclasses implement ``propose`` (returning (pose, start, kind, evaluations), or None when
-    nothing is left to gain) and may override ``observe``.
+    Subclasses implement ``propose`` (returning a Proposal, or None when nothing is left to gain)
+    and may override ``observe``.
     """
 
     def __init__(self, coverage):
@@ -87,11 +99,10 @@ class CycleLoop:
         proposal = self.propose()
         if proposal is None:
             return None
-        pose, start, kind, evaluations = proposal
-        new = len(self.coverage.mark(pose))
+        new = len(self.coverage.mark(proposal.pose))
         self.observe(new)
-        cycle = Cycle(len(self.cycles) + 1, start, kind, pose, new, self.coverage.fraction, evaluations,
-                      time.perf_counter() - began)
+        cycle = Cycle(len(self.cycles) + 1, proposal.start, proposal.kind, proposal.pose, new, self.coverage.fraction,
+                      proposal.evaluations, time.perf_counter() - began)
         self.cycles.append(cycle)
         return cycle
 
@@ -110,10 +121,15 @@ class PoseOptimization(CycleLoop):
     """Runs §4.3's loop for one scipy ``method`` over a Coverage.
 
     maxiter: the method's iteration cap (thesis 4000); margin: a cycle gaining less than this fraction
-    of the map counts as stalled and makes the next cycle start from recommend_pose.
+    of the map counts as stalled and makes the next cycle start from recommend_pose (both default
+    to config/coverage.yaml's optimizer section).
     """
 
-    def __init__(self, coverage, method="Powell", maxiter=4000, margin=1e-4, start_poses=None):
+    def __init__(self, coverage, method="Powell", maxiter=None, margin=None, start_poses=None):
+        # defaults: config/coverage.yaml's optimizer section
+        optimizer = settings.defaults("coverage.yaml")["optimizer"]
+        maxiter = optimizer["maxiter"] if maxiter is None else maxiter
+        margin = optimizer["margin"] if margin is None else margin
         if method not in ALL_METHODS:
             raise ValueError(f"unknown method {method!r}; choose from {', '.join(ALL_METHODS)}")
         if maxiter < 1:
@@ -182,10 +198,10 @@ class PoseOptimization(CycleLoop):
         return self._best[1], self._evaluations
 
     def propose(self):
-        """(pose, start, start kind, evaluations): the method's best pose from the next start."""
+        """The method's best pose from the next start, as a Proposal."""
         start, kind = self.next_start()
         pose, evaluations = self.plan(start)
-        return pose, start, kind, evaluations
+        return Proposal(pose, start, kind, evaluations)
 
     def observe(self, new_points):
         """A cycle gaining less than ``margin`` of the map makes the next start recommend_pose; a

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
-from dron_path.planning.optimization import CycleLoop
+from dron_path import settings
+from dron_path.planning.optimization import CycleLoop, Proposal
 from dron_path.planning.tour import tour_order
 
 PLANNERS = ("greedy", "setcover")
@@ -62,7 +63,7 @@ class GreedyPlanner(CycleLoop):
         if index is None:
             return None
         pose = self.candidates.poses[index].copy()
-        return pose, pose, "greedy", recomputed
+        return Proposal(pose, pose, "greedy", recomputed)
 
 
 @dataclass
@@ -134,7 +135,11 @@ class SetCoverPlanner(CycleLoop):
 
     method = "setcover"
 
-    def __init__(self, coverage, candidates, start=None, time_limit=60.0, yaw_weight=0.3):
+    def __init__(self, coverage, candidates, start=None, time_limit=None, yaw_weight=None):
+        # defaults: config/coverage.yaml's setcover section
+        setcover = settings.defaults("coverage.yaml")["setcover"]
+        time_limit = setcover["time_limit"] if time_limit is None else time_limit
+        yaw_weight = setcover["yaw_weight"] if yaw_weight is None else yaw_weight
         super().__init__(coverage)
         self.candidates = candidates
         self.start = coverage.map.start_pose if start is None else np.asarray(start, float)
@@ -153,7 +158,7 @@ class SetCoverPlanner(CycleLoop):
             index = self.queue.pop(0)
             if np.any(~self.coverage.seen[self.candidates.sees(index)]):
                 pose = self.candidates.poses[index].copy()
-                return pose, pose, "setcover", 0
+                return Proposal(pose, pose, "setcover", 0)
         # the plan is flown; whatever it left (poses not reached exactly) is finished greedily
         if self.greedy is None:
             self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
@@ -161,4 +166,4 @@ class SetCoverPlanner(CycleLoop):
         if index is None:
             return None
         pose = self.candidates.poses[index].copy()
-        return pose, pose, "greedy", recomputed
+        return Proposal(pose, pose, "greedy", recomputed)

@@ -1,0 +1,100 @@
+"""The flown mission's cycle (§3.7, §4.3, flown): plan a pose, fly there, mark what the sonar saw
+from where the drone actually is.
+
+``FlownMission`` owns the mission's one seen set: its Coverage, marked with the sonar's full cone
+from the estimated pose.  The method plans on a copy whose cone is shrunk by the flight margin (so
+a pose stopped short of still sees what was planned) and whose bounds are the flight bounds (clear
+of the walls and their tops by the hull, above min_height where the bottom camera reads codes); the
+copy takes the seen set over after every mark.  points_acomulador holds a mirror, told through the
+injected ``mirror`` callable.  Flying and locating are injected too, so the cycle is tested without
+ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``.
+"""
+
+from dataclasses import replace
+
+import numpy as np
+
+from dron_path.control.outcome import GoalOutcome
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.recommend import clip_pose
+from dron_path.mission.log import MissionCycle, MissionLog
+from dron_path.planning.experiment import make_method
+from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
+from dron_path.poses import inset_bounds
+
+NO_POSE = np.full(4, np.nan)
+
+
+class MissionError(RuntimeError):
+    """The mission cannot go on (the drone does not take off); the message says why."""
+
+
+def _nothing(*_args):
+    return None
+
+
+class FlownMission:
+    """The cycles of one flown mission over ``coverage`` (the authority on what has been seen).
+
+    config: config/coverage.yaml's sections (flight_margin, and what ``make_method`` reads);
+    fly, where: the injected flight and estimate; truth: the ground truth (None without a
+    simulator); mirror(pose): tell the map node what was marked; clock(): the time [s] logged.
+    """
+
+    def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
+                 clock=_nothing):
+        margin = config["flight_margin"]
+        self.coverage = coverage
+        self.flight_bounds = inset_bounds(coverage.map.bounds, margin["wall_clearance"], margin["min_height"])
+        self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"])
+        self.planning = Coverage(replace(coverage.map, bounds=self.flight_bounds),
+                                 coverage.cone.shrunk(margin["range"], margin["angle"]),
+                                 coverage.recommend_depth, coverage.recommend_standoff)
+        self.planning.assign_seen(coverage.seen)
+        self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
+        self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
+        self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose)
+
+    def route(self, goal):
+        """Poses (K, 4) from the estimated pose to ``goal`` around the walls, inside the flight
+        bounds (the goal alone, moved into free space, while there is no estimate); NoRoute when
+        it cannot be reached."""
+        here = self.where()
+        return clip_pose(route_poses(self.free_space, goal if here is None else here, goal), self.flight_bounds)
+
+    def step(self):
+        """One cycle: plan, fly, mark; returns its MissionCycle, or None when the method has nothing
+        left to propose.  Raises MissionError when the drone cannot take off."""
+        proposal = self.method.propose()
+        if proposal is None:
+            return None
+        planned = clip_pose(proposal.pose, self.flight_bounds)
+        try:
+            route = self.route(planned)
+            planned = route[-1]  # moved into free space when the method chose a pose in or behind a wall
+            outcome, reason = self.fly(route)
+        except NoRoute as error:
+            outcome, reason = GoalOutcome.NO_ROUTE, str(error)
+        if outcome is GoalOutcome.TAKEOFF_FAILED:
+            raise MissionError(f"the drone cannot take off ({reason})")
+        reached = self.where()
+        new = 0
+        if reached is None:
+            reached = NO_POSE
+        else:
+            reached = self.coverage.clip(reached)
+            new = len(self.coverage.mark(reached))
+            self.planning.assign_seen(self.coverage.seen)
+            self.mirror(reached)
+        self.method.observe(new)
+        truth = self.truth()
+        cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,
+                             outcome.value if outcome.succeeded else f"{outcome.value} ({reason})", planned, reached,
+                             NO_POSE if truth is None else np.asarray(truth, float), new, self.coverage.fraction,
+                             self.clock())
+        self.log.add(cycle)
+        return cycle
+
+    def done(self, target, max_cycles):
+        """True once ``target`` coverage is reached or ``max_cycles`` cycles are flown."""
+        return self.coverage.fraction >= target or len(self.log.cycles) >= max_cycles

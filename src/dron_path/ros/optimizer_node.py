@@ -1,0 +1,208 @@
+"""optimizer (§3.7, §4.3): each cycle plans the next pose, flies there, marks what the sonar saw.
+
+Parameters: ~map, ~method (default Powell; any scipy method or greedy / setcover), ~target
+(coverage fraction to stop at) and ~max_cycles (defaults: config/coverage.yaml's optimizer
+section), ~frame_id (world), ~results_dir (if set, the mission's cycles.csv, summary.csv and
+coverage.png are written there), and config/coverage.yaml's sections (sonar, optimizer, recommend,
+candidates, setcover, flight_margin, mission: the goal, take-off and landing timeouts [s of ROS
+time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
+odometry/filtered (the estimate the map is marked from), ground_truth/state (logged when present),
+ardrone/navdata, ardrone/takeoff and ardrone/land.  Goals are flown around the walls
+(dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
+(MarkerArray: poses planned and reached, the path).  Lands and exits when done.
+"""
+
+import time
+from pathlib import Path
+
+import actionlib
+import numpy as np
+import rospy
+from actionlib import CommState
+from geometry_msgs.msg import Point
+from nav_msgs.msg import Odometry
+from std_msgs.msg import ColorRGBA, Empty
+from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
+from visualization_msgs.msg import Marker, MarkerArray
+
+from dron_path.ardrone import DroneState
+from dron_path.control.outcome import GoalOutcome
+from dron_path.coverage.coverage import Coverage
+from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
+from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
+from dron_path.ros.params import private_params
+from dron_path.ros.waypoint import outcome_of
+from dron_path.srv import CheckPose
+from dron_path.world.maps import MapFileError, load_map
+
+SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
+OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir")
+
+
+class Optimizer:
+    def __init__(self):
+        params, config = private_params(OWN, "coverage.yaml", SECTIONS)
+        self.map = load_map(params.get("map", "square"))
+        self.method_name = params.get("method", "Powell")
+        self.target = float(params.get("target", config["optimizer"]["target"]))
+        self.max_cycles = int(params.get("max_cycles", config["optimizer"]["max_cycles"]))
+        self.frame_id = params.get("frame_id", "world")
+        timeouts = config["mission"]
+        self.goal_timeout, self.takeoff_timeout = timeouts["goal_timeout"], timeouts["takeoff_timeout"]
+        self.land_timeout = timeouts["land_timeout"]
+        self.results_dir = params.get("results_dir", "")
+        self.in_frame = PoseInFrame(self.frame_id)
+        self.odometry = self.truth = self.state = None
+        rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
+        rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
+        rospy.Subscriber("ardrone/navdata", Navdata, lambda m: setattr(self, "state", m.state), queue_size=1)
+        self.takeoff_pub = rospy.Publisher("ardrone/takeoff", Empty, queue_size=1)
+        self.land_pub = rospy.Publisher("ardrone/land", Empty, queue_size=1)
+        self.poses_pub = rospy.Publisher("~poses", MarkerArray, queue_size=1, latch=True)
+        # the plain ActionClient, polled: SimpleActionClient.send_goal races its own transition callback
+        # ("Got a transition callback on a goal handle that we're not tracking", ros/actionlib#206)
+        self.client = actionlib.ActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)
+        self.check_pose = rospy.ServiceProxy("points_acomulador/check_pose", CheckPose)
+        self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
+                                    where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
+                                    mirror=self._mirror, clock=rospy.get_time)
+        self.log = self.mission.log
+        rospy.loginfo("optimizer: %s on map %s to %.0f %% in at most %d cycles", self.method_name, self.map.name,
+                      100 * self.target, self.max_cycles)
+
+    # --- what the mission's core calls ------------------------------------------------------------
+    def _pose_of(self, odometry):
+        """(x, y, z, yaw) in ~frame_id of an Odometry, or None if unavailable."""
+        if odometry is None:
+            return None
+        try:
+            return self.in_frame.odometry(odometry)
+        except ValueError as error:  # FrameError too
+            rospy.logwarn_throttle(5.0, f"optimizer: no pose from {odometry.header.frame_id!r}: {error}")
+            return None
+
+    def _mirror(self, pose):
+        try:
+            self.check_pose(pose_stamped(pose, self.frame_id))
+        except rospy.ServiceException as error:
+            rospy.logwarn("optimizer: points_acomulador refused the pose: %s", error)
+
+    def fly(self, poses):
+        """Send ``poses`` (K, 4), flown in turn, to server_waypoint and wait; (GoalOutcome, reason)."""
+        goal = MultiDofFollowJointTrajectoryGoal()
+        goal.trajectory.header.frame_id, goal.trajectory.header.stamp = self.frame_id, rospy.Time.now()
+        goal.trajectory.joint_names = ["ardrone_base_link"]
+        goal.trajectory.points = [MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)]) for pose in poses]
+        handle = self.client.send_goal(goal)
+        if not self._wait_done(handle, self.goal_timeout):
+            handle.cancel()
+            self._wait_done(handle, 10.0)
+            return GoalOutcome.TIMED_OUT, f"cancelled after {self.goal_timeout:g} s"
+        result = handle.get_result()
+        outcome, reason = outcome_of(handle.get_terminal_state(), None if result is None else result.error_code,
+                                     handle.get_goal_status_text())
+        if not outcome.succeeded:
+            rospy.logwarn("optimizer: goal %s %s (%s); marking from where the drone is",
+                          np.round(poses[-1], 2).tolist(), outcome.value, reason)
+        return outcome, reason
+
+    @staticmethod
+    def _wait_done(handle, timeout):
+        """Wait up to ``timeout`` [s of ROS time] for the goal to end; True when it did."""
+        deadline = rospy.get_time() + timeout
+        while not rospy.is_shutdown() and rospy.get_time() < deadline:
+            if handle.get_comm_state() == CommState.DONE:
+                return True
+            rospy.sleep(0.05)
+        return handle.get_comm_state() == CommState.DONE
+
+    # --- the mission ------------------------------------------------------------------------------
+    def cycle(self):
+        """One cycle of the mission's core; False when the method has nothing left to propose."""
+        cycle = self.mission.step()
+        if cycle is None:
+            return False
+        rospy.loginfo("optimizer: cycle %d, %s pose, %d new points, coverage %.1f %%, sim time %.0f s",
+                      cycle.cycle, cycle.kind, cycle.new_points, 100 * cycle.coverage, cycle.sim_time)
+        if self.results_dir:
+            self.log.write(Path(self.results_dir), plot=False)  # a stopped mission keeps its cycles
+        self._publish_poses()
+        return True
+
+    def _publish_poses(self):
+        markers = []
+        for namespace, rgba, poses in (("planned", (0.2, 0.4, 1.0, 0.9), [c.planned for c in self.log.cycles]),
+                                       ("reached", (0.1, 0.9, 0.2, 0.9), [c.reached for c in self.log.cycles])):
+            for index, pose in enumerate(p for p in poses if np.all(np.isfinite(p))):
+                arrow = Marker(ns=namespace, id=index, type=Marker.ARROW, action=Marker.ADD, pose=pose_msg(pose))
+                arrow.header.frame_id = self.frame_id
+                arrow.scale.x, arrow.scale.y, arrow.scale.z = 0.35, 0.05, 0.05
+                arrow.color = ColorRGBA(*rgba)
+                markers.append(arrow)
+        path = Marker(ns="path", id=0, type=Marker.LINE_STRIP, action=Marker.ADD)
+        path.header.frame_id = self.frame_id
+        path.pose.orientation.w = 1.0
+        path.scale.x = 0.03
+        path.color = ColorRGBA(1.0, 1.0, 1.0, 0.8)
+        path.points = [Point(*pose[:3]) for pose in [self.map.start_pose] + [c.reached for c in self.log.cycles]
+                       if np.all(np.isfinite(pose))]
+        markers.append(path)
+        self.poses_pub.publish(MarkerArray(markers))
+
+    def _take_off(self):
+        deadline = rospy.get_time() + self.takeoff_timeout
+        while self.state not in (DroneState.HOVERING, DroneState.FLYING) and not rospy.is_shutdown():
+            if rospy.get_time() > deadline:
+                raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
+            if self.state == DroneState.LANDED:
+                self.takeoff_pub.publish(Empty())
+            rospy.sleep(0.5)
+
+    def run(self):
+        self.client.wait_for_server()
+        self.check_pose.wait_for_service()
+        while self.state is None and not rospy.is_shutdown():
+            rospy.sleep(0.2)
+        self.log.sim_start, self.log.wall_start = rospy.get_time(), time.monotonic()
+        ended = "stopped"
+        try:
+            self._take_off()
+            while not rospy.is_shutdown() and not self.mission.done(self.target, self.max_cycles):
+                if not self.cycle():
+                    break
+            self.land()
+            ended = "stopped" if rospy.is_shutdown() else "done"
+        finally:  # also when the mission is stopped (Ctrl-C) or fails: the record is written
+            self.finish(ended)
+
+    def finish(self, ended):
+        """Log the summary (``ended``: done or stopped) and write the mission's record."""
+        summary = self.log.summary()
+        rospy.loginfo("optimizer: %s, %s", ended, ", ".join(f"{k} {v}" for k, v in summary.items()))
+        if self.results_dir:
+            rospy.loginfo("optimizer: results in %s", self.log.write(Path(self.results_dir)))
+
+    def land(self):
+        deadline = rospy.get_time() + self.land_timeout
+        while self.state != DroneState.LANDED and rospy.get_time() < deadline and not rospy.is_shutdown():
+            if self.state != DroneState.LANDING:  # asked again only if the first request was lost
+                self.land_pub.publish(Empty())
+            rospy.sleep(0.5)
+
+
+def main():
+    rospy.init_node("optimizer")
+    try:
+        optimizer = Optimizer()
+    except (MapFileError, ValueError) as error:  # settings.ConfigError too
+        rospy.logfatal("optimizer: %s", error)
+        raise SystemExit(1)
+    try:
+        optimizer.run()
+    except rospy.ROSInterruptException:
+        return
+    except MissionError as error:
+        rospy.logfatal("optimizer: %s; ending the mission", error)
+        optimizer.land()
+        raise SystemExit(1)

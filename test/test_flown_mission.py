@@ -1,0 +1,109 @@
+"""The flown mission's cycle with fakes for the drone (no ROS): success, abort, time-out, take-off
+failure, a server that is gone, a view that sees nothing; one seen set, mirrored."""
+import numpy as np
+import pytest
+
+from dron_path import settings
+from dron_path.control.outcome import GoalOutcome
+from dron_path.coverage.coverage import Coverage
+from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.world.maps import load_map
+
+
+@pytest.fixture(scope="module")
+def square():
+    return load_map("square")
+
+
+def config():
+    values = settings.load("coverage.yaml")
+    values["optimizer"]["maxiter"] = 40  # a few hundred evaluations a cycle: quick, still a plan
+    return values
+
+
+class FakeDrone:
+    """Flies every goal to its last pose (``reach``) or stays put, and ends it with ``outcome``."""
+
+    def __init__(self, start, outcome=GoalOutcome.SUCCEEDED, reach=True, located=True):
+        self.pose = np.asarray(start, float)
+        self.outcome, self.reach, self.located = outcome, reach, located
+        self.goals, self.mirrored = [], []
+
+    def fly(self, poses):
+        self.goals.append(np.asarray(poses))
+        if self.reach:
+            self.pose = np.asarray(poses[-1], float)
+        return self.outcome, "the fake says so"
+
+    def where(self):
+        return self.pose.copy() if self.located else None
+
+
+def mission(coverage_map, drone, method="Powell"):
+    return FlownMission(Coverage(coverage_map), method, config(), fly=drone.fly, where=drone.where,
+                        mirror=drone.mirrored.append, clock=lambda: 12.5)
+
+
+def test_reached_goals_mark_the_one_seen_set_and_its_mirror(square):
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0])
+    flown = mission(square, drone)
+    for _ in range(3):
+        cycle = flown.step()
+        assert cycle.outcome == "succeeded" and cycle.new_points > 0
+        np.testing.assert_allclose(cycle.reached, drone.pose, atol=1e-9)
+        np.testing.assert_array_equal(flown.planning.seen, flown.coverage.seen)  # the planning copy follows
+    assert len(drone.mirrored) == 3 and flown.log.summary()["failed_goals"] == 0
+    # every goal ends inside the flight bounds
+    for goal in drone.goals:
+        assert np.all(goal[:, :3] >= flown.flight_bounds[:3, 0] - 1e-9)
+        assert np.all(goal[:, :3] <= flown.flight_bounds[:3, 1] + 1e-9)
+    assert flown.coverage.fraction == pytest.approx(np.mean(flown.coverage.seen))
+
+
+@pytest.mark.parametrize("outcome", [GoalOutcome.TIME_LIMIT, GoalOutcome.TIMED_OUT, GoalOutcome.ODOMETRY_SILENT])
+def test_a_goal_that_fails_marks_from_where_the_drone_is(square, outcome):
+    start = [2.5, 2.5, 1.0, 0.0]
+    drone = FakeDrone(start, outcome=outcome, reach=False)
+    cycle = mission(square, drone).step()
+    assert cycle.outcome == f"{outcome.value} (the fake says so)"
+    np.testing.assert_allclose(cycle.reached, start)
+    assert cycle.new_points > 0  # the drone looked from where it stopped
+
+
+def test_a_drone_that_does_not_take_off_ends_the_mission(square):
+    drone = FakeDrone([2.5, 0.5, 0.0, 1.57], outcome=GoalOutcome.TAKEOFF_FAILED, reach=False)
+    flown = mission(square, drone)
+    with pytest.raises(MissionError, match="cannot take off"):
+        flown.step()
+    assert not flown.coverage.seen.any() and not drone.mirrored and not flown.log.cycles
+
+
+def test_a_server_that_is_gone_marks_nothing_without_an_estimate(square):
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0], outcome=GoalOutcome.LOST, located=False)
+    flown = mission(square, drone)
+    cycle = flown.step()
+    assert cycle.outcome.startswith("lost") and cycle.new_points == 0 and np.all(np.isnan(cycle.reached))
+    assert not flown.coverage.seen.any() and not drone.mirrored
+
+
+def test_a_view_that_sees_nothing_new_makes_powell_recommend(square):
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0], reach=False)  # the drone never leaves its first view
+    flown = mission(square, drone)
+    first, second = flown.step(), flown.step()
+    assert first.new_points > 0 and second.new_points == 0
+    assert flown.step().kind == "recommended"  # a stalled cycle: §4.4.4's recommended start next
+
+
+def test_goals_behind_a_wall_are_flown_as_a_route_around_it():
+    corner = load_map("L")
+    drone = FakeDrone(corner.start_pose + [0, 0, 1.0, 0])
+    flown = mission(corner, drone, method="greedy")
+    turned = 0
+    for _ in range(15):
+        here = drone.pose[:2].copy()
+        flown.step()
+        legs = np.vstack([here, drone.goals[-1][:, :2]])
+        for start, end in zip(legs[:-1], legs[1:]):
+            assert flown.free_space.segment_free(start, end), f"leg {start} -> {end} crosses a wall"
+        turned += len(drone.goals[-1]) > 1
+    assert turned > 0  # some goal was around the corner, flown as a route of several poses
