@@ -12,10 +12,7 @@ velocity_stage:      # x and y PIDs give velocity set-points, as tum_simulator (
                        #       (z's vertical speed likewise)
   yaw_approach_gain: 1.5  # [1/s] the yaw rate is capped to this times the heading error
   time_constant: 0.3   # [s] how fast the set-point is tracked
-  drag: 0.58           # [1/s] the drone's horizontal drag (config/simulator.yaml firmware.drag)
-  euler_angle_max: 0.21  # [rad] what a pitch or roll command of 1 means (the driver's euler_angle_max)
-  control_vz_max: 0.7  # [m/s] what a vertical command of 1 means (the driver's control_vz_max, in mm/s there)
-  control_yaw: 1.75    # [rad/s] what a yaw command of 1 means (the driver's control_yaw)
+                       # (the drone's drag and command limits are config/ardrone.yaml's)
 tolerances:
   position: 0.2          # [m] arrived within this 3-D distance of the target (§3.6's 20 cm) ...
   yaw: 5.0               # [deg] ... and this heading error (§3.6's 5 degrees)

@@ -1,5 +1,6 @@
 # pybullet_bridge: the simulated AR.Drone 2.0 (dron_path.sim.simulator).  SI units unless the key says
-# otherwise; the `limits` keep ardrone_autonomy's own names and units so its launch values carry over.
+# otherwise.  The drone's command limits and drag are config/ardrone.yaml's (shared with server_waypoint
+# and the real driver's launch); a launch file may override them under ~ardrone.
 physics_rate: 200          # physics steps per simulated second [Hz]
 real_time_factor: 1.0      # simulated seconds per wall second; 0 = as fast as the machine goes
 clock: sim                 # sim: publish /clock, stamp with simulated time; wall: stamp with the wall clock at
@@ -17,16 +18,10 @@ seed: 0                    # random seed of the sensor noise (a run is repeatabl
 drone:
   mass: 0.42               # [kg], with the indoor hull
   size: [0.52, 0.52, 0.13] # hull box [m]; ardrone_base_link is at its underside
-limits:                    # ardrone_autonomy's parameters: what a /cmd_vel of 1 means
-  euler_angle_max: 0.21    # [rad] for linear.x (pitch) and linear.y (roll)
-  control_vz_max: 700.0    # [mm/s] for linear.z
-  control_yaw: 1.75        # [rad/s] for angular.z
-  altitude_max: 4000.0     # [mm]; the firmware does not climb above it
 firmware:                  # the on-board loop's first-order response (tum_ardrone's identified model)
   attitude_gain: 10.0      # [1/s] roll/pitch reach their set-point with tau = 0.1 s
   yaw_rate_gain: 10.0      # [1/s] yaw rate likewise
   vz_time_constant: 0.7    # [s] vertical speed
-  drag: 0.58               # [1/s] horizontal drag per unit mass: 3.6 m/s at full tilt
   hover_velocity_gain: 1.5 # [1/s] hover brakes horizontal speed at this rate (the optical-flow hold)
   altitude_hold_gain: 0.7  # [1/s] with linear.z = 0 the altitude is held by this P term (damping 0.7 with vz_time_constant)
   takeoff_altitude: 1.0    # [m] where takeoff ends and hover begins

@@ -5,6 +5,7 @@
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible" />
   <arg name="navdata_demo" default="false" doc="true: navdata at 15 Hz; false: 200 Hz" />
   <arg name="config" default="$(find dron_path)/config/simulator.yaml" doc="the simulator's parameters" />
+  <arg name="ardrone" default="$(find dron_path)/config/ardrone.yaml" doc="the drone's command limits (ardrone_autonomy's names and units) and drag, shared by the bridge and the controller" />
   <arg name="clock" default="sim" doc="sim: simulated time on /clock; wall: real time, wall-clock stamps (a stand-in for the real drone)" />
   <arg name="ground_truth" default="true" doc="publish /ground_truth/state (a real drone has none)" />
   <arg name="camera_streams" default="both" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
@@ -13,6 +14,7 @@
   <param name="/use_sim_time" value="$(eval clock == 'sim')" />
   <node pkg="dron_path" type="pybullet_bridge" name="pybullet_bridge" output="screen" required="true">
     <rosparam command="load" file="$(arg config)" />
+    <rosparam command="load" file="$(arg ardrone)" ns="ardrone" />
     <param name="map" value="$(arg map)" />
     <param name="real_time_factor" value="$(arg real_time_factor)" />
     <param name="navdata_demo" value="$(arg navdata_demo)" />

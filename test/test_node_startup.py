@@ -56,3 +56,43 @@ def test_bridge_refuses_unknown_modes_by_name(master, setting, named):
     done = subprocess.run([str(DEVEL_BIN / "pybullet_bridge"), setting, f"__name:={name}"],
                           env=env, capture_output=True, text=True, timeout=60)
     assert done.returncode == 1 and named in done.stdout + done.stderr
+
+
+@pytest.mark.parametrize("node, ready", [("pybullet_bridge", "pybullet_bridge: map square"),
+                                         ("server_waypoint", "server_waypoint: ready")])
+def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
+    """No parameters at all (as `rosrun dron_path <node>`): config/*.yaml are the defaults."""
+    env = dict(os.environ, ROS_MASTER_URI=master, PYTHONUNBUFFERED="1")  # its log lines as they come
+    process = subprocess.Popen([str(DEVEL_BIN / node), f"__name:={node}_plain"], env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+    try:
+        lines = []
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and process.poll() is None:
+            line = process.stdout.readline()
+            lines.append(line)
+            if ready in line:
+                break
+        assert process.poll() is None and ready in "".join(lines), "".join(lines)[-3000:]
+    finally:
+        process.terminate()
+        try:
+            process.communicate(timeout=30)
+        except subprocess.TimeoutExpired:  # rospy can deadlock in its own SIGTERM handler
+            process.kill()
+            process.communicate()
+
+
+@pytest.mark.parametrize("node, setting, named", [
+    ("server_waypoint", "_time_limt:=3", "~time_limt"),
+    ("server_waypoint", "_tolerances/position:=near", "tolerances/position must be a number"),
+    ("optimizer", "_sonar/rnage:=3.0", "sonar: unknown parameter(s) rnage"),
+    ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
+    ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
+])
+def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    name = f"{node}_bad_{abs(hash(setting))}"  # one node name per case: private parameters stay on the master
+    done = subprocess.run([str(DEVEL_BIN / node), setting, f"__name:={name}"], env=env, capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 1 and named in done.stdout + done.stderr, done.stdout[-2000:] + done.stderr[-2000:]

@@ -5,6 +5,8 @@ from enum import IntEnum
 
 import numpy as np
 
+from dron_path import settings
+
 GRAVITY = 9.80665  # [m/s^2]; navdata's ax, ay, az are in units of it
 
 
@@ -26,18 +28,22 @@ class DroneState(IntEnum):
 AIRBORNE = (DroneState.FLYING, DroneState.HOVERING, DroneState.TAKING_OFF, DroneState.GOTO_FIX_POINT)
 
 
+# config/ardrone.yaml: the drone's limits in the driver's names and units, and its drag
+DRIVER_DEFAULTS = settings.defaults("ardrone.yaml")
+
+
 @dataclass(frozen=True)
 class CommandLimits:
-    """What a /cmd_vel value of 1 means (ardrone_autonomy's launch defaults).
+    """What a /cmd_vel value of 1 means (defaults: config/ardrone.yaml).
 
     euler_angle_max [rad] for linear.x / linear.y, control_vz_max [m/s] for linear.z (the driver's
-    parameter is in mm/s), control_yaw [rad/s] for angular.z, altitude_max [m].
+    parameter is in mm/s), control_yaw [rad/s] for angular.z, altitude_max [m] (mm there).
     """
 
-    euler_angle_max: float = 0.21
-    control_vz_max: float = 0.7
-    control_yaw: float = 1.75
-    altitude_max: float = 4.0
+    euler_angle_max: float = DRIVER_DEFAULTS["euler_angle_max"]
+    control_vz_max: float = DRIVER_DEFAULTS["control_vz_max"] / 1000.0
+    control_yaw: float = DRIVER_DEFAULTS["control_yaw"]
+    altitude_max: float = DRIVER_DEFAULTS["altitude_max"] / 1000.0
 
     def __post_init__(self):
         for name in ("euler_angle_max", "control_vz_max", "control_yaw", "altitude_max"):
@@ -45,12 +51,17 @@ class CommandLimits:
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
 
     @classmethod
-    def from_driver_params(cls, params):
-        """From ardrone_autonomy's parameter names and units (control_vz_max and altitude_max in mm)."""
-        return cls(euler_angle_max=float(params.get("euler_angle_max", 0.21)),
-                   control_vz_max=float(params.get("control_vz_max", 700.0)) / 1000.0,
-                   control_yaw=float(params.get("control_yaw", 1.75)),
-                   altitude_max=float(params.get("altitude_max", 4000.0)) / 1000.0)
+    def from_driver_params(cls, params=None):
+        """From ardrone_autonomy's parameter names and units (control_vz_max and altitude_max in mm),
+        any subset of config/ardrone.yaml over it; settings.ConfigError names an unknown key."""
+        values = driver_params(params)
+        return cls(euler_angle_max=values["euler_angle_max"], control_vz_max=values["control_vz_max"] / 1000.0,
+                   control_yaw=values["control_yaw"], altitude_max=values["altitude_max"] / 1000.0)
+
+
+def driver_params(params=None):
+    """``params`` (any subset of config/ardrone.yaml) over config/ardrone.yaml, read strictly."""
+    return settings.merged(DRIVER_DEFAULTS, params, "ardrone")
 
 
 @dataclass(frozen=True)

@@ -19,9 +19,13 @@ from math import atan2, cos, hypot, radians, sin
 
 import numpy as np
 
+from dron_path import settings
 from dron_path.angles import wrap_angle
-from dron_path.ardrone import GRAVITY
+from dron_path.ardrone import DRIVER_DEFAULTS, GRAVITY, CommandLimits, driver_params
 from dron_path.control.pid import PID, PidGains
+
+_STAGE = settings.defaults("pid.yaml")["velocity_stage"]
+_TOLERANCES = settings.defaults("pid.yaml")["tolerances"]
 
 AXES = ("x", "y", "z", "w")  # pitch, roll, vertical speed, yaw rate (Table 4.13's columns)
 
@@ -37,14 +41,14 @@ class Phase(Enum):
 
 @dataclass(frozen=True)
 class FlightTolerances:
-    """When phases change [m, rad, m/s, s] (config/pid.yaml ``tolerances``)."""
+    """When phases change [m, rad, m/s, s] (defaults: config/pid.yaml's ``tolerances``, degrees there)."""
 
-    position: float = 0.2          # arrived within this distance of the target ...
-    yaw: float = radians(5.0)      # ... and this angle of its yaw
-    advance_distance: float = 2.0  # farther than this: turn to the target and advance on pitch
-    turn: float = radians(5.0)     # facing the target within this angle counts as facing it
-    slow_speed: float = 0.1        # reorient and arrive only below this horizontal speed
-    settle_time: float = 1.0       # hover this long on arrival (§4.2.4), then check again
+    position: float = _TOLERANCES["position"]                  # arrived within this distance of the target ...
+    yaw: float = radians(_TOLERANCES["yaw"])                   # ... and this angle of its yaw
+    advance_distance: float = _TOLERANCES["advance_distance"]  # farther: turn to the target, advance on pitch
+    turn: float = radians(_TOLERANCES["turn"])                 # facing the target within this counts as facing it
+    slow_speed: float = _TOLERANCES["slow_speed"]              # reorient and arrive only below this speed
+    settle_time: float = _TOLERANCES["settle_time"]            # hover this long on arrival (§4.2.4), then check
 
     def __post_init__(self):
         for name, value in self.__dict__.items():
@@ -53,12 +57,12 @@ class FlightTolerances:
 
     @classmethod
     def from_dict(cls, values):
-        """From config/pid.yaml's ``tolerances`` (angles in degrees there)."""
-        values = dict(values or {})
+        """``values`` (any subset of config/pid.yaml's ``tolerances``, angles in degrees) over its
+        defaults; settings.ConfigError names an unknown key."""
+        values = settings.merged(_TOLERANCES, values, "tolerances")
         for key in ("yaw", "turn"):
-            if key in values:
-                values[key] = radians(float(values.pop(key)))
-        return cls(**{key: float(value) for key, value in values.items()})
+            values[key] = radians(values[key])
+        return cls(**values)
 
 
 @dataclass
@@ -87,15 +91,15 @@ class VelocityStage:
     control_yaw [rad/s]), since a command sent every 0.1 s turns their high gains into a limit cycle.
     """
 
-    max_speed: float = 1.0
-    braking: float = 1.0
-    approach_gain: float = 1.0
-    yaw_approach_gain: float = 1.5
-    time_constant: float = 0.3
-    drag: float = 0.58
-    euler_angle_max: float = 0.21
-    control_vz_max: float = 0.7
-    control_yaw: float = 1.75
+    max_speed: float = _STAGE["max_speed"]
+    braking: float = _STAGE["braking"]
+    approach_gain: float = _STAGE["approach_gain"]
+    yaw_approach_gain: float = _STAGE["yaw_approach_gain"]
+    time_constant: float = _STAGE["time_constant"]
+    drag: float = DRIVER_DEFAULTS["drag"]
+    euler_angle_max: float = CommandLimits().euler_angle_max
+    control_vz_max: float = CommandLimits().control_vz_max
+    control_yaw: float = CommandLimits().control_yaw
 
     def __post_init__(self):
         for name, value in self.__dict__.items():
@@ -103,8 +107,14 @@ class VelocityStage:
                 raise ValueError(f"velocity stage {name} must be positive, got {value}")
 
     @classmethod
-    def from_dict(cls, values):
-        return cls(**{key: float(value) for key, value in dict(values or {}).items()})
+    def from_dict(cls, values=None, driver=None):
+        """``values`` (any subset of config/pid.yaml's velocity_stage) over its defaults, and the
+        drone's drag and limits from ``driver`` (ardrone_autonomy's names and units, any subset of
+        config/ardrone.yaml); settings.ConfigError names an unknown key."""
+        stage = settings.merged(_STAGE, values, "velocity_stage")
+        drone, limits = driver_params(driver), CommandLimits.from_driver_params(driver)
+        return cls(**stage, drag=drone["drag"], euler_angle_max=limits.euler_angle_max,
+                   control_vz_max=limits.control_vz_max, control_yaw=limits.control_yaw)
 
     def limit(self, setpoint, distance):
         """The set-point capped by max_speed and by the braking distance left [m/s]."""
@@ -140,7 +150,9 @@ def gains_from_config(config):
 class WaypointFollower:
     """Flies to one target pose at a time; call ``update`` with each new odometry."""
 
-    def __init__(self, gains, tolerances=FlightTolerances(), velocity_stage=VelocityStage()):
+    def __init__(self, gains, tolerances=None, velocity_stage=None):
+        tolerances = FlightTolerances() if tolerances is None else tolerances
+        velocity_stage = VelocityStage() if velocity_stage is None else velocity_stage
         self.stage = velocity_stage
         # x and y give velocity set-points [m/s]; z and w give command fractions directly
         limits = {"x": velocity_stage.max_speed, "y": velocity_stage.max_speed, "z": 1.0, "w": 1.0}

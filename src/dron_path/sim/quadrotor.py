@@ -13,13 +13,17 @@ from math import atan, cos, exp, sin
 
 import numpy as np
 
+from dron_path import settings
 from dron_path.angles import wrap_angle
-from dron_path.ardrone import AIRBORNE, GRAVITY, HOVER, CommandLimits, DroneState
+from dron_path.ardrone import AIRBORNE, DRIVER_DEFAULTS, GRAVITY, HOVER, CommandLimits, DroneState
+
+_FIRMWARE = settings.defaults("simulator.yaml")["firmware"]
 
 
 @dataclass(frozen=True)
 class FirmwareResponse:
-    """Time constants and set-points of the firmware loop (config/simulator.yaml, ``firmware``).
+    """Time constants and set-points of the firmware loop (defaults: config/simulator.yaml's
+    ``firmware``, and config/ardrone.yaml's drag).
 
     attitude_gain [1/s]: roll/pitch follow their set-point at this rate (10: tau = 0.1 s).
     yaw_rate_gain [1/s]: the yaw rate likewise.  vz_time_constant [s]: vertical speed (0.7 s).
@@ -30,16 +34,16 @@ class FirmwareResponse:
     command_timeout [s]: no /cmd_vel for this long while flying means hover.
     """
 
-    attitude_gain: float = 10.0
-    yaw_rate_gain: float = 10.0
-    vz_time_constant: float = 0.7
-    drag: float = 0.58
-    hover_velocity_gain: float = 1.5
-    altitude_hold_gain: float = 0.7
-    takeoff_altitude: float = 1.0
-    takeoff_speed: float = 0.7
-    landing_speed: float = 0.5
-    command_timeout: float = 0.5
+    attitude_gain: float = _FIRMWARE["attitude_gain"]
+    yaw_rate_gain: float = _FIRMWARE["yaw_rate_gain"]
+    vz_time_constant: float = _FIRMWARE["vz_time_constant"]
+    drag: float = DRIVER_DEFAULTS["drag"]
+    hover_velocity_gain: float = _FIRMWARE["hover_velocity_gain"]
+    altitude_hold_gain: float = _FIRMWARE["altitude_hold_gain"]
+    takeoff_altitude: float = _FIRMWARE["takeoff_altitude"]
+    takeoff_speed: float = _FIRMWARE["takeoff_speed"]
+    landing_speed: float = _FIRMWARE["landing_speed"]
+    command_timeout: float = _FIRMWARE["command_timeout"]
 
     def __post_init__(self):
         for item in fields(self):
@@ -93,7 +97,9 @@ class ArDroneFirmware:
     ``command`` on /cmd_vel, and ``step`` once per physics step.
     """
 
-    def __init__(self, mass, limits=CommandLimits(), response=FirmwareResponse(), yaw=0.0):
+    def __init__(self, mass, limits=None, response=None, yaw=0.0):
+        limits = CommandLimits() if limits is None else limits
+        response = FirmwareResponse() if response is None else response
         if not mass > 0:
             raise ValueError(f"mass must be positive, got {mass}")
         self.mass = float(mass)

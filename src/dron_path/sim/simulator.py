@@ -18,7 +18,8 @@ from PIL import Image
 from scipy.spatial.transform import Rotation
 
 from dron_path.angles import wrap_angle
-from dron_path.ardrone import GRAVITY, CommandLimits, DroneState
+from dron_path import settings
+from dron_path.ardrone import GRAVITY, CommandLimits, DroneState, driver_params
 from dron_path.resources import config_path
 from dron_path.sim.cameras import Calibration, MountedCamera
 from dron_path.sim.planar_render import FLOOR_GREY, WALL_GREY, PlanarScene
@@ -71,40 +72,59 @@ def _camera(name, spec, calibration_dir):
     return camera
 
 
+# sections given whole: a camera set of one's own ({} = no cameras), noise channels ({} = none)
+_REPLACED_WHOLE = ("cameras", "noise")
+
+
+def simulator_config(given):
+    """``given`` (config/simulator.yaml's layout, any subset) over config/simulator.yaml, read strictly
+    (settings.ConfigError names an unknown or mistyped key); ``cameras`` and ``noise``, when given,
+    replace the defaults' whole.  ``ardrone`` (config/ardrone.yaml's keys, any subset) overrides the
+    drone's limits and drag."""
+    given = dict(given or {})
+    whole = {key: given.pop(key) for key in _REPLACED_WHOLE if key in given}
+    config = settings.merged(settings.defaults("simulator.yaml"), {k: v for k, v in given.items() if k != "ardrone"},
+                             "simulator")
+    config.update(whole)
+    config["ardrone"] = driver_params(given.get("ardrone"))
+    return config
+
+
 class Simulator:
     """One drone in the world of ``coverage_map`` (dron_path.world.maps.CoverageMap), config as in
     config/simulator.yaml.  Advance it with ``step``; read it with ``truth``, ``sensors``, ``render``."""
 
     def __init__(self, coverage_map, config, calibration_dir=CALIBRATION_DIR):
         self.map = coverage_map
+        config = simulator_config(config)
         self.config = config
-        rate = float(config.get("physics_rate", 200.0))
+        rate = float(config["physics_rate"])
         if not rate > 0:
             raise ValueError(f"physics_rate must be positive, got {rate}")
         self.dt = 1.0 / rate
         self.time = 0.0
-        drone = config.get("drone", {})
-        self.mass = float(drone.get("mass", 0.42))
-        self.hull = np.asarray(drone.get("size", [0.52, 0.52, 0.13]), dtype=float)
-        self.limits = CommandLimits.from_driver_params(config.get("limits", {}))
-        self.firmware = ArDroneFirmware(self.mass, self.limits, FirmwareResponse.from_dict(config.get("firmware", {})),
+        drone = config["drone"]
+        self.mass = float(drone["mass"])
+        self.hull = np.asarray(drone["size"], dtype=float)
+        self.limits = CommandLimits.from_driver_params(config["ardrone"])
+        response = FirmwareResponse.from_dict({**config["firmware"], "drag": config["ardrone"]["drag"]})
+        self.firmware = ArDroneFirmware(self.mass, self.limits, response,
                                         yaw=float(coverage_map.start_pose[3]))
-        self.noise = SensorNoise(config.get("noise"), seed=int(config.get("seed", 0)))
-        battery = config.get("battery", {})
-        self.battery = float(battery.get("start_percent", 100.0))
-        self.battery_drain = (100.0 / (60.0 * float(battery.get("flight_minutes", 12.0)))
-                              if battery.get("drain", True) else 0.0)
+        self.noise = SensorNoise(config["noise"], seed=int(config["seed"]))
+        battery = config["battery"]
+        self.battery = float(battery["start_percent"])
+        self.battery_drain = 100.0 / (60.0 * float(battery["flight_minutes"])) if battery["drain"] else 0.0
         # The AR.Drone's heading is relative to where it was switched on (its gyro-integrated yaw), so
         # navdata's rotZ and the IMU read 0 at the start pose: the odom frame (world -> odom = the
         # start pose) then agrees with them.  "world" reports the world-frame heading instead.
-        heading = config.get("heading_reference", "start")
+        heading = config["heading_reference"]
         if heading not in ("start", "world"):
             raise ValueError(f"heading_reference must be 'start' or 'world', got {heading!r}")
         self.heading_offset = float(coverage_map.start_pose[3]) if heading == "start" else 0.0
-        sonar = config.get("sonar", {})
-        self.sonar_range = (float(sonar.get("min_range", 0.03)), float(sonar.get("max_range", 3.0)))
+        sonar = config["sonar"]
+        self.sonar_range = (float(sonar["min_range"]), float(sonar["max_range"]))
         self.cameras = {name: _camera(name, spec, calibration_dir)
-                        for name, spec in config.get("cameras", {}).items()}
+                        for name, spec in config["cameras"].items()}
         self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers)
         self._textures = None
         self._client = pybullet.connect(pybullet.DIRECT)
