@@ -17,8 +17,8 @@ import pybullet
 from PIL import Image
 from scipy.spatial.transform import Rotation
 
-from dron_path.angles import wrap_angle
 from dron_path import settings
+from dron_path.angles import wrap_angle
 from dron_path.ardrone import GRAVITY, CommandLimits, DroneState, driver_params
 from dron_path.resources import config_path
 from dron_path.sim.cameras import Calibration, MountedCamera
