@@ -52,6 +52,11 @@ catkin_install_python(PROGRAMS
 install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
+install(FILES requirements.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS tools/install-python-deps DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the installed nodes find the venv of pip-only dependencies the source tree has (dron_path.venv)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/venv_path "${CMAKE_CURRENT_SOURCE_DIR}/.venv\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/venv_path DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -49,9 +49,8 @@ $(STAMPS)/debian: tools/debian-packages.txt tools/install-debian-packages
 	bash tools/install-debian-packages
 	@mkdir -p $(STAMPS) && touch $@
 
-$(STAMPS)/venv: requirements.txt $(STAMPS)/debian
-	[ -x $(VENV)/bin/python ] || $(SYSTEM_PY) -m venv --system-site-packages $(VENV)
-	$(VENV)/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
+$(STAMPS)/venv: requirements.txt tools/install-python-deps $(STAMPS)/debian
+	DRON_PATH_VENV=$(VENV) SYSTEM_PYTHON=$(SYSTEM_PY) bash tools/install-python-deps
 	@touch $@
 
 build: $(STAMPS)/build

@@ -6,6 +6,7 @@ import unittest
 import rospy
 import rostest
 
+from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
 
 
@@ -27,7 +28,7 @@ class NavdataTransportTest(unittest.TestCase):
 
         rospy.Subscriber("/ardrone/navdata", ArdroneAutonomyNavdata, on_navdata)
         publisher = rospy.Publisher("/ardrone/navdata", Navdata, queue_size=1)
-        sent = Navdata(state=4, altd=1000, vx=250.0, rotZ=-90.0, tags_xc=[1, 2], tm=1.5e6)
+        sent = Navdata(state=DroneState.HOVERING, altd=1000, vx=250.0, rotZ=-90.0, tags_xc=[1, 2], tm=1.5e6)
         deadline = rospy.Time.now() + rospy.Duration(20)
         while not received.is_set() and rospy.Time.now() < deadline:
             publisher.publish(sent)

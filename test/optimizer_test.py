@@ -7,9 +7,10 @@ import rostest
 from std_msgs.msg import Float32
 from visualization_msgs.msg import MarkerArray
 
+from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
 
-LANDED = 2
+LANDED = DroneState.LANDED
 
 
 class OptimizerTest(unittest.TestCase):

@@ -11,8 +11,11 @@ from geometry_msgs.msg import Transform
 from nav_msgs.msg import Odometry
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
 
+from dron_path.ardrone import DroneState
+from dron_path.control.outcome import GoalOutcome
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
 from dron_path.msg import MultiDofFollowJointTrajectoryResult as Result
+from dron_path.ros.waypoint import outcome_of
 
 TOLERANCE = 0.2
 
@@ -73,8 +76,16 @@ class ServerWaypointTest(unittest.TestCase):
         px, py, pz = self.relay.position()
         self.assertLess(math.dist((px, py, pz), (x, y, z)), TOLERANCE + 0.05, f"at {px:.2f} {py:.2f} {pz:.2f}")
 
-    def test_1_invalid_goals_are_refused_and_the_drone_does_not_move(self):
-        before = self.relay.position()
+    def outcome(self, state, result, text):
+        return outcome_of(state, None if result is None else result.error_code, text)[0]
+
+    def hover_at(self, pose):
+        """Each test sets up its own flight: a goal to ``pose`` (taking off first if landed)."""
+        state, result, text = self.run_goal(goal(pose))
+        self.assertEqual(self.outcome(state, result, text), GoalOutcome.SUCCEEDED, text)
+
+    def test_invalid_goals_are_refused_and_the_drone_does_not_move(self):
+        before, state_before = self.relay.position(), self.navdata_state()
         cases = {"outside": goal((9.0, 2.0, 1.0, 0.0)), "nan": goal((math.nan, 2.0, 1.0, 0.0)),
                  "quaternion": goal((2.0, 2.0, 1.0, 0.0), quaternion=(0.0, 0.0, 0.0, 2.0)),
                  "frame": goal((2.0, 2.0, 1.0, 0.0), frame="mars"), "empty": goal()}
@@ -82,19 +93,23 @@ class ServerWaypointTest(unittest.TestCase):
             state, result, text = self.run_goal(message, timeout=30)
             self.assertEqual(state, GoalStatus.ABORTED, name)
             self.assertEqual(result.error_code, Result.INVALID_GOAL, name)
+            self.assertEqual(self.outcome(state, result, text), GoalOutcome.INVALID_GOAL, name)
             self.assertIn("invalid goal", text, name)
-        self.assertEqual(rospy.wait_for_message("/ardrone/navdata", Navdata, timeout=10).state, 2)  # still landed
-        self.assertLess(math.dist(before, self.relay.position()), 0.01)
+        self.assertEqual(self.navdata_state(), state_before)  # a landed drone did not take off
+        self.assertLess(math.dist(before, self.relay.position()), 0.05)
 
-    def test_2_takeoff_and_a_3_m_goal_along_x(self):
-        state, result, _ = self.run_goal(goal((1.0, 2.0, 1.0, 0.0)))
-        self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
+    def navdata_state(self):
+        return DroneState(rospy.wait_for_message("/ardrone/navdata", Navdata, timeout=10).state)
+
+    def test_takeoff_and_a_3_m_goal_along_x(self):
+        self.hover_at((1.0, 2.0, 1.0, 0.0))
         self.assert_at(1.0, 2.0, 1.0)
         state, result, _ = self.run_goal(goal((4.0, 2.0, 1.0, 0.0)))
         self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
         self.assert_at(4.0, 2.0, 1.0)
 
-    def test_3_a_multi_pose_trajectory_in_the_odom_frame(self):
+    def test_a_multi_pose_trajectory_in_the_odom_frame(self):
+        self.hover_at((3.0, 2.0, 1.0, 0.0))
         seen = []
         # odom is the start pose (2.5, 0.5) turned 90 deg: odom (2, 1) is world (1.5, 2.5)
         message = goal((1.0, -1.0, 1.5, 0.0), (2.0, 1.0, 1.2, math.pi / 2), frame="odom")
@@ -103,28 +118,36 @@ class ServerWaypointTest(unittest.TestCase):
         self.assert_at(1.5, 2.5, 1.2)
         self.assertTrue(seen and len(seen[-1].desired.transforms) == 1)
 
-    def test_4_preemption_hovers_where_it_is(self):
+    def test_preemption_hovers_where_it_is(self):
+        self.hover_at((2.0, 2.0, 1.0, 0.0))
         self.client.send_goal(goal((4.0, 4.0, 2.0, 0.0)))
         rospy.sleep(3.0)
         self.client.cancel_goal()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(30)))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(self.outcome(self.client.get_state(), self.client.get_result(),
+                                      self.client.get_goal_status_text()), GoalOutcome.PREEMPTED)
         rospy.sleep(4.0)
         self.assertLess(self.relay.speed(), 0.15)
 
-    def test_5_time_limit_aborts_with_goal_tolerance_violated(self):
+    def test_time_limit_aborts_with_goal_tolerance_violated(self):
+        self.hover_at((4.0, 1.0, 1.0, 0.0))
         state, result, text = self.run_goal(goal((1.0, 4.0, 1.0, 0.0), time_from_start=1.0), timeout=60)
         self.assertEqual((state, result.error_code), (GoalStatus.ABORTED, Result.GOAL_TOLERANCE_VIOLATED))
+        self.assertEqual(self.outcome(state, result, text), GoalOutcome.TIME_LIMIT)
         self.assertIn("time limit", text)
 
-    def test_6_silent_odometry_hovers_and_aborts(self):
+    def test_silent_odometry_hovers_and_aborts(self):
+        self.hover_at((2.0, 2.0, 1.0, 0.0))
         self.client.send_goal(goal((1.0, 1.0, 1.0, 0.0)))
         rospy.sleep(1.0)
         self.relay.silent = True
         try:
             self.assertTrue(self.client.wait_for_result(rospy.Duration(30)))
-            self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
-            self.assertEqual(self.client.get_result().error_code, Result.PATH_TOLERANCE_VIOLATED)
+            state, result = self.client.get_state(), self.client.get_result()
+            self.assertEqual((state, result.error_code), (GoalStatus.ABORTED, Result.PATH_TOLERANCE_VIOLATED))
+            self.assertEqual(self.outcome(state, result, self.client.get_goal_status_text()),
+                             GoalOutcome.ODOMETRY_SILENT)  # told apart from a failed take-off
         finally:
             self.relay.silent = False
 

@@ -15,6 +15,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from dron_path.ardrone import DroneState
+
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 rosbag = pytest.importorskip("rosbag")
 
@@ -103,8 +105,8 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     assert "/clock" not in topics              # rosbag play --clock makes it from the bag's sim-time stamps
     assert bag.get_end_time() < 1e6            # ... which they are
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
-    assert 4 in states or 3 in states          # it flew ...
-    assert states[-1] == 2                     # ... and the bag ends with it landed
+    assert DroneState.HOVERING in states or DroneState.FLYING in states  # it flew ...
+    assert states[-1] == DroneState.LANDED                               # ... and the bag ends landed
 
     # the rviz picture of the mission's end, rendered headless from the bag, shows the coverage
     script = Path(__file__).resolve().parents[1] / "scripts" / "render_mission"
@@ -133,7 +135,7 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     assert "/ground_truth/state" not in topics and "/clock" not in topics
     assert "/odometry/filtered" in topics and "/landmark_odom" in topics
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
-    assert states[-1] == 2
+    assert states[-1] == DroneState.LANDED
 
 
 def test_stopped_mission_keeps_its_record(tmp_path):

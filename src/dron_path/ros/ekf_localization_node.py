@@ -1,0 +1,247 @@
+"""ekf_localization: robot_localization's ekf_localization_node, its parameters and outputs (§4.1.3).
+
+Parameters (robot_localization's names and meanings): frequency [Hz], sensor_timeout [s],
+two_d_mode, map_frame, odom_frame, base_link_frame, world_frame (default odom_frame), publish_tf,
+odomN / poseN / twistN / imuN topics with _config (15 booleans), _differential, _relative,
+_queue_size, _pose_rejection_threshold, _twist_rejection_threshold (Mahalanobis) and (imu)
+_remove_gravitational_acceleration, gravitational_acceleration,
+process_noise_covariance and initial_estimate_covariance (225 values, or 15 diagonal values under
+*_diagonal), initial_state (15 values; any other length is ignored with a warning, as
+robot_localization does).  Publishes odometry/filtered (pose in world_frame, twist in
+base_link_frame) and TF world_frame -> base_link_frame (or map -> odom when world_frame is map),
+and diagnostics on /diagnostics.  Measurements in other frames are brought in through tf2.
+"""
+import numpy as np
+import rospy
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped, TwistWithCovarianceStamped
+from nav_msgs.msg import Odometry
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import Imu
+
+from dron_path.localization.ekf import STATE_SIZE, Ekf
+from dron_path.localization.measurements import (
+    covariance_matrix,
+    differential_twist,
+    imu_measurement,
+    map_to_odom,
+    parse_config,
+    pose_measurement,
+    relative_to,
+    twist_measurement,
+)
+from dron_path.localization.pipeline import LocalizationFilter
+
+KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
+# robot_localization's defaults, StateMembers order
+DEFAULT_PROCESS_NOISE = [0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015]
+DEFAULT_INITIAL_COVARIANCE = [1e-9] * STATE_SIZE
+
+
+def matrix_param(name, default_diagonal):
+    """A 15x15 parameter given in full (225 values) or as ``<name>_diagonal`` (15 values)."""
+    if rospy.has_param(f"~{name}"):
+        return covariance_matrix(rospy.get_param(f"~{name}"), STATE_SIZE)
+    return covariance_matrix(rospy.get_param(f"~{name}_diagonal", default_diagonal), STATE_SIZE)
+
+
+class Sensor:
+    """One configured input: its topic, kind, update mask and options."""
+
+    def __init__(self, kind, index):
+        self.name = f"{kind}{index}"
+        self.kind = kind
+        self.topic = rospy.get_param(f"~{self.name}")
+        self.mask = parse_config(rospy.get_param(f"~{self.name}_config", [False] * STATE_SIZE))
+        self.differential = bool(rospy.get_param(f"~{self.name}_differential", False))
+        self.relative = bool(rospy.get_param(f"~{self.name}_relative", False))
+        self.queue_size = int(rospy.get_param(f"~{self.name}_queue_size", 1))
+        self.remove_gravity = bool(rospy.get_param(f"~{self.name}_remove_gravitational_acceleration", False))
+        inf = float("inf")
+        self.pose_rejection = float(rospy.get_param(f"~{self.name}_pose_rejection_threshold", inf))
+        self.twist_rejection = float(rospy.get_param(f"~{self.name}_twist_rejection_threshold", inf))
+        self.first_pose = None      # for _relative
+        self.previous_pose = None   # for _differential
+
+
+class EkfLocalization:
+    def __init__(self):
+        self.frequency = float(rospy.get_param("~frequency", 30.0))
+        self.map_frame = rospy.get_param("~map_frame", "map")
+        self.odom_frame = rospy.get_param("~odom_frame", "odom")
+        self.base_frame = rospy.get_param("~base_link_frame", "base_link")
+        self.world_frame = rospy.get_param("~world_frame", self.odom_frame)
+        self.publish_tf = bool(rospy.get_param("~publish_tf", True))
+        self.gravity = float(rospy.get_param("~gravitational_acceleration", 9.80665))
+        initial_state = np.asarray(rospy.get_param("~initial_state", [0.0] * STATE_SIZE), dtype=float)
+        if initial_state.shape != (STATE_SIZE,):
+            rospy.logwarn("ekf_localization: initial_state must have 15 values, got %d; no initial state is "
+                          "applied", initial_state.size)
+            initial_state = np.zeros(STATE_SIZE)
+        ekf = Ekf(matrix_param("process_noise_covariance", DEFAULT_PROCESS_NOISE),
+                  matrix_param("initial_estimate_covariance", DEFAULT_INITIAL_COVARIANCE), initial_state)
+        self.filter = LocalizationFilter(ekf, float(rospy.get_param("~sensor_timeout", 1.0 / self.frequency)),
+                                         bool(rospy.get_param("~two_d_mode", False)))
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+        self.odometry_pub = rospy.Publisher("odometry/filtered", Odometry, queue_size=10)
+        self.diagnostics_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        self.sensors = []
+        for kind, message_type in KINDS.items():
+            index = 0
+            while rospy.has_param(f"~{kind}{index}"):
+                sensor = Sensor(kind, index)
+                rospy.Subscriber(sensor.topic, message_type, self._callback(sensor), queue_size=sensor.queue_size)
+                self.sensors.append(sensor)
+                index += 1
+        if not self.sensors:
+            rospy.logwarn("ekf_localization: no sensors configured (odom0, imu0, pose0, twist0, ...)")
+        rospy.loginfo("ekf_localization: %s at %g Hz in %s -> %s", ", ".join(f"{s.name} {s.topic}" for s in self.sensors),
+                      self.frequency, self.world_frame, self.base_frame)
+        self.last_published = -float("inf")
+        rospy.Timer(rospy.Duration(1.0 / self.frequency), self.cycle)
+        rospy.Timer(rospy.Duration(1.0), self.publish_diagnostics)
+
+    # --- inputs --------------------------------------------------------------------------------
+    def _rotation_translation(self, source_frame, target_frame, stamp):
+        """(R, t) of ``source_frame`` in ``target_frame``, identity when they are the same."""
+        if source_frame in ("", target_frame):
+            return np.eye(3), np.zeros(3)
+        transform = self.tf_buffer.lookup_transform(target_frame, source_frame, stamp, rospy.Duration(0.1)).transform
+        q, t = transform.rotation, transform.translation
+        return Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(), np.array([t.x, t.y, t.z])
+
+    def _callback(self, sensor):
+        def receive(message):
+            try:
+                for measurement in self._measurements(sensor, message):
+                    accepted, reason = self.filter.enqueue(measurement)
+                    if not accepted:
+                        rospy.logwarn_throttle(5.0, f"ekf_localization: dropped {reason}")
+            except tf2_ros.TransformException as error:
+                rospy.logwarn_throttle(5.0, f"ekf_localization: {sensor.name}: no transform: {error}")
+            except ValueError as error:
+                rospy.logwarn_throttle(5.0, f"ekf_localization: {sensor.name}: {error}")
+        return receive
+
+    def _measurements(self, sensor, message):
+        """The Measurements one message gives (pose and twist parts are separate, as in robot_localization)."""
+        stamp = message.header.stamp
+        time = stamp.to_sec()
+        source = sensor.name
+        if sensor.kind == "imu":
+            rotation, _ = self._rotation_translation(message.header.frame_id, self.base_frame, stamp)
+            o, w, a = message.orientation, message.angular_velocity, message.linear_acceleration
+            yield imu_measurement(time, (o.x, o.y, o.z, o.w), message.orientation_covariance, (w.x, w.y, w.z),
+                                  message.angular_velocity_covariance, (a.x, a.y, a.z),
+                                  message.linear_acceleration_covariance, sensor.mask, sensor.remove_gravity, rotation,
+                                  self.filter.ekf.state[3:6], self.gravity, source)
+            return
+        if sensor.kind in ("odom", "pose") and sensor.mask[:6].any():
+            pose = message.pose
+            rotation, translation = self._rotation_translation(message.header.frame_id, self.world_frame, stamp)
+            p, q = pose.pose.position, pose.pose.orientation
+            measurement = pose_measurement(time, (p.x, p.y, p.z), (q.x, q.y, q.z, q.w),
+                                           np.reshape(pose.covariance, (6, 6)), sensor.mask, rotation, translation,
+                                           source + "_pose")
+            measurement.update[6:] = False
+            measurement.rejection_threshold = sensor.pose_rejection
+            yield from self._pose_modes(sensor, measurement)
+        if sensor.kind in ("odom", "twist") and sensor.mask[6:12].any():
+            twist = message.twist
+            child = getattr(message, "child_frame_id", "") or message.header.frame_id
+            rotation, _ = self._rotation_translation(child, self.base_frame, stamp)
+            v, w = twist.twist.linear, twist.twist.angular
+            measurement = twist_measurement(time, (v.x, v.y, v.z), (w.x, w.y, w.z), np.reshape(twist.covariance, (6, 6)),
+                                            sensor.mask, rotation, source + "_twist")
+            measurement.update[:6] = False
+            measurement.update[12:] = False
+            measurement.rejection_threshold = sensor.twist_rejection
+            yield measurement
+
+    def _pose_modes(self, sensor, measurement):
+        """_relative: poses from the first one; _differential: consecutive poses as velocities."""
+        if sensor.relative:
+            if sensor.first_pose is None:
+                sensor.first_pose = measurement.values[:6].copy()
+            relative_to(measurement, sensor.first_pose)
+        if not sensor.differential:
+            yield measurement
+            return
+        previous, sensor.previous_pose = sensor.previous_pose, measurement
+        if previous is not None:
+            differential = differential_twist(previous, measurement, sensor.mask)
+            if differential is not None:
+                yield differential
+
+    # --- the cycle -----------------------------------------------------------------------------
+    def cycle(self, _event):
+        now = rospy.get_time()
+        if not self.filter.update():
+            self.filter.predict_to(now)
+        ekf = self.filter.ekf
+        if not ekf.initialized or ekf.last_time <= self.last_published:
+            return  # nothing new: robot_localization does not repeat a stamp either
+        self.last_published = ekf.last_time
+        stamp = rospy.Time.from_sec(ekf.last_time)
+        odometry = Odometry()
+        odometry.header.stamp, odometry.header.frame_id = stamp, self.world_frame
+        odometry.child_frame_id = self.base_frame
+        x = ekf.state
+        pose, twist = odometry.pose.pose, odometry.twist.twist
+        pose.position.x, pose.position.y, pose.position.z = x[0:3]
+        q = Rotation.from_euler("xyz", x[3:6]).as_quat()
+        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = q
+        twist.linear.x, twist.linear.y, twist.linear.z = x[6:9]
+        twist.angular.x, twist.angular.y, twist.angular.z = x[9:12]
+        odometry.pose.covariance = ekf.covariance[0:6, 0:6].ravel().tolist()
+        odometry.twist.covariance = ekf.covariance[6:12, 6:12].ravel().tolist()
+        self.odometry_pub.publish(odometry)
+        if self.publish_tf:
+            self._publish_tf(odometry)
+
+    def _publish_tf(self, odometry):
+        transform = TransformStamped()
+        transform.header.stamp = odometry.header.stamp
+        p, q = odometry.pose.pose.position, odometry.pose.pose.orientation
+        if self.world_frame == self.odom_frame:
+            transform.header.frame_id, transform.child_frame_id = self.odom_frame, self.base_frame
+            transform.transform.translation.x, transform.transform.translation.y, transform.transform.translation.z = p.x, p.y, p.z
+            transform.transform.rotation = q
+        else:  # map -> odom = (map -> base) * (odom -> base)^-1, as REP 105 wants
+            try:
+                odom_base = self.tf_buffer.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0))
+            except tf2_ros.TransformException as error:
+                rospy.logwarn_throttle(5.0, f"ekf_localization: cannot publish {self.map_frame} -> {self.odom_frame}: {error}")
+                return
+            t, r = odom_base.transform.translation, odom_base.transform.rotation
+            offset, (rx, ry, rz, rw) = map_to_odom((p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (t.x, t.y, t.z),
+                                                   (r.x, r.y, r.z, r.w))
+            transform.header.frame_id, transform.child_frame_id = self.map_frame, self.odom_frame
+            transform.transform.translation.x, transform.transform.translation.y, transform.transform.translation.z = offset
+            transform.transform.rotation.x, transform.transform.rotation.y = rx, ry
+            transform.transform.rotation.z, transform.transform.rotation.w = rz, rw
+        self.tf_broadcaster.sendTransform(transform)
+
+    def publish_diagnostics(self, _event):
+        status = DiagnosticStatus(name="ekf_localization: measurements", hardware_id="none")
+        dropped = sum(self.filter.dropped.values())
+        status.level = DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK
+        status.message = self.filter.last_problem or "all measurements used"
+        status.values = [KeyValue(f"dropped {source}", str(n)) for source, n in self.filter.dropped.items()]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = rospy.Time.now()
+        self.diagnostics_pub.publish(array)
+
+
+def main():
+    rospy.init_node("ekf_localization")
+    try:
+        EkfLocalization()
+    except (ValueError, KeyError) as error:
+        rospy.logfatal("ekf_localization: %s", error)
+        raise SystemExit(1)
+    rospy.spin()
+

@@ -1,0 +1,270 @@
+"""pybullet_bridge: a simulated AR.Drone 2.0 that speaks ardrone_autonomy (stands in for Gazebo).
+
+Parameters (config/simulator.yaml, loaded into ~): ~map (a shipped map's name or a file), ~calibration_dir, the
+simulator's keys (physics_rate, real_time_factor, navdata_demo, limits, firmware, cameras, noise,
+...), ~publish_rates/{ground_truth,sonar} [Hz] (ground_truth 0: none, as on a real drone), ~clock
+(sim: publish /clock and stamp with simulated time; wall: stamp with the wall clock at real time, no
+/clock, standing in for the real drone behind ardrone_autonomy), ~camera_streams (both, as
+tum_simulator; selected: only the camera chosen by togglecam / setcamchannel streams, as the real
+drone).  Subscribes cmd_vel, ardrone/{takeoff,land,reset}.
+Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
+ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
+camera), static TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
+ardrone/setcamchannel, ardrone/flattrim.
+"""
+import threading
+import time
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped, Twist, Vector3Stamped
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, Imu, Range
+from std_msgs.msg import Empty
+from std_srvs.srv import Empty as EmptyService
+from std_srvs.srv import EmptyResponse
+
+from dron_path.ardrone import HOVER, Command
+from dron_path.msg import Navdata
+from dron_path.sim.cameras import CalibrationError
+from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
+from dron_path.srv import CamSelect, CamSelectResponse
+from dron_path.world.maps import MapFileError, load_map
+
+NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
+OWN = ("map", "calibration_dir")  # the node's parameters besides config/simulator.yaml's keys and ~ardrone
+BASE_FRAME = "ardrone_base_link"
+
+
+def camera_info(calibration, frame_id):
+    info = CameraInfo(width=calibration.width, height=calibration.height,
+                      distortion_model=calibration.distortion_model)
+    info.header.frame_id = frame_id
+    info.D, info.K = calibration.D.tolist(), calibration.K.ravel().tolist()
+    info.R, info.P = calibration.R.ravel().tolist(), calibration.P.ravel().tolist()
+    return info
+
+
+def listened(*publishers):
+    """True when any of the publishers has a subscriber."""
+    return any(publisher.get_num_connections() > 0 for publisher in publishers)
+
+
+class Camera:
+    """One camera's publishers; renders only when the image is due and someone listens."""
+
+    def __init__(self, name, mounted):
+        self.name, self.mounted = name, mounted
+        self.info = camera_info(mounted.calibration, mounted.frame_id)
+        self.image_pub = rospy.Publisher(f"ardrone/{name}/image_raw", Image, queue_size=1)
+        self.info_pub = rospy.Publisher(f"ardrone/{name}/camera_info", CameraInfo, queue_size=1)
+        self.schedule = Periodic(mounted.rate)
+
+
+class PyBulletBridge:
+    def __init__(self):
+        # the node's own parameters, then config/simulator.yaml's keys (and ~ardrone, config/ardrone.yaml's),
+        # which the simulator reads strictly over the package's files: plain rosrun flies the defaults
+        given = dict(rospy.get_param("~", {}))
+        own = {key: given.pop(key) for key in OWN if key in given}
+        self.sim = Simulator(load_map(own.get("map", "square")), given, own.get("calibration_dir", CALIBRATION_DIR))
+        config = self.sim.config
+        self.lock = threading.Lock()
+        self.real_time_factor = float(config["real_time_factor"])
+        self.clock = config["clock"]
+        if self.clock not in ("sim", "wall"):
+            raise ValueError(f"~clock must be sim or wall, got {self.clock!r}")
+        if self.clock == "wall" and self.real_time_factor != 1.0:
+            rospy.logwarn("pybullet_bridge: ~clock wall runs at real time; real_time_factor %g ignored",
+                          self.real_time_factor)
+            self.real_time_factor = 1.0
+        rates = config["publish_rates"]
+        self.navdata_schedule = Periodic(NAVDATA_RATE[config["navdata_demo"]])
+        truth_rate = float(rates["ground_truth"])
+        self.truth_schedule = Periodic(truth_rate) if truth_rate > 0 else None
+        self.sonar_schedule = Periodic(float(rates["sonar"]))
+        self.report_schedule = Periodic(1.0 / float(config["report_period"]))
+        self.selection = CameraSelection(config["selected_camera"])
+        self.camera_streams = config["camera_streams"]
+        if self.camera_streams not in ("both", "selected"):
+            raise ValueError(f"~camera_streams must be both or selected, got {self.camera_streams!r}")
+        self.sonar_template = Range(radiation_type=Range.ULTRASOUND,
+                                    field_of_view=float(config["sonar"]["field_of_view"]),
+                                    min_range=self.sim.sonar_range[0], max_range=self.sim.sonar_range[1])
+        self.sonar_template.header.frame_id = BASE_FRAME
+
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.navdata_pub = rospy.Publisher("ardrone/navdata", Navdata, queue_size=25)
+        self.imu_pub = rospy.Publisher("ardrone/imu", Imu, queue_size=25)
+        self.mag_pub = rospy.Publisher("ardrone/mag", Vector3Stamped, queue_size=25)
+        self.sonar_pub = rospy.Publisher("sonar_height", Range, queue_size=5)
+        self.truth_pub = rospy.Publisher("ground_truth/state", Odometry, queue_size=25)
+        self.cameras = {name: Camera(name, mounted) for name, mounted in self.sim.cameras.items()}
+        self.selected_image_pub = rospy.Publisher("ardrone/image_raw", Image, queue_size=1)
+        self.selected_info_pub = rospy.Publisher("ardrone/camera_info", CameraInfo, queue_size=1)
+        self._publish_camera_frames()
+
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
+        rospy.Subscriber("ardrone/takeoff", Empty, lambda _: self._event("takeoff"), queue_size=1)
+        rospy.Subscriber("ardrone/land", Empty, lambda _: self._event("land"), queue_size=1)
+        rospy.Subscriber("ardrone/reset", Empty, lambda _: self._event("reset"), queue_size=1)
+        rospy.Service("ardrone/togglecam", EmptyService, self.on_togglecam)
+        rospy.Service("ardrone/setcamchannel", CamSelect, self.on_setcamchannel)
+        rospy.Service("ardrone/flattrim", EmptyService, lambda _: EmptyResponse())  # level by construction
+        rospy.loginfo("pybullet_bridge: map %s, %d QR codes, start %s, real_time_factor %g, %s clock",
+                      self.sim.map.name, len(self.sim.map.qr_markers), self.sim.map.start_pose.round(2).tolist(),
+                      self.real_time_factor, self.clock)
+
+    # --- inputs ----------------------------------------------------------------------------
+    def on_cmd_vel(self, twist):
+        try:
+            command = Command.from_twist_values(twist.linear.x, twist.linear.y, twist.linear.z, twist.angular.z)
+        except ValueError as error:
+            rospy.logwarn_throttle(1.0, f"pybullet_bridge: {error}; hovering")
+            command = HOVER
+        with self.lock:
+            self.sim.firmware.command(command)
+
+    def _event(self, name):
+        with self.lock:
+            accepted = getattr(self.sim.firmware, name)()
+            state = self.sim.state.name
+        if not accepted:
+            rospy.logwarn("pybullet_bridge: %s ignored in state %s", name, state)
+
+    def on_togglecam(self, _request):
+        rospy.loginfo("pybullet_bridge: camera %s", self.selection.toggle())
+        return EmptyResponse()
+
+    def on_setcamchannel(self, request):
+        try:
+            rospy.loginfo("pybullet_bridge: camera %s", self.selection.select(request.channel))
+            return CamSelectResponse(result=True)
+        except ValueError as error:
+            rospy.logwarn("pybullet_bridge: %s", error)
+            return CamSelectResponse(result=False)
+
+    # --- outputs ---------------------------------------------------------------------------
+    def _publish_camera_frames(self):
+        self.static_tf = tf2_ros.StaticTransformBroadcaster()
+        transforms = []
+        for camera in self.sim.cameras.values():
+            transform = TransformStamped()
+            transform.header.frame_id, transform.child_frame_id = BASE_FRAME, camera.frame_id
+            transform.transform.translation.x, transform.transform.translation.y, \
+                transform.transform.translation.z = camera.xyz
+            q = transform.transform.rotation
+            q.x, q.y, q.z, q.w = camera.mount_quaternion
+            transforms.append(transform)
+        self.static_tf.sendTransform(transforms)
+
+    def publish(self, stamp):
+        sim = self.sim
+        if self.clock == "sim":
+            self.clock_pub.publish(Clock(clock=stamp))
+        if self.navdata_schedule.due(sim.time):
+            sensors = sim.sensors()
+            navdata = Navdata(**sim.navdata_fields(sensors))
+            navdata.header.stamp, navdata.header.frame_id = stamp, BASE_FRAME
+            self.navdata_pub.publish(navdata)
+            self._publish_imu(stamp, sensors)
+            if self.sonar_schedule.due(sim.time):
+                sonar = self.sonar_template
+                sonar.header.stamp, sonar.range = stamp, sim.sonar_reading(sensors)
+                self.sonar_pub.publish(sonar)
+        if self.truth_schedule is not None and self.truth_schedule.due(sim.time):
+            self._publish_truth(stamp)
+        for name, camera in self.cameras.items():
+            if not camera.schedule.due(sim.time):
+                continue
+            selected = self.selection.selected == name
+            if not selected and self.camera_streams == "selected":
+                continue  # a real AR.Drone 2.0 streams one camera at a time
+            if listened(camera.image_pub, camera.info_pub) or (
+                    selected and listened(self.selected_image_pub, self.selected_info_pub)):
+                self._publish_image(stamp, camera, selected)
+
+    def _publish_imu(self, stamp, sensors):
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = stamp, BASE_FRAME
+        q = imu.orientation
+        q.x, q.y, q.z, q.w = sensors["quaternion"]
+        w, a = imu.angular_velocity, imu.linear_acceleration
+        w.x, w.y, w.z = sensors["angular_velocity"]
+        a.x, a.y, a.z = sensors["specific_force"]
+        variance = self.sim.noise.variance
+        imu.orientation_covariance = np.diag(np.concatenate([variance("attitude"), variance("yaw")])).ravel().tolist()
+        imu.angular_velocity_covariance = np.diag(variance("gyro")).ravel().tolist()
+        imu.linear_acceleration_covariance = np.diag(variance("accel")).ravel().tolist()
+        self.imu_pub.publish(imu)
+        mag = Vector3Stamped()
+        mag.header = imu.header
+        mag.vector.x, mag.vector.y, mag.vector.z = sensors["magnetic_field"]
+        self.mag_pub.publish(mag)
+
+    def _publish_truth(self, stamp):
+        truth = self.sim.truth()
+        odometry = Odometry()
+        odometry.header.stamp, odometry.header.frame_id = stamp, "world"
+        odometry.child_frame_id = BASE_FRAME
+        pose, twist = odometry.pose.pose, odometry.twist.twist
+        pose.position.x, pose.position.y, pose.position.z = truth.position
+        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = truth.quaternion
+        # REP: the twist of an Odometry is in child_frame_id
+        twist.linear.x, twist.linear.y, twist.linear.z = truth.rotation.T @ truth.velocity
+        twist.angular.x, twist.angular.y, twist.angular.z = truth.angular_velocity
+        self.truth_pub.publish(odometry)
+
+    def _publish_image(self, stamp, camera, selected):
+        """The camera's image and camera_info; the image is rendered only when someone wants it."""
+        camera.info.header.stamp = stamp
+        image_pubs = [camera.image_pub] + ([self.selected_image_pub] if selected else [])
+        if listened(*image_pubs):
+            pixels = self.sim.render(camera.name)
+            height, width = pixels.shape[:2]
+            image = Image(height=height, width=width, encoding="rgb8", is_bigendian=0, step=3 * width,
+                          data=pixels.tobytes())
+            image.header.stamp, image.header.frame_id = stamp, camera.mounted.frame_id
+            for publisher in image_pubs:
+                publisher.publish(image)
+        camera.info_pub.publish(camera.info)
+        if selected:
+            self.selected_info_pub.publish(camera.info)
+
+    # --- the loop --------------------------------------------------------------------------
+    def run(self):
+        """Step the physics and publish; pace simulated time at real_time_factor (0: flat out)."""
+        wall_start, sim_start = time.monotonic(), self.sim.time
+        while not rospy.is_shutdown():
+            with self.lock:
+                self.sim.step()
+            try:
+                self.publish(rospy.Time.from_sec(self.sim.time) if self.clock == "sim" else rospy.Time.now())
+            except rospy.ROSException:
+                # a shutdown closes the topics under a publish ("topic was closed during publish()")
+                if rospy.is_shutdown():
+                    break
+                raise
+            elapsed = time.monotonic() - wall_start
+            if self.real_time_factor > 0:
+                ahead = (self.sim.time - sim_start) / self.real_time_factor - elapsed
+                if ahead > 0.002:
+                    time.sleep(ahead)
+            if self.report_schedule.due(self.sim.time):
+                rospy.loginfo("pybullet_bridge: sim time %.0f s, real-time factor %.2f, state %s, battery %.0f %%",
+                              self.sim.time, (self.sim.time - sim_start) / max(elapsed, 1e-9),
+                              self.sim.state.name, self.sim.battery)
+        self.sim.close()
+
+
+def main():
+    rospy.init_node("pybullet_bridge")
+    try:
+        bridge = PyBulletBridge()
+    except (MapFileError, CalibrationError, ValueError) as error:
+        rospy.logfatal("pybullet_bridge: %s", error)
+        raise SystemExit(1)
+    bridge.run()
+

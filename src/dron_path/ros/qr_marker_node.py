@@ -1,0 +1,123 @@
+"""qr_marker (§4.1.2): the drone's absolute position from a QR code the bottom camera tracks.
+
+Subscribes /visp_auto_tracker/object_position (the code's pose in the camera frame),
+/visp_auto_tracker/code_message (its payload "x,y,z", the code's position in world) and
+ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  Publishes
+/landmark_odom (nav_msgs/Odometry in ~world_frame, child ~base_frame).  Parameters: ~world_frame
+(world), ~odom_frame (odom), ~base_frame (ardrone_base_link), ~attitude_source (imu, as the thesis
+uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m], ~max_message_age [s]
+(a payload and a pose are paired when they arrive within it, in either order).  An unparsable
+payload is dropped with a throttled warning and changes nothing.
+"""
+import threading
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import Imu
+from std_msgs.msg import String
+
+from dron_path.localization.landmarks import attitude_from_code, base_position, position_variance
+from dron_path.world.qr_markers import parse_payload
+
+
+def rotation_of(q):
+    return Rotation.from_quat([q.x, q.y, q.z, q.w])
+
+
+class QrMarker:
+    def __init__(self):
+        self.world_frame = rospy.get_param("~world_frame", "world")
+        self.odom_frame = rospy.get_param("~odom_frame", "odom")
+        self.base_frame = rospy.get_param("~base_frame", "ardrone_base_link")
+        self.attitude_source = rospy.get_param("~attitude_source", "imu")
+        if self.attitude_source not in ("imu", "code"):
+            raise ValueError(f"~attitude_source must be imu or code, got {self.attitude_source!r}")
+        self.sigma_at_1m = float(rospy.get_param("~sigma_at_1m", 0.01))
+        self.max_message_age = float(rospy.get_param("~max_message_age", 0.2))
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.code = None      # (arrival [s], (x, y, z)) of the last payload that parsed
+        self.pending = None   # (arrival [s], PoseStamped): a pose that came before its payload
+        self.lock = threading.Lock()  # the two topics arrive on their own threads
+        self.imu = None
+        self.publisher = rospy.Publisher("/landmark_odom", Odometry, queue_size=10)
+        rospy.Subscriber("/visp_auto_tracker/code_message", String, self.on_code, queue_size=5)
+        rospy.Subscriber("/visp_auto_tracker/object_position", PoseStamped, self.on_pose, queue_size=5)
+        rospy.Subscriber("ardrone/imu", Imu, lambda m: setattr(self, "imu", m), queue_size=1)
+
+    def on_code(self, message):
+        if not message.data:
+            return  # the tracker publishes an empty message while it sees no code
+        try:
+            payload = parse_payload(message.data)
+        except ValueError as error:
+            rospy.logwarn_throttle(5.0, f"qr_marker: dropped: {error}")
+            return
+        now = rospy.get_time()
+        with self.lock:
+            self.code = (now, payload)
+            pending, self.pending = self.pending, None
+        # the tracker publishes the pose and the payload of a frame on two topics, in either order
+        if pending is not None and now - pending[0] <= self.max_message_age:
+            self._fix(pending[1], payload)
+
+    def on_pose(self, stamped):
+        now = rospy.get_time()
+        with self.lock:
+            if self.code is None or now - self.code[0] > self.max_message_age:
+                self.pending = (now, stamped)  # its payload may still be on its way
+                return
+            payload = self.code[1]
+        self._fix(stamped, payload)
+
+    def _lookup(self, target, source, stamp):
+        transform = self.tf_buffer.lookup_transform(target, source, stamp, rospy.Duration(0.1)).transform
+        t = transform.translation
+        return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
+
+    def _fix(self, stamped, code_position):
+        """Publish the drone's position from the code's pose ``stamped`` and its payload."""
+        position = stamped.pose.position
+        t_co = np.array([position.x, position.y, position.z])
+        if not np.all(np.isfinite(t_co)):
+            rospy.logwarn_throttle(5.0, "qr_marker: dropped a non-finite code pose")
+            return
+        try:
+            mount_rotation, mount_translation = self._lookup(self.base_frame, stamped.header.frame_id, rospy.Time(0))
+            if self.attitude_source == "code":
+                attitude = attitude_from_code(rotation_of(stamped.pose.orientation).as_matrix(), mount_rotation)
+            else:
+                if self.imu is None:
+                    return
+                world_odom, _ = self._lookup(self.world_frame, self.odom_frame, rospy.Time(0))
+                attitude = world_odom @ rotation_of(self.imu.orientation).as_matrix()
+        except tf2_ros.TransformException as error:
+            rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
+            return
+        base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
+        odometry = Odometry()
+        odometry.header.stamp, odometry.header.frame_id = stamped.header.stamp, self.world_frame
+        odometry.child_frame_id = self.base_frame
+        pose = odometry.pose.pose
+        pose.position.x, pose.position.y, pose.position.z = base
+        q = pose.orientation
+        q.x, q.y, q.z, q.w = Rotation.from_matrix(attitude).as_quat()
+        variance = position_variance(float(np.linalg.norm(t_co)), self.sigma_at_1m)
+        odometry.pose.covariance = np.diag([variance] * 3 + [0.01] * 3).ravel().tolist()
+        odometry.twist.covariance = np.diag([1e6] * 6).ravel().tolist()
+        self.publisher.publish(odometry)
+
+
+def main():
+    rospy.init_node("qr_marker")
+    try:
+        QrMarker()
+    except ValueError as error:
+        rospy.logfatal("qr_marker: %s", error)
+        raise SystemExit(1)
+    rospy.spin()
+

@@ -1,0 +1,251 @@
+"""server_waypoint (§3.6, §4.2.4): the actionlib waypoint server flying the drone with four PIDs.
+
+Action ``server_waypoint`` (dron_path/MultiDofFollowJointTrajectory): one pose or a list of poses
+(trajectory points, first transform each) in any frame tf2 can bring into ~frame_id.  Follows
+odometry/filtered (nav_msgs/Odometry; twist in the child frame, REP 105) and drives /cmd_vel,
+/ardrone/takeoff and /ardrone/land through ardrone_tutorials' drone controller.
+Parameters (config/pid.yaml): ~pid, ~tolerances, ~velocity_stage, ~rate, ~command_period,
+~time_limit, ~odometry_timeout, ~auto_takeoff, ~takeoff_timeout, read strictly over the file; ~ardrone
+(config/ardrone.yaml: the drone's limits and drag); ~map (its bounds limit the
+goals), ~frame_id (default world).
+Outcomes (dron_path.control.outcome.GoalOutcome; the status text starts with the code, then the
+reason; dron_path.ros.waypoint maps them to actionlib's state and the result's error_code):
+succeeded (SUCCESSFUL); invalid_goal (INVALID_GOAL: empty, NaN, non-unit quaternion, unknown frame,
+outside the map; the drone does not move); time_limit (GOAL_TOLERANCE_VIOLATED: not reached within
+the time limit); odometry_silent and takeoff_failed (both PATH_TOLERANCE_VIOLATED); preempted.
+Preempt and cancel hover the drone where it is.
+"""
+import threading
+
+import actionlib
+import numpy as np
+import rospy
+from geometry_msgs.msg import Point, Pose, PoseStamped, Twist
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Empty
+from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
+
+from dron_path import settings
+from dron_path.ardrone import DroneState
+from dron_path.control.drone_commands import DroneCommander
+from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
+from dron_path.control.outcome import GoalOutcome
+from dron_path.msg import (
+    MultiDofFollowJointTrajectoryAction,
+    MultiDofFollowJointTrajectoryFeedback,
+    Navdata,
+)
+from dron_path.poses import require_inside
+from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
+from dron_path.ros.params import private_params
+from dron_path.ros.waypoint import end_goal
+from dron_path.world.maps import MapFileError, load_map
+
+
+class DroneController:
+    """ardrone_tutorials' BasicDroneController: SetCommand, sent every command_period while flying."""
+
+    def __init__(self, command_period):
+        self.commander = DroneCommander()
+        self.state_changed = threading.Condition()
+        rospy.Subscriber("ardrone/navdata", Navdata, self._on_navdata, queue_size=1)
+        self.takeoff_pub = rospy.Publisher("ardrone/takeoff", Empty, queue_size=1)
+        self.land_pub = rospy.Publisher("ardrone/land", Empty, queue_size=1)
+        self.reset_pub = rospy.Publisher("ardrone/reset", Empty, queue_size=1)
+        self.command_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        rospy.Timer(rospy.Duration(command_period), self._send_command)
+        rospy.on_shutdown(self.send_land)
+
+    def _on_navdata(self, navdata):
+        with self.state_changed:
+            self.commander.on_navdata(navdata.state)
+            self.state_changed.notify_all()
+
+    @property
+    def status(self):
+        return self.commander.status
+
+    def set_command(self, roll=0.0, pitch=0.0, yaw_velocity=0.0, z_velocity=0.0):
+        self.commander.set_command(roll, pitch, yaw_velocity, z_velocity)
+
+    def hover(self):
+        self.commander.set_command()
+
+    def send_takeoff(self):
+        if self.commander.may_take_off():
+            self.takeoff_pub.publish(Empty())
+
+    def send_land(self):
+        self.land_pub.publish(Empty())
+
+    def send_emergency(self):
+        self.reset_pub.publish(Empty())
+
+    def _send_command(self, _event):
+        command = self.commander.command_to_send()
+        if command is not None:
+            twist = Twist()
+            twist.linear.x, twist.linear.y, twist.linear.z = command.forward, command.left, command.up
+            twist.angular.z = command.yaw
+            self.command_pub.publish(twist)
+
+
+OWN = ("map", "frame_id", "ardrone")  # the node's parameters besides config/pid.yaml's keys
+
+
+class InvalidGoal(ValueError):
+    pass
+
+
+class ServerWaypoint:
+    def __init__(self):
+        # config/pid.yaml's keys read strictly over the package's file (plain rosrun flies its defaults),
+        # ~ardrone over config/ardrone.yaml (the drone's limits and drag, shared with the bridge)
+        params, config = private_params(OWN, "pid.yaml", tuple(settings.defaults("pid.yaml")))
+        self.frame_id = params.get("frame_id", "world")
+        self.bounds = load_map(params.get("map", "square")).bounds
+        self.gains = gains_from_config(config["pid"])
+        self.tolerances = FlightTolerances.from_dict(config["tolerances"])
+        self.stage = VelocityStage.from_dict(config["velocity_stage"], params.get("ardrone"))
+        self.rate = config["rate"]
+        self.time_limit = config["time_limit"]
+        self.odometry_timeout = config["odometry_timeout"]
+        self.auto_takeoff = config["auto_takeoff"]
+        self.takeoff_timeout = config["takeoff_timeout"]
+        self.controller = DroneController(config["command_period"])
+        self.in_frame = PoseInFrame(self.frame_id)
+        self.odometry = None
+        rospy.Subscriber("odometry/filtered", Odometry, self._on_odometry, queue_size=1)
+        self.server = actionlib.SimpleActionServer("server_waypoint", MultiDofFollowJointTrajectoryAction,
+                                                   execute_cb=self.execute, auto_start=False)
+        self.server.start()
+        rospy.loginfo("server_waypoint: ready, goals in %s within %s", self.frame_id, self.bounds[:3].tolist())
+
+    def _on_odometry(self, odometry):
+        self.odometry = odometry
+
+    # --- goals ---------------------------------------------------------------------------------
+    def goal_poses(self, goal):
+        """The goal's (x, y, z, yaw) poses in ~frame_id; InvalidGoal with the reason otherwise."""
+        trajectory = goal.trajectory
+        if not trajectory.points:
+            raise InvalidGoal("the trajectory has no points")
+        poses = []
+        for index, point in enumerate(trajectory.points):
+            if not point.transforms:
+                raise InvalidGoal(f"point {index} has no transform")
+            transform = point.transforms[0]
+            t, q = transform.translation, transform.rotation
+            stamped = PoseStamped(pose=Pose(position=Point(t.x, t.y, t.z), orientation=q))
+            stamped.header.frame_id = trajectory.header.frame_id
+            try:
+                pose_of(transform)  # NaN, |q| != 1, before any look-up
+                pose = self.in_frame.stamped(stamped)
+                require_inside(pose, self.bounds)
+            except ValueError as error:  # FrameError too
+                raise InvalidGoal(f"point {index}: {error}") from None
+            poses.append(pose)
+        return poses
+
+    def _deadline(self, goal):
+        last = goal.trajectory.points[-1].time_from_start
+        limit = last.to_sec() if last.to_sec() > 0 else self.time_limit
+        return rospy.get_time() + limit, limit
+
+    # --- odometry ------------------------------------------------------------------------------
+    def current(self):
+        """(pose (x, y, z, yaw) in ~frame_id, world velocity [m/s], stamp [s]) or None if stale."""
+        odometry = self.odometry
+        if odometry is None or rospy.get_time() - odometry.header.stamp.to_sec() > self.odometry_timeout:
+            return None
+        try:
+            pose = self.in_frame.odometry(odometry)
+        except ValueError as error:  # FrameError too: no usable estimate is no estimate
+            rospy.logwarn_throttle(5.0, f"server_waypoint: odometry unusable: {error}")
+            return None
+        # the twist is in the child frame: turn it by the heading into the world (level flight)
+        v = odometry.twist.twist.linear
+        c, s = np.cos(pose[3]), np.sin(pose[3])
+        velocity = np.array([c * v.x - s * v.y, s * v.x + c * v.y, v.z])
+        return pose, velocity, odometry.header.stamp.to_sec()
+
+    # --- execution -----------------------------------------------------------------------------
+    def _finish(self, outcome, reason):
+        self.controller.hover()
+        text = end_goal(self.server, outcome, reason)
+        (rospy.loginfo if outcome in (GoalOutcome.SUCCEEDED, GoalOutcome.PREEMPTED) else rospy.logwarn)(
+            "server_waypoint: %s", text)
+
+    def _take_off(self):
+        """Take off a landed drone and wait for hover; False if it does not get there in time."""
+        deadline = rospy.get_time() + self.takeoff_timeout
+        while self.controller.status not in (DroneState.HOVERING, DroneState.FLYING):
+            if rospy.get_time() > deadline or rospy.is_shutdown() or self.server.is_preempt_requested():
+                return False
+            if self.controller.status == DroneState.LANDED:
+                self.controller.send_takeoff()
+            rospy.sleep(0.2)
+        return True
+
+    def execute(self, goal):
+        try:
+            self._execute(goal)
+        except rospy.ROSInterruptException:  # the node is shutting down under a sleep
+            if self.server.is_active():
+                try:
+                    end_goal(self.server, GoalOutcome.PREEMPTED, "server_waypoint shut down during the goal")
+                except rospy.ROSException:
+                    pass  # its topics are already closed
+
+    def _execute(self, goal):
+        try:
+            poses = self.goal_poses(goal)
+        except InvalidGoal as error:
+            self._finish(GoalOutcome.INVALID_GOAL, f"invalid goal: {error}")
+            return
+        deadline, limit = self._deadline(goal)
+        if self.controller.status in (DroneState.LANDED, None) and self.auto_takeoff:
+            if not self._take_off():
+                self._finish(GoalOutcome.TAKEOFF_FAILED, f"the drone did not take off within {self.takeoff_timeout:g} s")
+                return
+        follower = WaypointFollower(self.gains, self.tolerances, self.stage)
+        feedback = MultiDofFollowJointTrajectoryFeedback(joint_names=list(goal.trajectory.joint_names))
+        rate = rospy.Rate(self.rate)
+        for index, target in enumerate(poses):
+            follower.set_target(target)
+            while True:
+                if self.server.is_preempt_requested() or rospy.is_shutdown():
+                    self._finish(GoalOutcome.PREEMPTED, f"preempted on the way to pose {index}; hovering")
+                    return
+                if rospy.get_time() > deadline:
+                    self._finish(GoalOutcome.TIME_LIMIT, f"pose {index} not reached within the time limit of {limit:g} s")
+                    return
+                state = self.current()
+                if state is None:
+                    self._finish(GoalOutcome.ODOMETRY_SILENT, f"no odometry for {self.odometry_timeout:g} s; hovering")
+                    return
+                pose, velocity, stamp = state
+                control = follower.update(pose, velocity, stamp)
+                self.controller.set_command(control.roll, control.pitch, control.yaw_velocity, control.z_velocity)
+                feedback.header.stamp = rospy.Time.now()
+                feedback.desired = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(target)])
+                feedback.actual = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)])
+                feedback.error = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(control.error)])
+                self.server.publish_feedback(feedback)
+                if control.phase == Phase.ARRIVED:
+                    rospy.loginfo("server_waypoint: pose %d of %d reached %s", index + 1, len(poses),
+                                  np.round(pose, 2).tolist())
+                    break
+                rate.sleep()
+        self._finish(GoalOutcome.SUCCEEDED, f"{len(poses)} pose(s) reached")
+
+
+def main():
+    rospy.init_node("server_waypoint")
+    try:
+        ServerWaypoint()
+    except (MapFileError, ValueError, KeyError) as error:
+        rospy.logfatal("server_waypoint: %s", error)
+        raise SystemExit(1)
+    rospy.spin()
+

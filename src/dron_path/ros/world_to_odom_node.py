@@ -1,0 +1,32 @@
+"""world_to_odom: the static transform world -> odom, equal to the map's start pose (docs/design.md, "Frames").
+
+Parameters: ~map (a shipped map's name or a file), ~world_frame (world), ~odom_frame (odom).
+"""
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+
+from dron_path.poses import quaternion_from_yaw
+from dron_path.world.maps import MapFileError, load_map
+
+
+def main():
+    rospy.init_node("world_to_odom")
+    try:
+        start = load_map(rospy.get_param("~map", "square")).start_pose
+    except MapFileError as error:
+        rospy.logfatal("world_to_odom: %s", error)
+        raise SystemExit(1)
+    transform = TransformStamped()
+    transform.header.stamp = rospy.Time.now()
+    transform.header.frame_id = rospy.get_param("~world_frame", "world")
+    transform.child_frame_id = rospy.get_param("~odom_frame", "odom")
+    t, q = transform.transform.translation, transform.transform.rotation
+    t.x, t.y, t.z = start[:3]
+    q.x, q.y, q.z, q.w = quaternion_from_yaw(start[3])
+    broadcaster = tf2_ros.StaticTransformBroadcaster()
+    broadcaster.sendTransform(transform)
+    rospy.loginfo("world_to_odom: %s -> %s at %s", transform.header.frame_id, transform.child_frame_id,
+                  start.round(3).tolist())
+    rospy.spin()
+
