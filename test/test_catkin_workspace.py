@@ -46,7 +46,8 @@ def workspace(tmp_path_factory):
     ws = tmp_path_factory.mktemp("catkin_ws")
     package = ws / "src" / "dron_path"
     package.mkdir(parents=True)
-    tracked = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=ROOT, capture_output=True, check=True).stdout
+    listing = ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"]  # the working tree's files
+    tracked = subprocess.run(listing, cwd=ROOT, capture_output=True, check=True).stdout
     for name in tracked.decode().split("\0"):
         if name and (ROOT / name).is_file():
             (package / name).parent.mkdir(parents=True, exist_ok=True)
