@@ -59,7 +59,8 @@ def test_bridge_refuses_unknown_modes_by_name(master, setting, named):
 
 
 @pytest.mark.parametrize("node, ready", [("pybullet_bridge", "pybullet_bridge: map square"),
-                                         ("server_waypoint", "server_waypoint: ready")])
+                                         ("server_waypoint", "server_waypoint: ready"),
+                                         ("points_acomulador", "points_acomulador: map square")])
 def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     """No parameters at all (as `rosrun dron_path <node>`): config/*.yaml are the defaults."""
     env = dict(os.environ, ROS_MASTER_URI=master, PYTHONUNBUFFERED="1")  # its log lines as they come
@@ -87,6 +88,7 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("server_waypoint", "_time_limt:=3", "~time_limt"),
     ("server_waypoint", "_tolerances/position:=near", "tolerances/position must be a number"),
     ("optimizer", "_sonar/rnage:=3.0", "sonar: unknown parameter(s) rnage"),
+    ("points_acomulador", "_recommend/dept:=3", "recommend: unknown parameter(s) dept"),
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
 ])
@@ -95,4 +97,5 @@ def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
     name = f"{node}_bad_{abs(hash(setting))}"  # one node name per case: private parameters stay on the master
     done = subprocess.run([str(DEVEL_BIN / node), setting, f"__name:={name}"], env=env, capture_output=True,
                           text=True, timeout=60)
-    assert done.returncode == 1 and named in done.stdout + done.stderr, done.stdout[-2000:] + done.stderr[-2000:]
+    output = done.stdout + done.stderr
+    assert done.returncode == 1 and named in output and "Traceback" not in output, output[-3000:]

@@ -17,11 +17,13 @@ from std_msgs.msg import ColorRGBA, Float32
 from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
+from dron_path import settings
 from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.display import seen_colours, wall_outline
 from dron_path.coverage.sonar import sonar_cone_mesh
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_of, pose_stamped
+from dron_path.ros.params import private_params
 from dron_path.srv import CheckPose, CheckPoseResponse, RecommendPose, RecommendPoseResponse
 from dron_path.world.maps import MapFileError, load_map
 
@@ -29,12 +31,17 @@ CLOUD_FIELDS = [PointField(name, offset, PointField.FLOAT32, 1) for name, offset
                 (("x", 0), ("y", 4), ("z", 8), ("rgb", 12))]
 
 
+OWN = ("map", "frame_id", "cone_rate")  # the node's parameters besides config/coverage.yaml's sections
+
+
 class PointsAcomulador:
     def __init__(self):
-        self.frame_id = rospy.get_param("~frame_id", "world")
-        coverage_map = load_map(rospy.get_param("~map", "square"))
-        self.coverage = Coverage.from_config(coverage_map, {"sonar": rospy.get_param("~sonar", {}),
-                                                            "recommend": rospy.get_param("~recommend", {})})
+        # config/coverage.yaml read strictly over the package's file (the launch loads all of it; the
+        # map node reads its sonar and recommend sections); plain rosrun runs on its defaults
+        params, config = private_params(OWN, "coverage.yaml", tuple(settings.defaults("coverage.yaml")))
+        self.frame_id = params.get("frame_id", "world")
+        coverage_map = load_map(params.get("map", "square"))
+        self.coverage = Coverage.from_config(coverage_map, config)
         self.checked = []
         self.cloud_pub = rospy.Publisher("~cloud", PointCloud2, queue_size=1, latch=True)
         self.coverage_pub = rospy.Publisher("~coverage", Float32, queue_size=1, latch=True)
@@ -44,7 +51,7 @@ class PointsAcomulador:
         rospy.Service("~reset", Trigger, self.reset)
         self.in_frame = PoseInFrame(self.frame_id)
         self.cone_pub = rospy.Publisher("~drone_cone", Marker, queue_size=1)
-        self.cone_period = 1.0 / float(rospy.get_param("~cone_rate", 5.0))
+        self.cone_period = 1.0 / float(params.get("cone_rate", 5.0))
         self.last_cone = -float("inf")
         rospy.Subscriber("odometry/filtered", Odometry, self.on_odometry, queue_size=1)
         rospy.loginfo("points_acomulador: map %s, %d points, frame %s", coverage_map.name, len(coverage_map),
@@ -140,7 +147,7 @@ def main():
     rospy.init_node("points_acomulador")
     try:
         PointsAcomulador()
-    except MapFileError as error:
+    except (MapFileError, ValueError) as error:  # settings.ConfigError too
         rospy.logfatal("points_acomulador: %s", error)
         raise SystemExit(1)
     rospy.spin()
