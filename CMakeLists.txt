@@ -18,7 +18,7 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES Navdata.msg)
-add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv)
+add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetSeen.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 

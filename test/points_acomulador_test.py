@@ -12,7 +12,7 @@ from std_msgs.msg import Float32
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from dron_path.srv import CheckPose, RecommendPose
+from dron_path.srv import CheckPose, RecommendPose, SetSeen
 
 NODE = "/points_acomulador"
 
@@ -28,11 +28,12 @@ def stamped(x, y, z, yaw, frame="world"):
 class PointsAcomuladorTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        for name in ("check_pose", "recommend_pose", "reset"):
+        for name in ("check_pose", "recommend_pose", "reset", "set_seen"):
             rospy.wait_for_service(f"{NODE}/{name}", timeout=60)
         cls.check = rospy.ServiceProxy(f"{NODE}/check_pose", CheckPose)
         cls.recommend = rospy.ServiceProxy(f"{NODE}/recommend_pose", RecommendPose)
         cls.reset = rospy.ServiceProxy(f"{NODE}/reset", Trigger)
+        cls.set_seen = rospy.ServiceProxy(f"{NODE}/set_seen", SetSeen)
 
     def setUp(self):
         self.assertTrue(self.reset().success)
@@ -47,6 +48,24 @@ class PointsAcomuladorTest(unittest.TestCase):
         again = self.check(stamped(4.07, 2.98, 1.85, 4.71))
         self.assertEqual(again.new_points, 0)
         self.assertAlmostEqual(self.coverage(), first.coverage, places=5)
+
+    def test_the_mirror_is_restored_from_the_missions_seen_set(self):
+        seen = np.zeros(10000, dtype=np.uint8)
+        seen[::4] = 1
+        answer = self.set_seen(seen=seen.tobytes())
+        self.assertTrue(answer.success, answer.message)
+        self.assertEqual(answer.seen_points, 2500)
+        self.assertAlmostEqual(self.coverage(), 0.25, places=5)
+        marked = self.check(stamped(4.07, 2.98, 1.85, 4.71))  # marks on top of the restored set
+        self.assertEqual(marked.seen_points, 2500 + marked.new_points)
+        self.assertGreater(marked.new_points, 0)
+
+    def test_a_seen_set_of_the_wrong_length_changes_nothing(self):
+        before = self.check(stamped(4.07, 2.98, 1.85, 4.71)).seen_points
+        answer = self.set_seen(seen=bytes(9999))
+        self.assertFalse(answer.success)
+        self.assertIn("9999 seen flags", answer.message)
+        self.assertEqual(answer.seen_points, before)
 
     def test_cloud_is_coloured_by_seen(self):
         self.check(stamped(2.5, 2.0, 1.5, 3 * math.pi / 2))

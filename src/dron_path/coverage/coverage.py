@@ -71,7 +71,11 @@ class Coverage:
         self._refresh_unseen()
 
     def assign_seen(self, seen):
-        """Take over another Coverage's seen flags (same map), e.g. a planning copy's."""
+        """Take over seen flags of the same map (a planning copy's, a mission record's); ValueError
+        when there is not one flag per point."""
+        seen = np.asarray(seen, dtype=bool)
+        if seen.shape != self.seen.shape:
+            raise ValueError(f"{seen.size} seen flags for a map of {self.seen.size} points")
         self.seen[:] = seen
         self._refresh_unseen()
 

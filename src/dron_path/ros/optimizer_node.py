@@ -32,8 +32,9 @@ from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
 from dron_path.ros.params import private_params
+from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import outcome_of
-from dron_path.srv import CheckPose
+from dron_path.srv import CheckPose, SetSeen
 from dron_path.world.maps import MapFileError, load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
@@ -64,6 +65,7 @@ class Optimizer:
         # ("Got a transition callback on a goal handle that we're not tracking", ros/actionlib#206)
         self.client = actionlib.ActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)
         self.check_pose = rospy.ServiceProxy("points_acomulador/check_pose", CheckPose)
+        self.set_seen = rospy.ServiceProxy("points_acomulador/set_seen", SetSeen)
         self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
                                     mirror=self._mirror, clock=rospy.get_time)
@@ -83,10 +85,17 @@ class Optimizer:
             return None
 
     def _mirror(self, pose):
+        """Tell points_acomulador what was marked; when its count differs from the mission's (it was
+        respawned, or the mission resumed) hand it the mission's whole seen set."""
+        seen = self.mission.coverage.seen
         try:
-            self.check_pose(pose_stamped(pose, self.frame_id))
+            answer = self.check_pose(pose_stamped(pose, self.frame_id))
+            if answer.seen_points != np.count_nonzero(seen):
+                rospy.logwarn("optimizer: points_acomulador has %d points seen, the mission %d: restoring its copy",
+                              answer.seen_points, np.count_nonzero(seen))
+                self.set_seen(seen=seen.astype(np.uint8).tobytes())
         except rospy.ServiceException as error:
-            rospy.logwarn("optimizer: points_acomulador refused the pose: %s", error)
+            rospy.logwarn("optimizer: points_acomulador did not take the pose: %s", error)
 
     def fly(self, poses):
         """Send ``poses`` (K, 4), flown in turn, to server_waypoint and wait; (GoalOutcome, reason)."""
@@ -151,13 +160,9 @@ class Optimizer:
         self.poses_pub.publish(MarkerArray(markers))
 
     def _take_off(self):
-        deadline = rospy.get_time() + self.takeoff_timeout
-        while self.state not in (DroneState.HOVERING, DroneState.FLYING) and not rospy.is_shutdown():
-            if rospy.get_time() > deadline:
-                raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
-            if self.state == DroneState.LANDED:
-                self.takeoff_pub.publish(Empty())
-            rospy.sleep(0.5)
+        if not take_off(lambda: self.state, lambda: self.takeoff_pub.publish(Empty()), self.takeoff_timeout,
+                        period=0.5) and not rospy.is_shutdown():
+            raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
 
     def run(self):
         self.client.wait_for_server()

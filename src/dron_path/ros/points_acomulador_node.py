@@ -22,9 +22,9 @@ from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.display import seen_colours, wall_outline
 from dron_path.coverage.sonar import sonar_cone_mesh
 from dron_path.poses import require_inside
-from dron_path.ros.conversions import PoseInFrame, pose_of, pose_stamped
+from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_of, pose_stamped
 from dron_path.ros.params import private_params
-from dron_path.srv import CheckPose, CheckPoseResponse, RecommendPose, RecommendPoseResponse
+from dron_path.srv import CheckPose, CheckPoseResponse, RecommendPose, RecommendPoseResponse, SetSeen, SetSeenResponse
 from dron_path.world.maps import MapFileError, load_map
 
 CLOUD_FIELDS = [PointField(name, offset, PointField.FLOAT32, 1) for name, offset in
@@ -49,6 +49,7 @@ class PointsAcomulador:
         rospy.Service("~check_pose", CheckPose, self.check_pose)
         rospy.Service("~recommend_pose", RecommendPose, self.recommend_pose)
         rospy.Service("~reset", Trigger, self.reset)
+        rospy.Service("~set_seen", SetSeen, self.set_seen)
         self.in_frame = PoseInFrame(self.frame_id)
         self.cone_pub = rospy.Publisher("~drone_cone", Marker, queue_size=1)
         self.cone_period = 1.0 / float(params.get("cone_rate", 5.0))
@@ -98,6 +99,20 @@ class PointsAcomulador:
         return RecommendPoseResponse(found=True, pose=pose_stamped(pose, self.frame_id),
                                      new_points=int(self.coverage.new_points(pose)))
 
+    def set_seen(self, request):
+        """The mission's seen set, whole: the mirror brought back after a respawn or a resume."""
+        try:
+            self.coverage.assign_seen(np.frombuffer(bytes(request.seen), dtype=np.uint8) != 0)
+        except ValueError as error:
+            return SetSeenResponse(success=False, message=str(error), seen_points=self._seen_count(),
+                                   coverage=self.coverage.fraction)
+        self.publish()
+        return SetSeenResponse(success=True, message="seen set replaced", seen_points=self._seen_count(),
+                               coverage=self.coverage.fraction)
+
+    def _seen_count(self):
+        return int(np.count_nonzero(self.coverage.seen))
+
     def reset(self, _request):
         self.coverage.reset()
         self.checked = []
@@ -132,7 +147,7 @@ class PointsAcomulador:
         for index, pose in enumerate(self.checked):
             arrow = self._marker(stamp, "checked_poses", Marker.ARROW, (0.1, 0.3, 0.9, 1.0), (0.4, 0.05, 0.05))
             arrow.id = index
-            arrow.pose = self._stamped(pose).pose
+            arrow.pose = pose_msg(pose)
             markers.append(arrow)
         cone = self._marker(stamp, "sonar_cone", Marker.TRIANGLE_LIST, (1.0, 0.8, 0.1, 0.35), (1, 1, 1))
         if self.checked:

@@ -38,6 +38,7 @@ from dron_path.msg import (
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
 from dron_path.ros.params import private_params
+from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import end_goal
 from dron_path.world.maps import MapFileError, load_map
 
@@ -176,17 +177,6 @@ class ServerWaypoint:
         (rospy.loginfo if outcome in (GoalOutcome.SUCCEEDED, GoalOutcome.PREEMPTED) else rospy.logwarn)(
             "server_waypoint: %s", text)
 
-    def _take_off(self):
-        """Take off a landed drone and wait for hover; False if it does not get there in time."""
-        deadline = rospy.get_time() + self.takeoff_timeout
-        while self.controller.status not in (DroneState.HOVERING, DroneState.FLYING):
-            if rospy.get_time() > deadline or rospy.is_shutdown() or self.server.is_preempt_requested():
-                return False
-            if self.controller.status == DroneState.LANDED:
-                self.controller.send_takeoff()
-            rospy.sleep(0.2)
-        return True
-
     def execute(self, goal):
         try:
             self._execute(goal)
@@ -205,7 +195,8 @@ class ServerWaypoint:
             return
         deadline, limit = self._deadline(goal)
         if self.controller.status in (DroneState.LANDED, None) and self.auto_takeoff:
-            if not self._take_off():
+            if not take_off(lambda: self.controller.status, self.controller.send_takeoff, self.takeoff_timeout,
+                            stop=self.server.is_preempt_requested):
                 self._finish(GoalOutcome.TAKEOFF_FAILED, f"the drone did not take off within {self.takeoff_timeout:g} s")
                 return
         follower = WaypointFollower(self.gains, self.tolerances, self.stage)
