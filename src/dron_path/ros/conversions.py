@@ -4,6 +4,7 @@ import rospy
 import tf2_geometry_msgs  # noqa: F401  (registers PoseStamped with tf2)
 import tf2_ros
 from geometry_msgs.msg import Pose, PoseStamped, Transform
+from std_msgs.msg import Header
 
 from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw
 
@@ -71,6 +72,11 @@ class PoseInFrame:
                                  f"'{self.frame_id}': {error}") from None
         return pose_of(stamped.pose)
 
-    def odometry(self, odometry):
-        """The (x, y, z, yaw) of an Odometry's pose in ``frame_id``; FrameError or ValueError otherwise."""
-        return self.stamped(PoseStamped(header=odometry.header, pose=odometry.pose.pose))
+    def odometry(self, odometry, latest=False):
+        """The (x, y, z, yaw) of an Odometry's pose in ``frame_id``; FrameError or ValueError otherwise.
+
+        ``latest``: through the newest transform rather than the one at the message's stamp."""
+        stamped = PoseStamped(header=odometry.header, pose=odometry.pose.pose)
+        if latest:
+            stamped.header = Header(frame_id=odometry.header.frame_id, stamp=rospy.Time(0))
+        return self.stamped(stamped)

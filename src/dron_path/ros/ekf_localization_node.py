@@ -32,6 +32,7 @@ from dron_path.localization.measurements import (
     twist_measurement,
 )
 from dron_path.localization.pipeline import LocalizationFilter
+from dron_path.ros.publisher import Publisher
 
 KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
 # robot_localization's defaults, StateMembers order
@@ -86,8 +87,8 @@ class EkfLocalization:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
-        self.odometry_pub = rospy.Publisher("odometry/filtered", Odometry, queue_size=10)
-        self.diagnostics_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        self.odometry_pub = Publisher("odometry/filtered", Odometry, queue_size=10)
+        self.diagnostics_pub = Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.sensors = []
         for kind, message_type in KINDS.items():
             index = 0

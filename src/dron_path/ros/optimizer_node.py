@@ -32,6 +32,7 @@ from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
 from dron_path.ros.params import private_params
+from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
@@ -58,9 +59,9 @@ class Optimizer:
         rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
         rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
         rospy.Subscriber("ardrone/navdata", Navdata, lambda m: setattr(self, "state", m.state), queue_size=1)
-        self.takeoff_pub = rospy.Publisher("ardrone/takeoff", Empty, queue_size=1)
-        self.land_pub = rospy.Publisher("ardrone/land", Empty, queue_size=1)
-        self.poses_pub = rospy.Publisher("~poses", MarkerArray, queue_size=1, latch=True)
+        self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
+        self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
+        self.poses_pub = Publisher("~poses", MarkerArray, queue_size=1, latch=True)
         # the plain ActionClient, polled: SimpleActionClient.send_goal races its own transition callback
         # ("Got a transition callback on a goal handle that we're not tracking", ros/actionlib#206)
         self.client = actionlib.ActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)

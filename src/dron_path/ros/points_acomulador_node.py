@@ -24,6 +24,7 @@ from dron_path.coverage.sonar import sonar_cone_mesh
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_of, pose_stamped
 from dron_path.ros.params import private_params
+from dron_path.ros.publisher import Publisher
 from dron_path.srv import CheckPose, CheckPoseResponse, RecommendPose, RecommendPoseResponse, SetSeen, SetSeenResponse
 from dron_path.world.maps import MapFileError, load_map
 
@@ -43,15 +44,15 @@ class PointsAcomulador:
         coverage_map = load_map(params.get("map", "square"))
         self.coverage = Coverage.from_config(coverage_map, config)
         self.checked = []
-        self.cloud_pub = rospy.Publisher("~cloud", PointCloud2, queue_size=1, latch=True)
-        self.coverage_pub = rospy.Publisher("~coverage", Float32, queue_size=1, latch=True)
-        self.markers_pub = rospy.Publisher("~markers", MarkerArray, queue_size=1, latch=True)
+        self.cloud_pub = Publisher("~cloud", PointCloud2, queue_size=1, latch=True)
+        self.coverage_pub = Publisher("~coverage", Float32, queue_size=1, latch=True)
+        self.markers_pub = Publisher("~markers", MarkerArray, queue_size=1, latch=True)
         rospy.Service("~check_pose", CheckPose, self.check_pose)
         rospy.Service("~recommend_pose", RecommendPose, self.recommend_pose)
         rospy.Service("~reset", Trigger, self.reset)
         rospy.Service("~set_seen", SetSeen, self.set_seen)
         self.in_frame = PoseInFrame(self.frame_id)
-        self.cone_pub = rospy.Publisher("~drone_cone", Marker, queue_size=1)
+        self.cone_pub = Publisher("~drone_cone", Marker, queue_size=1)
         self.cone_period = 1.0 / float(params.get("cone_rate", 5.0))
         self.last_cone = -float("inf")
         rospy.Subscriber("odometry/filtered", Odometry, self.on_odometry, queue_size=1)

@@ -28,6 +28,7 @@ from std_srvs.srv import EmptyResponse
 
 from dron_path.ardrone import HOVER, Command
 from dron_path.msg import Navdata
+from dron_path.ros.publisher import Publisher
 from dron_path.sim.cameras import CalibrationError
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
 from dron_path.srv import CamSelect, CamSelectResponse
@@ -58,8 +59,8 @@ class Camera:
     def __init__(self, name, mounted):
         self.name, self.mounted = name, mounted
         self.info = camera_info(mounted.calibration, mounted.frame_id)
-        self.image_pub = rospy.Publisher(f"ardrone/{name}/image_raw", Image, queue_size=1)
-        self.info_pub = rospy.Publisher(f"ardrone/{name}/camera_info", CameraInfo, queue_size=1)
+        self.image_pub = Publisher(f"ardrone/{name}/image_raw", Image, queue_size=1)
+        self.info_pub = Publisher(f"ardrone/{name}/camera_info", CameraInfo, queue_size=1)
         self.schedule = Periodic(mounted.rate)
 
 
@@ -95,15 +96,15 @@ class PyBulletBridge:
                                     min_range=self.sim.sonar_range[0], max_range=self.sim.sonar_range[1])
         self.sonar_template.header.frame_id = BASE_FRAME
 
-        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
-        self.navdata_pub = rospy.Publisher("ardrone/navdata", Navdata, queue_size=25)
-        self.imu_pub = rospy.Publisher("ardrone/imu", Imu, queue_size=25)
-        self.mag_pub = rospy.Publisher("ardrone/mag", Vector3Stamped, queue_size=25)
-        self.sonar_pub = rospy.Publisher("sonar_height", Range, queue_size=5)
-        self.truth_pub = rospy.Publisher("ground_truth/state", Odometry, queue_size=25)
+        self.clock_pub = Publisher("/clock", Clock, queue_size=10)
+        self.navdata_pub = Publisher("ardrone/navdata", Navdata, queue_size=25)
+        self.imu_pub = Publisher("ardrone/imu", Imu, queue_size=25)
+        self.mag_pub = Publisher("ardrone/mag", Vector3Stamped, queue_size=25)
+        self.sonar_pub = Publisher("sonar_height", Range, queue_size=5)
+        self.truth_pub = Publisher("ground_truth/state", Odometry, queue_size=25)
         self.cameras = {name: Camera(name, mounted) for name, mounted in self.sim.cameras.items()}
-        self.selected_image_pub = rospy.Publisher("ardrone/image_raw", Image, queue_size=1)
-        self.selected_info_pub = rospy.Publisher("ardrone/camera_info", CameraInfo, queue_size=1)
+        self.selected_image_pub = Publisher("ardrone/image_raw", Image, queue_size=1)
+        self.selected_info_pub = Publisher("ardrone/camera_info", CameraInfo, queue_size=1)
         self._publish_camera_frames()
 
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)

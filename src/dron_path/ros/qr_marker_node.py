@@ -21,6 +21,7 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
 from dron_path.localization.landmarks import attitude_from_code, base_position, position_variance
+from dron_path.ros.publisher import Publisher
 from dron_path.world.qr_markers import parse_payload
 
 
@@ -44,7 +45,7 @@ class QrMarker:
         self.pending = None   # (arrival [s], PoseStamped): a pose that came before its payload
         self.lock = threading.Lock()  # the two topics arrive on their own threads
         self.imu = None
-        self.publisher = rospy.Publisher("/landmark_odom", Odometry, queue_size=10)
+        self.publisher = Publisher("/landmark_odom", Odometry, queue_size=10)
         rospy.Subscriber("/visp_auto_tracker/code_message", String, self.on_code, queue_size=5)
         rospy.Subscriber("/visp_auto_tracker/object_position", PoseStamped, self.on_pose, queue_size=5)
         rospy.Subscriber("ardrone/imu", Imu, lambda m: setattr(self, "imu", m), queue_size=1)

@@ -38,6 +38,7 @@ from dron_path.msg import (
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
 from dron_path.ros.params import private_params
+from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import end_goal
 from dron_path.world.maps import MapFileError, load_map
@@ -50,10 +51,10 @@ class DroneController:
         self.commander = DroneCommander()
         self.state_changed = threading.Condition()
         rospy.Subscriber("ardrone/navdata", Navdata, self._on_navdata, queue_size=1)
-        self.takeoff_pub = rospy.Publisher("ardrone/takeoff", Empty, queue_size=1)
-        self.land_pub = rospy.Publisher("ardrone/land", Empty, queue_size=1)
-        self.reset_pub = rospy.Publisher("ardrone/reset", Empty, queue_size=1)
-        self.command_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
+        self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
+        self.reset_pub = Publisher("ardrone/reset", Empty, queue_size=1)
+        self.command_pub = Publisher("cmd_vel", Twist, queue_size=1)
         rospy.Timer(rospy.Duration(command_period), self._send_command)
         rospy.on_shutdown(self.send_land)
 

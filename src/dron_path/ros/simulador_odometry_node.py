@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 from dron_path.msg import Navdata
+from dron_path.ros.publisher import Publisher
 
 
 class SimuladorOdometry:
@@ -18,7 +19,7 @@ class SimuladorOdometry:
         self.child_frame_id = rospy.get_param("~child_frame_id", "ardrone_base_link")
         noise = {key: float(value) for key, value in rospy.get_param("~noise", {}).items()}
         self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**noise))
-        self.publisher = rospy.Publisher("ardrone/odometry", Odometry, queue_size=10)
+        self.publisher = Publisher("ardrone/odometry", Odometry, queue_size=10)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
 
     def on_navdata(self, navdata):
