@@ -24,7 +24,9 @@
     <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>
-  <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" />
+  <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen">
+    <rosparam command="load" file="$(find dron_path)/config/qr_marker.yaml" />
+  </node>
   <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true">
     <rosparam command="load" file="$(arg ekf_config)" />
   </node>

@@ -1,4 +1,5 @@
-"""A node given a missing map or an unknown mode stops at start with exit code 1 and the fault named.
+"""A node given a missing map, an unknown mode or a wrong parameter stops at start with exit code 1 and
+the fault named; with no parameters at all it starts on config/*.yaml.
 
 Each node runs as a real process against a private rosmaster on a free port.
 """
@@ -60,7 +61,8 @@ def test_bridge_refuses_unknown_modes_by_name(master, setting, named):
 
 @pytest.mark.parametrize("node, ready", [("pybullet_bridge", "pybullet_bridge: map square"),
                                          ("server_waypoint", "server_waypoint: ready"),
-                                         ("points_acomulador", "points_acomulador: map square")])
+                                         ("points_acomulador", "points_acomulador: map square"),
+                                         ("world_to_odom", "world_to_odom: world -> odom")])
 def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     """No parameters at all (as `rosrun dron_path <node>`): config/*.yaml are the defaults."""
     env = dict(os.environ, ROS_MASTER_URI=master, PYTHONUNBUFFERED="1")  # its log lines as they come
@@ -89,6 +91,9 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("server_waypoint", "_tolerances/position:=near", "tolerances/position must be a number"),
     ("optimizer", "_sonar/rnage:=3.0", "sonar: unknown parameter(s) rnage"),
     ("points_acomulador", "_recommend/dept:=3", "recommend: unknown parameter(s) dept"),
+    ("simulador_odometry", "_noise/velocty:=0.1", "noise: unknown parameter(s) velocty"),
+    ("qr_marker", "_sigma_at_1m:=big", "sigma_at_1m must be a number"),
+    ("world_to_odom", "_wrld_frame:=room", "~wrld_frame"),
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
 ])

@@ -20,7 +20,9 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
+from dron_path import settings
 from dron_path.localization.landmarks import attitude_from_code, base_position, position_variance
+from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.world.qr_markers import parse_payload
 
@@ -31,14 +33,15 @@ def rotation_of(q):
 
 class QrMarker:
     def __init__(self):
-        self.world_frame = rospy.get_param("~world_frame", "world")
-        self.odom_frame = rospy.get_param("~odom_frame", "odom")
-        self.base_frame = rospy.get_param("~base_frame", "ardrone_base_link")
-        self.attitude_source = rospy.get_param("~attitude_source", "imu")
+        # config/qr_marker.yaml read strictly over the package's file (plain rosrun runs on it)
+        _, config = private_params((), "qr_marker.yaml", tuple(settings.defaults("qr_marker.yaml")))
+        self.world_frame, self.odom_frame = config["world_frame"], config["odom_frame"]
+        self.base_frame = config["base_frame"]
+        self.attitude_source = config["attitude_source"]
         if self.attitude_source not in ("imu", "code"):
             raise ValueError(f"~attitude_source must be imu or code, got {self.attitude_source!r}")
-        self.sigma_at_1m = float(rospy.get_param("~sigma_at_1m", 0.01))
-        self.max_message_age = float(rospy.get_param("~max_message_age", 0.2))
+        self.sigma_at_1m = config["sigma_at_1m"]
+        self.max_message_age = config["max_message_age"]
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.code = None      # (arrival [s], (x, y, z)) of the last payload that parsed

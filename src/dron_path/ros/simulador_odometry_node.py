@@ -8,17 +8,19 @@ import rospy
 from nav_msgs.msg import Odometry
 from scipy.spatial.transform import Rotation
 
+from dron_path import settings
 from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 from dron_path.msg import Navdata
+from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 
 
 class SimuladorOdometry:
     def __init__(self):
-        self.frame_id = rospy.get_param("~frame_id", "odom")
-        self.child_frame_id = rospy.get_param("~child_frame_id", "ardrone_base_link")
-        noise = {key: float(value) for key, value in rospy.get_param("~noise", {}).items()}
-        self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**noise))
+        # config/odometry.yaml read strictly over the package's file (plain rosrun runs on it)
+        _, config = private_params((), "odometry.yaml", tuple(settings.defaults("odometry.yaml")))
+        self.frame_id, self.child_frame_id = config["frame_id"], config["child_frame_id"]
+        self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**config["noise"]))
         self.publisher = Publisher("ardrone/odometry", Odometry, queue_size=10)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
 

@@ -7,20 +7,22 @@ import tf2_ros
 from geometry_msgs.msg import TransformStamped
 
 from dron_path.poses import quaternion_from_yaw
+from dron_path.ros.params import private_params
 from dron_path.world.maps import MapFileError, load_map
 
 
 def main():
     rospy.init_node("world_to_odom")
     try:
-        start = load_map(rospy.get_param("~map", "square")).start_pose
-    except MapFileError as error:
+        params, _ = private_params(("map", "world_frame", "odom_frame"))
+        start = load_map(params.get("map", "square")).start_pose
+    except (MapFileError, ValueError) as error:  # settings.ConfigError too
         rospy.logfatal("world_to_odom: %s", error)
         raise SystemExit(1)
     transform = TransformStamped()
     transform.header.stamp = rospy.Time.now()
-    transform.header.frame_id = rospy.get_param("~world_frame", "world")
-    transform.child_frame_id = rospy.get_param("~odom_frame", "odom")
+    transform.header.frame_id = params.get("world_frame", "world")
+    transform.child_frame_id = params.get("odom_frame", "odom")
     t, q = transform.transform.translation, transform.transform.rotation
     t.x, t.y, t.z = start[:3]
     q.x, q.y, q.z, q.w = quaternion_from_yaw(start[3])
