@@ -15,11 +15,12 @@ from sensor_msgs.msg import CameraInfo, Image, Imu, Range
 from std_msgs.msg import Empty
 from std_srvs.srv import Empty as EmptyService
 
+from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
 from dron_path.srv import CamSelect
 from dron_path.world.qr_markers import parse_payload
 
-LANDED, FLYING, HOVERING = 2, 3, 4
+LANDED, FLYING, HOVERING = DroneState.LANDED, DroneState.FLYING, DroneState.HOVERING
 
 
 class ArdroneAutonomyNavdata(Navdata):
@@ -85,7 +86,20 @@ class BridgeTest(unittest.TestCase):
                 continue
         return self.navdata.wait_for(until, timeout=20.0, what=what)
 
-    def test_1_flight_through_the_driver_topics(self):
+    def landed(self):
+        """Each case sets up its own flight state: landed ..."""
+        if self.navdata.wait_for(what="navdata").state != LANDED:
+            self.event(self.land, lambda m: m.state == LANDED, "landed")
+
+    def hovering(self):
+        """... or hovering at the take-off height (1 m)."""
+        if self.navdata.wait_for(what="navdata").state not in (HOVERING, FLYING):
+            self.event(self.takeoff, lambda m: m.state == HOVERING, "hover after takeoff")
+        self.send(twist(), 1.0)
+        self.navdata.wait_for(lambda m: m.state == HOVERING and abs(m.altd - 1000) < 150, what="hover near 1 m")
+
+    def test_flight_through_the_driver_topics(self):
+        self.landed()
         start = self.navdata.wait_for(what="navdata")
         self.assertEqual(start.state, LANDED)
         self.assertAlmostEqual(start.rotZ, 0.0, delta=2.0)       # the heading counts from the start pose
@@ -117,7 +131,8 @@ class BridgeTest(unittest.TestCase):
         rospy.sleep(0.5)
         self.assertEqual(self.navdata.wait_for(what="navdata").state, HOVERING)
 
-    def test_2_bottom_camera_shows_a_code_zbar_decodes(self):
+    def test_bottom_camera_shows_a_code_zbar_decodes(self):
+        self.hovering()
         info = rospy.wait_for_message("/ardrone/bottom/camera_info", CameraInfo, timeout=30)
         self.assertEqual((info.width, info.height), (320, 240))
         self.assertEqual(info.header.frame_id, "ardrone_base_bottomcam")
@@ -131,7 +146,7 @@ class BridgeTest(unittest.TestCase):
         for x, y, _ in codes:
             self.assertLess(math.hypot(x - position.x, y - position.y), 1.0)
 
-    def test_3_camera_selection_services(self):
+    def test_camera_selection_services(self):
         rospy.wait_for_service("/ardrone/togglecam", timeout=30)
         select = rospy.ServiceProxy("/ardrone/setcamchannel", CamSelect)
         self.assertTrue(select(0).result)
@@ -143,7 +158,8 @@ class BridgeTest(unittest.TestCase):
         bottom.wait_for(lambda m: m.header.frame_id == "ardrone_base_bottomcam", what="the bottom camera")
         self.assertFalse(select(7).result)                        # no such channel
 
-    def test_4_sensors_and_frames(self):
+    def test_sensors_and_frames(self):
+        self.hovering()  # steady: the IMU reads gravity alone
         imu = rospy.wait_for_message("/ardrone/imu", Imu, timeout=30)
         self.assertAlmostEqual(imu.linear_acceleration.z, 9.8, delta=0.5)
         sonar = rospy.wait_for_message("/sonar_height", Range, timeout=30)
@@ -155,7 +171,8 @@ class BridgeTest(unittest.TestCase):
                                             rospy.Duration(10))
         self.assertAlmostEqual(transform.transform.translation.x, 0.21)
 
-    def test_5_land(self):
+    def test_land(self):
+        self.hovering()
         self.event(self.land, lambda m: m.state == LANDED, "landed")
         self.assertLess(self.truth.wait_for().pose.pose.position.z, 0.02)
 
