@@ -94,6 +94,7 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("simulador_odometry", "_noise/velocty:=0.1", "noise: unknown parameter(s) velocty"),
     ("qr_marker", "_sigma_at_1m:=big", "sigma_at_1m must be a number"),
     ("world_to_odom", "_wrld_frame:=room", "~wrld_frame"),
+    ("ekf_localization", "_odom0_confg:=[true]", "~odom0_confg"),
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
 ])

@@ -11,6 +11,8 @@ robot_localization does).  Publishes odometry/filtered (pose in world_frame, twi
 base_link_frame) and TF world_frame -> base_link_frame (or map -> odom when world_frame is map),
 and diagnostics on /diagnostics.  Measurements in other frames are brought in through tf2.
 """
+import re
+
 import numpy as np
 import rospy
 import tf2_ros
@@ -33,11 +35,32 @@ from dron_path.localization.measurements import (
 )
 from dron_path.localization.pipeline import LocalizationFilter
 from dron_path.ros.publisher import Publisher
+from dron_path.settings import ConfigError
 
 KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
 # robot_localization's defaults, StateMembers order
 DEFAULT_PROCESS_NOISE = [0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015]
 DEFAULT_INITIAL_COVARIANCE = [1e-9] * STATE_SIZE
+
+
+# robot_localization's parameters this node reads: the filter's, and each sensor's (odomN, poseN,
+# twistN, imuN and their suffixes).  robot_localization ignores any other name; here a misspelt one
+# (odom0_confg) is refused by name instead of silently leaving a sensor unfused.
+FILTER_PARAMETERS = {"frequency", "sensor_timeout", "two_d_mode", "map_frame", "odom_frame", "base_link_frame",
+                     "world_frame", "publish_tf", "gravitational_acceleration", "initial_state",
+                     "process_noise_covariance", "process_noise_covariance_diagonal", "initial_estimate_covariance",
+                     "initial_estimate_covariance_diagonal"}
+SENSOR_PARAMETER = re.compile(r"(odom|pose|twist|imu)[0-9]+(_config|_differential|_relative|_queue_size|"
+                              r"_pose_rejection_threshold|_twist_rejection_threshold|"
+                              r"_remove_gravitational_acceleration)?")
+
+
+def refuse_unknown(given):
+    """settings.ConfigError naming every private parameter robot_localization's EKF does not have."""
+    unknown = sorted(key for key in given if key not in FILTER_PARAMETERS and not SENSOR_PARAMETER.fullmatch(key))
+    if unknown:
+        raise ConfigError(f"unknown parameter(s) {', '.join('~' + key for key in unknown)} (robot_localization's "
+                          "ekf_localization_node has none of these names)")
 
 
 def matrix_param(name, default_diagonal):
@@ -68,6 +91,7 @@ class Sensor:
 
 class EkfLocalization:
     def __init__(self):
+        refuse_unknown(rospy.get_param("~", {}))
         self.frequency = float(rospy.get_param("~frequency", 30.0))
         self.map_frame = rospy.get_param("~map_frame", "map")
         self.odom_frame = rospy.get_param("~odom_frame", "odom")
