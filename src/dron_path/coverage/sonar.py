@@ -12,9 +12,11 @@ differs between yaw and yaw + 2 pi, the quaternion round trip and CPUs' SIMD pat
 """
 
 from dataclasses import dataclass
-from math import acos, cos, degrees, radians, sin, sqrt
+from math import acos, cos, degrees, sin, sqrt
 
 import numpy as np
+
+from dron_path import settings
 
 # Pose x point elements per vectorised block: small enough for the temporaries to stay in cache
 # (measured here: 1,000 poses x 10,000 points take 0.7 s in 2M-element blocks, 0.08 s in 50k).
@@ -27,14 +29,17 @@ _BLOCK_ELEMENTS = 50_000
 # moves a true boundary by a nanometre.  The apex is excluded: a point must lie ahead of the drone.
 BOUNDARY_TOLERANCE = 1e-9
 
+_SONAR = settings.defaults("coverage.yaml")["sonar"]
+
 
 @dataclass(frozen=True)
 class SonarCone:
-    """Sonar model. Angles in radians, range in metres (thesis: 15°, 3 m, 45°)."""
+    """Sonar model. Angles in radians, range in metres (defaults: config/coverage.yaml's sonar, the
+    thesis's 15°, 3 m, 45°)."""
 
-    half_angle: float = radians(15.0)
-    range: float = 3.0
-    max_incidence: float = radians(45.0)
+    half_angle: float = _SONAR["half_angle"]
+    range: float = _SONAR["range"]
+    max_incidence: float = _SONAR["max_incidence"]
 
     def __post_init__(self):
         if not 0 < self.half_angle < np.pi / 2:
