@@ -45,6 +45,7 @@ catkin_install_python(PROGRAMS
   scripts/planners_bench
   scripts/pid_tuning
   scripts/localization_bench
+  scripts/mission_bench
   scripts/render_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

@@ -2,7 +2,7 @@
 #   make mission   set up, build, fly the whole mission headless on the square map (results/<timestamp>/)
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
 #   make bench     set up, build, run the thesis's coverage experiment, the planners against it, the sonar
-#                  and simulator benchmarks
+#                  and simulator benchmarks, and the whole mission's speed (mission_bench)
 # Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
 
 SHELL := /bin/bash
@@ -98,6 +98,7 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.simulator
 	$(ROS) python -m dron_path.bench.coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
+	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.

@@ -1,0 +1,178 @@
+"""The mission speed benchmark: the whole chain of mission.launch on a master of its own, a fixed
+short mission, and what each process costs.
+
+It prints the real-time factor (simulated seconds the launch spanned, from /clock, over its wall
+seconds) and each process's CPU seconds (user + system, from /proc/<pid>/stat) per simulated
+second, and writes them as a CSV.  The mission is the same every run (setcover to 15 % of the
+square map, no bag, real_time_factor 0: as fast as the machine goes) unless told otherwise, so runs
+compare.  Figures, not assertions: a shared 2-core machine is noisy, so compare runs made side by
+side.
+
+    rosrun dron_path mission_bench [--method setcover] [--target 0.15] [--out results/bench]
+"""
+
+import argparse
+import csv
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import rospy
+from rosgraph_msgs.msg import Clock
+
+TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def process_tree(pid):
+    """``pid`` and every process below it."""
+    tree, todo = [], [pid]
+    while todo:
+        current = todo.pop()
+        tree.append(current)
+        for children in Path(f"/proc/{current}/task").glob("*/children"):
+            try:
+                todo += [int(child) for child in children.read_text().split()]
+            except OSError:
+                pass
+    return tree
+
+
+def cpu_seconds(pid):
+    """User + system CPU seconds of ``pid`` so far (None once it is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / TICKS  # utime, stime (fields 14 and 15)
+
+
+def process_name(pid):
+    """A ROS node's name (its __name:= argument), or the program's."""
+    try:
+        argv = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace").split("\0")
+    except OSError:
+        return None
+    for argument in argv:
+        if argument.startswith("__name:="):
+            return argument[len("__name:="):]
+    for program in ("rosmaster", "roslaunch"):
+        if any(Path(argument).name == program for argument in argv[:2]):
+            return program
+    return Path(argv[0]).name if argv and argv[0] else None
+
+
+class ClockSpan:
+    """The first and last simulated time seen on /clock."""
+
+    def __init__(self):
+        self.first = self.last = None
+        rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+
+    def _on_clock(self, message):
+        now = message.clock.to_sec()
+        self.first = now if self.first is None else self.first
+        self.last = now
+
+    @property
+    def seconds(self):
+        return 0.0 if self.first is None else self.last - self.first
+
+
+def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
+    """Fly one mission; returns (rows: name, cpu_s, cpu_per_sim_s; sim seconds; wall seconds; ended)."""
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
+    results = Path(tempfile.mkdtemp(prefix="mission_bench_"))
+    command = ["roslaunch", "-p", str(port), "dron_path", "mission.launch", f"method:={method}", f"map:={map_name}",
+               f"target:={target}", "real_time_factor:=0", f"record:={str(record).lower()}", f"results_dir:={results}"]
+    began = time.monotonic()
+    launch = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              start_new_session=True)
+    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
+    cpu, names, clock = {}, {}, None
+    log = results / "launch.log"
+    reader = subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
+    try:
+        while launch.poll() is None and time.monotonic() - began < timeout:
+            if clock is None and _master_up(port):
+                rospy.init_node("mission_bench", anonymous=True, disable_signals=True)
+                clock = ClockSpan()
+            for pid in process_tree(launch.pid):
+                seconds = cpu_seconds(pid)
+                if seconds is not None:
+                    cpu[pid] = seconds
+                    names.setdefault(pid, process_name(pid))
+            time.sleep(period)
+        ended = "done" if launch.poll() is not None else "timed out"
+    finally:
+        if launch.poll() is None:
+            os.killpg(launch.pid, signal.SIGINT)
+            try:
+                launch.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(launch.pid, signal.SIGKILL)
+        reader.wait(10)
+        if clock is not None:
+            rospy.signal_shutdown("mission over")
+    wall = time.monotonic() - began
+    sim = clock.seconds if clock is not None else 0.0
+    totals = {}
+    for pid, seconds in cpu.items():
+        totals[names[pid]] = totals.get(names[pid], 0.0) + seconds
+    rows = sorted(((name, seconds, seconds / sim if sim > 0 else float("nan")) for name, seconds in totals.items()),
+                  key=lambda row: -row[1])
+    summary = next(csv.DictReader(open(results / "summary.csv")), {}) if (results / "summary.csv").exists() else {}
+    return rows, sim, wall, ended, summary, log
+
+
+def _master_up(port):
+    with socket.socket() as probe:
+        return probe.connect_ex(("127.0.0.1", port)) == 0
+
+
+def write_csv(path, rows, sim, wall, method, map_name, target):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["process", "cpu_seconds", "cpu_per_sim_second", "sim_seconds", "wall_seconds",
+                         "real_time_factor", "method", "map", "target"])
+        factor = sim / wall if wall > 0 else 0.0
+        for name, seconds, per_sim in rows + [("total", sum(r[1] for r in rows), sum(r[1] for r in rows) / sim
+                                                if sim > 0 else float("nan"))]:
+            writer.writerow([name, round(seconds, 3), round(per_sim, 4), round(sim, 2), round(wall, 2), round(factor, 3),
+                             method, map_name, target])
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--method", default="setcover")
+    parser.add_argument("--map", default="square")
+    parser.add_argument("--target", type=float, default=0.15)
+    parser.add_argument("--record", action="store_true", help="record the mission's bag too")
+    parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")
+    parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds before the mission is stopped")
+    args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
+    rows, sim, wall, ended, summary, log = run(args.method, args.map, args.target, args.record, args.timeout)
+    out = Path(args.out) / "mission_bench.csv"
+    write_csv(out, rows, sim, wall, args.method, args.map, args.target)
+    print(f"\nmission bench: {args.method} on {args.map} to {100 * args.target:.0f} % ({ended}; "
+          f"{summary.get('cycles', '?')} cycles, coverage {summary.get('coverage', '?')}), log {log}")
+    print(f"  sim {sim:.1f} s, wall {wall:.1f} s, real-time factor {sim / wall if wall else 0:.2f}")
+    print(f"  {'process':<22}{'CPU s':>8}{'CPU s / sim s':>15}")
+    for name, seconds, per_sim in rows:
+        print(f"  {name:<22}{seconds:>8.1f}{per_sim:>15.3f}")
+    total = sum(row[1] for row in rows)
+    print(f"  {'total':<22}{total:>8.1f}{(total / sim if sim else float('nan')):>15.3f}   (2 cores: 2.0 is the machine)")
+    print(f"  written to {out}")
+    return 0 if ended == "done" else 1
