@@ -44,6 +44,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-qrcode</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-venv</exec_depend>
   <!-- pybullet and plyfile have no Debian package: `rosrun dron_path install-python-deps` puts them
        (requirements.txt) in the package's venv, which the nodes that need them find -->

@@ -7,6 +7,7 @@ fraction of a code's module, so a module edge is placed to about a millimetre.  
 pybullet scene of ``dron_path.sim.simulator`` (grey floor, light walls, black-on-white codes).
 """
 
+import cv2
 import numpy as np
 
 from dron_path.world.qr_images import qr_modules
@@ -16,6 +17,48 @@ WALL_GREY = 205
 SKY_GREY = 40
 TEXELS_PER_MODULE = 4
 MAX_TEXELS = 64_000_000  # beyond this the floor texture gets coarser rather than larger
+WARP_MARGIN = 0.02  # [m] a wall this close to the view's floor shadow sends the frame to the ray caster
+
+
+def _convex_hull(points):
+    """The convex hull (K, 2), counter-clockwise, of a few points (Andrew's monotone chain)."""
+    points = sorted(map(tuple, np.asarray(points, float)))
+
+    def half(sequence):
+        chain = []
+        for p in sequence:
+            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1])
+                                       - (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])) <= 0:
+                chain.pop()
+            chain.append(p)
+        return chain
+
+    lower, upper = half(points), half(reversed(points))
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def _walls_meet_polygon(starts, directions, polygon):
+    """True when any wall segment (start, start + direction) touches the convex polygon (K, 2, ccw)."""
+    if len(starts) == 0:
+        return False
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    ends = starts + directions
+
+    def inside(points):  # (N, 2) strictly inside or on the ccw polygon
+        cross = edges[None, :, 0] * (points[:, None, 1] - polygon[None, :, 1]) \
+            - edges[None, :, 1] * (points[:, None, 0] - polygon[None, :, 0])
+        return np.all(cross >= 0, axis=1)
+
+    if np.any(inside(starts)) or np.any(inside(ends)):
+        return True
+    # a segment crossing an edge: each one's ends on opposite sides of the other
+    d = directions[:, None, :]
+    r = polygon[None, :, :] - starts[:, None, :]
+    denominator = d[..., 0] * edges[None, :, 1] - d[..., 1] * edges[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (r[..., 0] * edges[None, :, 1] - r[..., 1] * edges[None, :, 0]) / denominator
+        u = (r[..., 0] * d[..., 1] - r[..., 1] * d[..., 0]) / denominator
+    return bool(np.any((t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)))
 
 
 def floor_texture(markers):
@@ -124,8 +167,55 @@ class PlanarScene:
         return self.texture[ix, iy]
 
     def render(self, camera, base_position, base_rotation):
-        """The (H, W, 3) uint8 image ``camera`` (MountedCamera) sees from the body's pose."""
+        """The (H, W, 3) uint8 image ``camera`` (MountedCamera) sees from the body's pose.
+
+        When the camera sees nothing but floor (the bottom camera, most of a flight), the image is
+        one perspective warp of the floor texture (OpenCV, a fraction of a millisecond); otherwise
+        one ray per pixel (a few milliseconds)."""
         eye, rotation = camera.pose_in_world(np.asarray(base_position, float), np.asarray(base_rotation, float))
+        grey = self.floor_warp(camera, eye, rotation)
+        if grey is not None:
+            return cv2.cvtColor(grey, cv2.COLOR_GRAY2RGB)
+        return self.ray_cast(camera, eye, rotation)
+
+    def floor_warp(self, camera, eye, rotation):
+        """The (H, W) grey image as a warp of the floor texture, or None when anything but floor may
+        be in view (a wall, the sky, a camera at or above the wall tops, a coarse pixel_step).
+
+        A pixel's ray ``R K^-1 (u, v, 1)`` meets the floor at ``eye_xy - eye_z d_xy / d_z``: a
+        homography of the pixel, which composed with the texture's affine map is the warp.  The
+        floor is all there is when every corner ray points down and no wall crosses the shadow of
+        the view pyramid (the hull of the eye and the four floor corners), inflated for a margin.
+        """
+        calibration = camera.calibration
+        if camera.pixel_step != 1 or not 0 < eye[2] < self.wall_height:
+            return None
+        width, height = calibration.width, calibration.height
+        to_world = rotation @ np.linalg.inv(calibration.K)  # pixel (u, v, 1) -> ray in world
+        corners = to_world @ np.array([[-0.5, -0.5, 1], [width - 0.5, -0.5, 1], [width - 0.5, height - 0.5, 1],
+                                       [-0.5, height - 0.5, 1]]).T
+        if np.any(corners[2] > -1e-6):
+            return None
+        footprint = eye[:2, None] - eye[2] * corners[:2] / corners[2]
+        shadow = np.column_stack([eye[:2, None], footprint]).T
+        centre = shadow.mean(axis=0)
+        shadow = centre + (shadow - centre) * 1.01 + WARP_MARGIN * np.sign(shadow - centre)
+        if _walls_meet_polygon(self.wall_start, self.wall_dir, _convex_hull(shadow)):
+            return None
+        floor = np.array([[-eye[2], 0.0, eye[0]], [0.0, -eye[2], eye[1]], [0.0, 0.0, 1.0]])  # ray -> floor (x, y, 1)
+        # floor (x, y) -> texture (column = y axis, row = x axis), shifted so nearest rounding picks
+        # the texel a point falls in, as the ray caster's truncation does
+        ox, oy = self.texture_origin
+        texel = self.texel
+        to_texture = np.array([[0.0, 1 / texel, -oy / texel - 0.5], [1 / texel, 0.0, -ox / texel - 0.5],
+                               [0.0, 0.0, 1.0]])
+        homography = to_texture @ floor @ to_world
+        return cv2.warpPerspective(self.texture, homography, (width, height),
+                                   flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
+                                   borderMode=cv2.BORDER_CONSTANT, borderValue=FLOOR_GREY)
+
+    def ray_cast(self, camera, eye, rotation):
+        """The (H, W, 3) uint8 image by one ray per pixel (per pixel_step block)."""
         rays = camera.rays_optical @ rotation.T.astype(np.float32)
         grey = self.cast(eye, rays)
         step = camera.pixel_step
