@@ -12,6 +12,9 @@ camera_streams: both       # both: front and bottom topics stream together (tum_
                            # selected camera's topic updates, as ardrone_autonomy on a real AR.Drone 2.0
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
+  clock: 100.0             # /clock with clock: sim.  Every node on sim time wakes for each message, so this is
+                           # the rate the nodes need (the EKF's 50 Hz, the controller's 30 Hz), not the physics'
+                           # 200 Hz; a message is stamped at most one clock period ahead of /clock
   ground_truth: 100.0      # 0: no /ground_truth/state (as with a real drone)
   sonar: 25.0
 seed: 0                    # random seed of the sensor noise (a run is repeatable)

@@ -2,7 +2,7 @@
 
 Parameters (config/simulator.yaml, loaded into ~): ~map (a shipped map's name or a file), ~calibration_dir, the
 simulator's keys (physics_rate, real_time_factor, navdata_demo, limits, firmware, cameras, noise,
-...), ~publish_rates/{ground_truth,sonar} [Hz] (ground_truth 0: none, as on a real drone), ~clock
+...), ~publish_rates/{clock,ground_truth,sonar} [Hz] (ground_truth 0: none, as on a real drone), ~clock
 (sim: publish /clock and stamp with simulated time; wall: stamp with the wall clock at real time, no
 /clock, standing in for the real drone behind ardrone_autonomy), ~camera_streams (both, as
 tum_simulator; selected: only the camera chosen by togglecam / setcamchannel streams, as the real
@@ -86,6 +86,7 @@ class PyBulletBridge:
         truth_rate = float(rates["ground_truth"])
         self.truth_schedule = Periodic(truth_rate) if truth_rate > 0 else None
         self.sonar_schedule = Periodic(float(rates["sonar"]))
+        self.clock_schedule = Periodic(float(rates["clock"]))
         self.report_schedule = Periodic(1.0 / float(config["report_period"]))
         self.selection = CameraSelection(config["selected_camera"])
         self.camera_streams = config["camera_streams"]
@@ -163,7 +164,7 @@ class PyBulletBridge:
 
     def publish(self, stamp):
         sim = self.sim
-        if self.clock == "sim":
+        if self.clock == "sim" and self.clock_schedule.due(sim.time):
             self.clock_pub.publish(Clock(clock=stamp))
         if self.navdata_schedule.due(sim.time):
             sensors = sim.sensors()
