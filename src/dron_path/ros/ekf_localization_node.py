@@ -111,7 +111,7 @@ class EkfLocalization:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
-        self.odometry_pub = Publisher("odometry/filtered", Odometry, queue_size=10)
+        self.odometry_pub = Publisher("odometry/filtered", Odometry, synchronous=True)
         self.diagnostics_pub = Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.sensors = []
         for kind, message_type in KINDS.items():

@@ -110,9 +110,9 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
                 clock = ClockSpan()
             for pid in process_tree(launch.pid):
                 seconds = cpu_seconds(pid)
-                if seconds is not None:
-                    cpu[pid] = seconds
-                    names.setdefault(pid, process_name(pid))
+                name = process_name(pid)  # read each time: a child is roslaunch until it execs the node
+                if seconds is not None and name is not None:
+                    cpu[pid], names[pid] = seconds, name
             time.sleep(period)
         ended = "done" if launch.poll() is not None else "timed out"
     finally:

@@ -1,11 +1,29 @@
-"""A rospy.Publisher that is quiet once ROS shuts down."""
+"""A rospy.Publisher that is quiet once ROS shuts down, and can publish without rospy's queue."""
+
+import warnings
 
 import rospy
 
 
 class Publisher(rospy.Publisher):
     """rospy.Publisher whose publish does nothing once the node is shutting down: a callback or timer
-    that races the shutdown would otherwise end the node with "topic was closed during publish()"."""
+    that races the shutdown would otherwise end the node with "topic was closed during publish()".
+
+    ``synchronous=True`` writes each message to the subscribers' sockets in the calling thread.
+    rospy's queued publishing hands every message to a thread per subscriber and yields the GIL
+    (``time.sleep(0)``) after each one: at 200 Hz on several topics that hand-over cost the
+    simulated drone more than its physics.  A subscriber too slow to read then slows the publisher
+    (for the simulator: simulated time waits) instead of losing messages in a queue.
+    """
+
+    def __init__(self, name, data_class, synchronous=False, **kwargs):
+        if synchronous:
+            kwargs["queue_size"] = None
+            with warnings.catch_warnings():  # rospy warns about queue_size=None, meant as a reminder
+                warnings.simplefilter("ignore", SyntaxWarning)
+                super().__init__(name, data_class, **kwargs)
+        else:
+            super().__init__(name, data_class, **kwargs)
 
     def publish(self, *args, **kwargs):
         try:

@@ -59,8 +59,8 @@ class Camera:
     def __init__(self, name, mounted):
         self.name, self.mounted = name, mounted
         self.info = camera_info(mounted.calibration, mounted.frame_id)
-        self.image_pub = Publisher(f"ardrone/{name}/image_raw", Image, queue_size=1)
-        self.info_pub = Publisher(f"ardrone/{name}/camera_info", CameraInfo, queue_size=1)
+        self.image_pub = Publisher(f"ardrone/{name}/image_raw", Image, synchronous=True)
+        self.info_pub = Publisher(f"ardrone/{name}/camera_info", CameraInfo, synchronous=True)
         self.schedule = Periodic(mounted.rate)
 
 
@@ -97,15 +97,15 @@ class PyBulletBridge:
                                     min_range=self.sim.sonar_range[0], max_range=self.sim.sonar_range[1])
         self.sonar_template.header.frame_id = BASE_FRAME
 
-        self.clock_pub = Publisher("/clock", Clock, queue_size=10)
-        self.navdata_pub = Publisher("ardrone/navdata", Navdata, queue_size=25)
-        self.imu_pub = Publisher("ardrone/imu", Imu, queue_size=25)
-        self.mag_pub = Publisher("ardrone/mag", Vector3Stamped, queue_size=25)
-        self.sonar_pub = Publisher("sonar_height", Range, queue_size=5)
-        self.truth_pub = Publisher("ground_truth/state", Odometry, queue_size=25)
+        self.clock_pub = Publisher("/clock", Clock, synchronous=True)
+        self.navdata_pub = Publisher("ardrone/navdata", Navdata, synchronous=True)
+        self.imu_pub = Publisher("ardrone/imu", Imu, synchronous=True)
+        self.mag_pub = Publisher("ardrone/mag", Vector3Stamped, synchronous=True)
+        self.sonar_pub = Publisher("sonar_height", Range, synchronous=True)
+        self.truth_pub = Publisher("ground_truth/state", Odometry, synchronous=True)
         self.cameras = {name: Camera(name, mounted) for name, mounted in self.sim.cameras.items()}
-        self.selected_image_pub = Publisher("ardrone/image_raw", Image, queue_size=1)
-        self.selected_info_pub = Publisher("ardrone/camera_info", CameraInfo, queue_size=1)
+        self.selected_image_pub = Publisher("ardrone/image_raw", Image, synchronous=True)
+        self.selected_info_pub = Publisher("ardrone/camera_info", CameraInfo, synchronous=True)
         self._publish_camera_frames()
 
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)

@@ -21,7 +21,7 @@ class SimuladorOdometry:
         _, config = private_params((), "odometry.yaml", tuple(settings.defaults("odometry.yaml")))
         self.frame_id, self.child_frame_id = config["frame_id"], config["child_frame_id"]
         self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**config["noise"]))
-        self.publisher = Publisher("ardrone/odometry", Odometry, queue_size=10)
+        self.publisher = Publisher("ardrone/odometry", Odometry, synchronous=True)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
 
     def on_navdata(self, navdata):
