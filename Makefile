@@ -96,6 +96,7 @@ test: $(STAMPS)/build
 bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.sonar
 	$(ROS) python -m dron_path.bench.simulator
+	$(ROS) python -m dron_path.bench.ekf
 	$(ROS) python -m dron_path.bench.coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
@@ -110,7 +111,8 @@ mission: $(STAMPS)/build
 	  port=$$(python tools/free_port.py) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \
 	  $(ROS) ROS_MASTER_URI=http://$(ROS_IP):$$port roslaunch -p $$port dron_path mission.launch \
 	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
-	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png
+	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \
+	  echo "mission bag (lz4): $$(du -h $$dir/mission.bag | cut -f1)"
 
 clean:
 	rm -rf $(VENV) $(STAMPS) build

@@ -36,7 +36,7 @@
   <!-- the bag: everything but the camera images (a 60 fps stream would dominate it) and /clock
        (the bag is stamped in sim time, and rosbag play's clock option publishes it from those stamps) -->
   <node if="$(eval record and results_dir != '')" pkg="rosbag" type="record" name="record"
-        args="-O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry
+        args="--lz4 -O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry
               /landmark_odom /odometry/filtered /ground_truth/state /cmd_vel /points_acomulador/cloud
               /points_acomulador/coverage /points_acomulador/markers /points_acomulador/drone_cone /optimizer/poses
               /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /visp_auto_tracker/code_message

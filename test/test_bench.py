@@ -68,3 +68,10 @@ def test_pid_tuning_flies_one_repetition_and_zeroes_later_terms():
     seconds, iterations = fly_once(load_map("square"), yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text()),
                                    gains, FlightTolerances(), VelocityStage(), MOVES["w"], seed=1)
     assert seconds is not None and 0 < seconds < 30 and iterations > 0
+
+
+def test_ekf_bench_prints_its_costs(capsys):
+    from dron_path.bench import ekf
+    ekf.main()
+    out = capsys.readouterr().out
+    assert "predict" in out and "qr fix" in out and "CPU s per simulated s" in out

@@ -22,6 +22,8 @@ STATE_SIZE = 15
 X, Y, Z, ROLL, PITCH, YAW, VX, VY, VZ, VROLL, VPITCH, VYAW, AX, AY, AZ = range(STATE_SIZE)
 STATE_NAMES = ("x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "vroll", "vpitch", "vyaw", "ax", "ay", "az")
 ANGLES = (ROLL, PITCH, YAW)
+IS_ANGLE = np.isin(np.arange(STATE_SIZE), ANGLES)
+ANGLE_INDEX = np.array(ANGLES)
 MIN_VARIANCE = 1e-9
 
 
@@ -102,7 +104,7 @@ class Ekf:
             return
         F, J = self.transfer(dt)
         self.state = F @ self.state
-        self.state[list(ANGLES)] = wrap_angle(self.state[list(ANGLES)])
+        self.state[ANGLE_INDEX] = wrap_angle(self.state[ANGLE_INDEX])
         self.covariance = J @ self.covariance @ J.T + self.process_noise * dt
 
     # --- correction --------------------------------------------------------------------------
@@ -118,21 +120,21 @@ class Ekf:
         R[~np.isfinite(R)] = 0.0
         diagonal = np.abs(np.diag(R))
         np.fill_diagonal(R, np.maximum(diagonal, MIN_VARIANCE))
-        H = np.zeros((len(used), STATE_SIZE))
-        H[np.arange(len(used)), used] = 1.0
+        # H selects the used entries, so P H^T, H P H^T and K H are column and row picks of P and K
         innovation = values[used] - self.state[used]
-        angular = np.isin(used, ANGLES)
+        angular = IS_ANGLE[used]
         innovation[angular] = wrap_angle(innovation[angular])
-        PHt = self.covariance @ H.T
-        innovation_inverse = np.linalg.inv(H @ PHt + R)
+        PHt = self.covariance[:, used]
+        innovation_inverse = np.linalg.inv(PHt[used] + R)
         # robot_localization's *_rejection_threshold: an outlier by this many sigmas is refused whole
         if np.isfinite(measurement.rejection_threshold):
             if innovation @ innovation_inverse @ innovation >= measurement.rejection_threshold ** 2:
                 return 0
         gain = PHt @ innovation_inverse
         self.state = self.state + gain @ innovation
-        self.state[list(ANGLES)] = wrap_angle(self.state[list(ANGLES)])
-        residual = np.eye(STATE_SIZE) - gain @ H
+        self.state[ANGLE_INDEX] = wrap_angle(self.state[ANGLE_INDEX])
+        residual = np.eye(STATE_SIZE)
+        residual[:, used] -= gain
         self.covariance = residual @ self.covariance @ residual.T + gain @ R @ gain.T
         return len(used)
 
