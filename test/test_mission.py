@@ -20,6 +20,8 @@ from dron_path.ardrone import DroneState
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 rosbag = pytest.importorskip("rosbag")
 
+from dron_path.ros.mission_bench import process_tree  # noqa: E402  (needs rospy)
+
 
 def free_port():
     with socket.socket() as probe:
@@ -34,20 +36,6 @@ def own_master():
     port = free_port()
     return ["roslaunch", "-p", str(port)], dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
                                                  ROS_IP="127.0.0.1")
-
-
-def process_tree(pid):
-    """``pid`` and every process below it (from /proc's children lists)."""
-    tree, todo = [], [pid]
-    while todo:
-        current = todo.pop()
-        tree.append(current)
-        for children in Path(f"/proc/{current}/task").glob("*/children"):
-            try:
-                todo += [int(child) for child in children.read_text().split()]
-            except OSError:  # the process ended meanwhile
-                pass
-    return tree
 
 
 def listening_addresses(pids):
