@@ -10,6 +10,11 @@ heading_reference: start   # navdata rotZ and the IMU's yaw: from the start head
 selected_camera: front     # /ardrone/image_raw at start (the driver starts on the front camera)
 camera_streams: both       # both: front and bottom topics stream together (tum_simulator); selected: only the
                            # selected camera's topic updates, as ardrone_autonomy on a real AR.Drone 2.0
+max_lead: 0.1              # [s of sim time] with clock: sim, stepping waits while the simulation is this far ahead
+                           # of the newest odometry/filtered: flat out (real_time_factor 0) the drone must not outrun
+                           # its own localization on a busy machine (0: never wait)
+lead_wait: 0.5             # [s of wall time] a wait longer than this stops waiting until the estimate moves again
+                           # (a dead or absent EKF does not freeze the simulation)
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
   clock: 100.0             # /clock with clock: sim.  Every node on sim time wakes for each message, so this is

@@ -6,7 +6,8 @@ simulator's keys (physics_rate, real_time_factor, navdata_demo, limits, firmware
 (sim: publish /clock and stamp with simulated time; wall: stamp with the wall clock at real time, no
 /clock, standing in for the real drone behind ardrone_autonomy), ~camera_streams (both, as
 tum_simulator; selected: only the camera chosen by togglecam / setcamchannel streams, as the real
-drone).  Subscribes cmd_vel, ardrone/{takeoff,land,reset}.
+drone), ~max_lead and ~lead_wait (flat out, stepping waits for odometry/filtered).  Subscribes
+cmd_vel, ardrone/{takeoff,land,reset} and, with ~clock sim, odometry/filtered (only to pace itself).
 Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
 ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
 camera), static TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
@@ -87,6 +88,11 @@ class PyBulletBridge:
         self.truth_schedule = Periodic(truth_rate) if truth_rate > 0 else None
         self.sonar_schedule = Periodic(float(rates["sonar"]))
         self.clock_schedule = Periodic(float(rates["clock"]))
+        # flat out, the simulation waits for the localization (see config/simulator.yaml max_lead)
+        self.max_lead, self.lead_wait = float(config["max_lead"]), float(config["lead_wait"])
+        self.lead_stamp = self.gave_up_at = None
+        if self.clock == "sim" and self.max_lead > 0:
+            rospy.Subscriber("odometry/filtered", Odometry, self._on_estimate, queue_size=1)
         self.report_schedule = Periodic(1.0 / float(config["report_period"]))
         self.selection = CameraSelection(config["selected_camera"])
         self.camera_streams = config["camera_streams"]
@@ -235,11 +241,31 @@ class PyBulletBridge:
         if selected:
             self.selected_info_pub.publish(camera.info)
 
+    def _on_estimate(self, odometry):
+        stamp = odometry.header.stamp.to_sec()
+        if self.gave_up_at is None or stamp > self.gave_up_at:  # waiting resumes once the estimate moves
+            self.lead_stamp, self.gave_up_at = stamp, None
+
+    def _wait_for_the_estimate(self):
+        """Hold the simulation while it is more than max_lead ahead of the newest estimate, for at
+        most lead_wait of wall time (then stop waiting until the estimate moves again)."""
+        if self.lead_stamp is None or self.sim.time - self.lead_stamp <= self.max_lead:
+            return
+        began = time.monotonic()
+        while self.lead_stamp is not None and self.sim.time - self.lead_stamp > self.max_lead:
+            if time.monotonic() - began > self.lead_wait or rospy.is_shutdown():
+                rospy.logwarn_throttle(10.0, "pybullet_bridge: the estimate is %.2f s behind; not waiting for it",
+                                       self.sim.time - self.lead_stamp)
+                self.gave_up_at, self.lead_stamp = self.lead_stamp, None
+                return
+            time.sleep(0.0005)
+
     # --- the loop --------------------------------------------------------------------------
     def run(self):
         """Step the physics and publish; pace simulated time at real_time_factor (0: flat out)."""
         wall_start, sim_start = time.monotonic(), self.sim.time
         while not rospy.is_shutdown():
+            self._wait_for_the_estimate()
             with self.lock:
                 self.sim.step()
             try:
