@@ -105,3 +105,32 @@ def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
                           text=True, timeout=60)
     output = done.stdout + done.stderr
     assert done.returncode == 1 and named in output and "Traceback" not in output, output[-3000:]
+
+
+def test_a_frozen_estimate_does_not_freeze_the_simulation(master):
+    """The bridge waits for odometry/filtered when it is max_lead behind, but gives up after lead_wait:
+    an estimate stuck at 1 s lets simulated time go on (with a warning)."""
+    env = dict(os.environ, ROS_MASTER_URI=master, PYTHONUNBUFFERED="1")
+    estimate = subprocess.Popen(["rostopic", "pub", "-r", "2", "/odometry/filtered", "nav_msgs/Odometry",
+                                 "{header: {stamp: {secs: 1}, frame_id: world}}", "__name:=frozen_estimate"],
+                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    bridge = subprocess.Popen([str(DEVEL_BIN / "pybullet_bridge"), "_real_time_factor:=0", "_report_period:=5.0",
+                               "__name:=pybullet_bridge_paced"], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
+    try:
+        lines, deadline = [], time.monotonic() + 90
+        while time.monotonic() < deadline and bridge.poll() is None:
+            lines.append(bridge.stdout.readline())
+            if "sim time 10 s" in lines[-1]:
+                break
+        output = "".join(lines)
+        assert "sim time 10 s" in output, output[-3000:]
+        assert "not waiting for it" in output, output[-3000:]
+    finally:
+        for process in (bridge, estimate):
+            process.terminate()
+            try:
+                process.communicate(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.communicate()
