@@ -15,6 +15,9 @@ import pytest
 
 from dron_path.resources import share_dir
 
+pytest.importorskip("rospy", reason="no ROS")
+from dron_path.ros.mission_bench import free_port  # noqa: E402  (needs rospy)
+
 ROOT = Path(__file__).resolve().parents[1]
 # a ROS user's shell: Debian's tools first, no venv, no devel space of ours
 USER_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
@@ -30,13 +33,6 @@ def bash(command, cwd, timeout, env):
     done = subprocess.run(["bash", "-c", command], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, f"{command}\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}"
     return done
-
-
-def free_port():
-    import socket
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 @pytest.fixture(scope="module")

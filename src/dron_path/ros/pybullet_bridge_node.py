@@ -268,13 +268,8 @@ class PyBulletBridge:
             self._wait_for_the_estimate()
             with self.lock:
                 self.sim.step()
-            try:
-                self.publish(rospy.Time.from_sec(self.sim.time) if self.clock == "sim" else rospy.Time.now())
-            except rospy.ROSException:
-                # a shutdown closes the topics under a publish ("topic was closed during publish()")
-                if rospy.is_shutdown():
-                    break
-                raise
+            # a publish racing the shutdown is quiet (ros.publisher.Publisher); the loop then ends
+            self.publish(rospy.Time.from_sec(self.sim.time) if self.clock == "sim" else rospy.Time.now())
             elapsed = time.monotonic() - wall_start
             if self.real_time_factor > 0:
                 ahead = (self.sim.time - sim_start) / self.real_time_factor - elapsed

@@ -87,6 +87,7 @@ class MountedCamera:
         self.mount_rotation = mount.as_matrix()
         self.mount_quaternion = mount.as_quat()
         self.rays_optical = calibration.rays(self.pixel_step).astype(np.float32)
+        self.inverse_intrinsics = np.linalg.inv(calibration.K)  # pixel (u, v, 1) -> optical ray
 
     def upsample(self, samples):
         """The full-size (H, W, 3) image from one sample per pixel_step block (H/step, W/step, 3)."""

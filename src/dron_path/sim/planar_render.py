@@ -191,7 +191,7 @@ class PlanarScene:
         if camera.pixel_step != 1 or not 0 < eye[2] < self.wall_height:
             return None
         width, height = calibration.width, calibration.height
-        to_world = rotation @ np.linalg.inv(calibration.K)  # pixel (u, v, 1) -> ray in world
+        to_world = rotation @ camera.inverse_intrinsics  # pixel (u, v, 1) -> ray in world
         corners = to_world @ np.array([[-0.5, -0.5, 1], [width - 0.5, -0.5, 1], [width - 0.5, height - 0.5, 1],
                                        [-0.5, height - 0.5, 1]]).T
         if np.any(corners[2] > -1e-6):
