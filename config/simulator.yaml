@@ -51,7 +51,7 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     xyz: [0.0, -0.02, 0.0]
     rpy: [3.141592653589793, 0.0, 1.5707963267948966]
     rate: 60.0             # [Hz], the real drone's bottom camera
-    renderer: planar       # planar (numpy ray casting, ~5 ms) or pybullet (TinyRenderer, ~20 ms)
+    renderer: planar       # planar (faces drawn with OpenCV, ~1-2 ms) or pybullet (TinyRenderer, ~20 ms)
     pixel_step: 1          # every pixel: the QR codes need the full resolution
   front:
     calibration: front.yaml
@@ -60,7 +60,7 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     rpy: [-1.5707963267948966, 0.0, -1.5707963267948966]
     rate: 15.0             # [Hz]
     renderer: planar
-    pixel_step: 2          # one ray per 2 x 2 block, repeated: a quarter of the cost; 1 = every pixel
+    pixel_step: 1          # 1 = every pixel; n > 1 ray-casts one sample per n x n block (a coarse preview)
 noise:                     # per channel: sigma = white noise std, drift = random walk [unit/sqrt(s)]
   velocity: {sigma: 0.02, drift: 0.003}   # navdata vx vy vz [m/s]: the optical-flow speed's bias wanders
   attitude: {sigma: 0.002, drift: 0.0}    # rotX rotY and the IMU's roll, pitch [rad]

@@ -19,8 +19,7 @@
   </node>
   <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen">
     <param name="model_path" value="$(find dron_path)/config/tracker" />
-    <param name="model_name" value="pattern" />
-    <param name="tracker_ref_frame" value="ardrone_base_bottomcam" />
+    <rosparam command="load" file="$(find dron_path)/config/visp_auto_tracker.yaml" />
     <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>

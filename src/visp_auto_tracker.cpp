@@ -13,13 +13,21 @@
 //               "/map" as lagadic's, set it to the camera frame), ~debug_display (no display here),
 //               ~max_projection_error, ~refine_projection_error [deg], ~max_refine_shift [m],
 //               ~max_refine_turn [deg] (when the model-based tracker's pose is trusted),
+//               ~max_corner_error [px] (rms reprojection of zbar's corners above which the code's
+//               pose is refused: a code cut by the frame's edge, a diverged solver),
 //               ~max_frames_without_code (how long the square is followed with no zbar decode: it
-//               can slide onto a neighbouring code, whose payload differs).
+//               can slide onto a neighbouring code, whose payload differs), ~roi_margin (zbar scans
+//               the tracked code's projection grown by this fraction of its size, the full frame
+//               when that finds nothing or no code is tracked), ~timing_period [s of wall time]
+//               (how often the cost per frame is logged; 0 = only at exit).
 // Debian's ViSP has no zbar, so QR codes are found and decoded with libzbar; ViSP computes the pose
 // from the corners (vpPose) and tracks the code's square between detections (vpMbGenericTracker).
 // Unlike lagadic's, a pose is published only while the code is tracked.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -39,6 +47,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImageConvert.h>
+#include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpThetaUVector.h>
@@ -63,6 +72,54 @@ struct Detection
 {
   std::string message;
   std::vector<vpImagePoint> corners;
+};
+
+// Wall time spent per stage of a frame, summed, for the periodic "ms per frame" line.
+class StageTimes
+{
+public:
+  using Clock = std::chrono::steady_clock;
+  enum Stage
+  {
+    CONVERT,
+    DECODE,
+    POSE,
+    REFINE,
+    PUBLISH,
+    STAGES
+  };
+
+  void add(Stage stage, Clock::time_point since)
+  {
+    seconds_[stage] += std::chrono::duration<double>(Clock::now() - since).count();
+  }
+  void frame(bool decoded, bool in_region, bool tracked)
+  {
+    ++frames_;
+    decoded_ += decoded ? 1 : 0;
+    in_region_ += in_region ? 1 : 0;
+    tracked_ += tracked ? 1 : 0;
+  }
+  std::string report() const
+  {
+    static const char *names[STAGES] = { "convert", "decode", "pose", "refine", "publish" };
+    std::ostringstream line;
+    line.precision(3);
+    double total = 0.0;
+    for (double s : seconds_)
+      total += s;
+    const double per = frames_ ? 1e3 / frames_ : 0.0;
+    line << frames_ << " frames, " << total * per << " ms per frame (";
+    for (int i = 0; i < STAGES; ++i)
+      line << (i ? ", " : "") << names[i] << " " << seconds_[i] * per;
+    line << "); " << decoded_ << " decoded (" << in_region_ << " in the tracked code's region), " << tracked_
+         << " with a pose";
+    return line.str();
+  }
+
+private:
+  double seconds_[STAGES] = {};
+  long frames_ = 0, decoded_ = 0, in_region_ = 0, tracked_ = 0;
 };
 
 // The flashcode-coordinates of a visp_auto_tracker .cfg file: 4 corners x (X, Y, Z) [m].
@@ -113,6 +170,7 @@ public:
     : private_("~"), image_sub_(private_, "image_raw", 1), info_sub_(private_, "camera_info", 1),
       sync_(image_sub_, info_sub_, 5), tracker_(1, vpMbGenericTracker::EDGE_TRACKER), status_(WAITING_FOR_INPUT)
   {
+    refuseUnknownParameters();
     std::string model_path, model_name, config_path;
     private_.param<std::string>("model_path", model_path, "");
     private_.param<std::string>("model_name", model_name, "pattern");
@@ -121,9 +179,18 @@ public:
     private_.param<std::string>("tracker_ref_frame", ref_frame_, "/map");
     private_.param<double>("max_projection_error", max_projection_error_, 25.0);
     private_.param<double>("refine_projection_error", refine_projection_error_, 10.0);
-    private_.param<double>("max_refine_shift", max_refine_shift_, 0.05);
+    // zbar's corners place the code to about a centimetre; a refinement that moves it farther has
+    // slid along the neighbouring codes' edges (seen at 5.8 cm with a 5 cm bound)
+    private_.param<double>("max_refine_shift", max_refine_shift_, 0.02);
     private_.param<int>("max_frames_without_code", max_frames_without_code_, 15);
     private_.param<double>("max_refine_turn", max_refine_turn_, 15.0);
+    private_.param<double>("roi_margin", roi_margin_, 0.5);
+    private_.param<double>("max_corner_error", max_corner_error_, 2.0);
+    double timing_period;
+    private_.param<double>("timing_period", timing_period, 30.0);
+    if (timing_period > 0)
+      timing_timer_ = private_.createWallTimer(ros::WallDuration(timing_period),
+                                              [this](const ros::WallTimerEvent &) { logTimes(); });
     bool debug_display;
     private_.param<bool>("debug_display", debug_display, false);
     if (debug_display)
@@ -158,41 +225,126 @@ public:
              ref_frame_.c_str());
   }
 
+  ~AutoTracker()
+  {
+    logTimes();
+  }
+
 private:
+  // Every key under ~ must be one this node reads (config/visp_auto_tracker.yaml): a misspelt key
+  // would otherwise leave its default silently in force.
+  void refuseUnknownParameters() const
+  {
+    static const std::vector<std::string> known = {
+      "model_path", "model_name", "tracker_config_path", "code_message", "tracker_ref_frame", "debug_display",
+      "max_projection_error", "refine_projection_error", "max_refine_shift", "max_refine_turn",
+      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period"
+    };
+    std::vector<std::string> names;
+    ros::param::getParamNames(names);
+    const std::string prefix = private_.getNamespace() + "/";
+    for (const std::string &name : names)
+    {
+      if (name.compare(0, prefix.size(), prefix) != 0)
+        continue;
+      const std::string key = name.substr(prefix.size());
+      if (std::find(known.begin(), known.end(), key.substr(0, key.find('/'))) == known.end())
+        throw std::runtime_error("unknown parameter " + name + " (see config/visp_auto_tracker.yaml)");
+    }
+  }
+
+  void logTimes() const
+  {
+    ROS_INFO("visp_auto_tracker: %s", times_.report().c_str());
+  }
+
+  // The tracked code's projection grown by roi_margin of its size, clipped to the image: where zbar
+  // looks first.  False when no code is tracked or the region is most of the frame anyway.
+  bool codeRegion(unsigned int width, unsigned int height, unsigned int &left, unsigned int &top,
+                  unsigned int &right, unsigned int &bottom) const
+  {
+    if (status_ != TRACK_MODEL)
+      return false;
+    double u_min = width, u_max = 0.0, v_min = height, v_max = 0.0;
+    for (vpPoint corner : corners_)
+    {
+      corner.project(cMo_);
+      if (corner.get_Z() <= 0)
+        return false;
+      double u, v;
+      vpMeterPixelConversion::convertPoint(camera_, corner.get_x(), corner.get_y(), u, v);
+      u_min = std::min(u_min, u);
+      u_max = std::max(u_max, u);
+      v_min = std::min(v_min, v);
+      v_max = std::max(v_max, v);
+    }
+    const double grow = roi_margin_ * std::max(u_max - u_min, v_max - v_min) + 8.0;
+    left = static_cast<unsigned int>(std::max(0.0, std::floor(u_min - grow)));
+    top = static_cast<unsigned int>(std::max(0.0, std::floor(v_min - grow)));
+    right = static_cast<unsigned int>(std::min<double>(width, std::ceil(u_max + grow)));
+    bottom = static_cast<unsigned int>(std::min<double>(height, std::ceil(v_max + grow)));
+    return right > left + 16 && bottom > top + 16 && (right - left) * (bottom - top) < width * height / 2;
+  }
+
+  // Decode in the tracked code's region first (a quarter of the frame or less), the whole frame
+  // when that finds nothing: the same code as a full scan while it is in view, at a fraction of the cost.
+  bool detectAnywhere(const vpImage<unsigned char> &grey, Detection &found, bool &in_region)
+  {
+    unsigned int left, top, right, bottom;
+    in_region = false;
+    if (codeRegion(grey.getWidth(), grey.getHeight(), left, top, right, bottom))
+    {
+      const unsigned int width = right - left, height = bottom - top;
+      region_.resize(width * height);  // keeps its capacity: no allocation once grown
+      for (unsigned int row = 0; row < height; ++row)
+        std::copy(grey[top + row] + left, grey[top + row] + right, region_.begin() + row * width);
+      if (detect(region_.data(), width, height, grey.getWidth(), grey.getHeight(), left, top, found))
+      {
+        in_region = true;
+        return true;
+      }
+    }
+    return detect(grey.bitmap, grey.getWidth(), grey.getHeight(), grey.getWidth(), grey.getHeight(), 0, 0, found);
+  }
+
   // The code to follow: with several in view, the one nearest the image centre (wholly in view,
   // so the model-based tracker sees its whole square).
-  bool detect(const vpImage<unsigned char> &grey, Detection &found)
+  bool detect(unsigned char *pixels, unsigned int width, unsigned int height, unsigned int frame_width,
+              unsigned int frame_height, unsigned int left, unsigned int top, Detection &found)
   {
-    zbar::Image image(grey.getWidth(), grey.getHeight(), "Y800", grey.bitmap, grey.getWidth() * grey.getHeight());
+    zbar::Image image(width, height, "Y800", pixels, width * height);
     scanner_.scan(image);
     double best = std::numeric_limits<double>::infinity();
-    const double cu = grey.getWidth() / 2.0, cv = grey.getHeight() / 2.0;
+    const double cu = frame_width / 2.0, cv = frame_height / 2.0;
     for (zbar::Image::SymbolIterator symbol = image.symbol_begin(); symbol != image.symbol_end(); ++symbol)
     {
       if (symbol->get_location_size() != 4 || (!wanted_message_.empty() && symbol->get_data() != wanted_message_))
         continue;
-      Detection candidate;
-      candidate.message = symbol->get_data();
       double u = 0.0, v = 0.0;
       for (int i = 0; i < 4; ++i)
       {
-        candidate.corners.push_back(vpImagePoint(symbol->get_location_y(i) + kPixelEdgeToCentre,
-                                                 symbol->get_location_x(i) + kPixelEdgeToCentre));
-        u += symbol->get_location_x(i) / 4.0;
-        v += symbol->get_location_y(i) / 4.0;
+        u += (symbol->get_location_x(i) + left) / 4.0;
+        v += (symbol->get_location_y(i) + top) / 4.0;
       }
       const double distance = std::hypot(u - cu, v - cv);
       if (distance < best)
       {
         best = distance;
-        found = candidate;
+        found.message = symbol->get_data();
+        found.corners.resize(4);
+        for (int i = 0; i < 4; ++i)
+          found.corners[i].set_ij(symbol->get_location_y(i) + top + kPixelEdgeToCentre,
+                                  symbol->get_location_x(i) + left + kPixelEdgeToCentre);
       }
     }
-    image.set_data(NULL, 0);  // the buffer belongs to grey
+    image.set_data(NULL, 0);  // the buffer is the caller's
     return std::isfinite(best);
   }
 
-  vpHomogeneousMatrix poseFromCorners(const Detection &found, vpMatrix &covariance)
+  // The code's pose from its four corners; false when no pose fits them (a degenerate quadrilateral
+  // from a code cut by the image's edge, a solver that diverged): the reprojected corners must land
+  // within max_corner_error px (rms) and the code in front of the camera.
+  bool poseFromCorners(const Detection &found, vpHomogeneousMatrix &cMo, vpMatrix &covariance)
   {
     vpPose pose;
     for (std::size_t i = 0; i < 4; ++i)
@@ -205,14 +357,32 @@ private:
       pose.addPoint(point);
     }
     pose.setCovarianceComputation(true);
-    vpHomogeneousMatrix cMo;
-    pose.computePose(vpPose::LAGRANGE_VIRTUAL_VS, cMo);
-    covariance = pose.getCovarianceMatrix();
-    return cMo;
+    // Lagrange's linear start, refined; Dementhon's when that does not fit (each can fail on a
+    // near-degenerate square)
+    for (vpPose::vpPoseMethodType method : { vpPose::LAGRANGE_VIRTUAL_VS, vpPose::DEMENTHON_VIRTUAL_VS })
+    {
+      try
+      {
+        pose.computePose(method, cMo);
+      }
+      catch (const vpException &)
+      {
+        continue;
+      }
+      const double rms_px = std::sqrt(pose.computeResidual(cMo) / 4.0) * camera_.get_px();
+      const vpTranslationVector t = cMo.getTranslationVector();
+      if (std::isfinite(rms_px) && rms_px <= max_corner_error_ && std::isfinite(t.frobeniusNorm()) && t[2] > 0)
+      {
+        covariance = pose.getCovarianceMatrix();
+        return true;
+      }
+    }
+    return false;
   }
 
   void onFrame(const sensor_msgs::ImageConstPtr &image, const sensor_msgs::CameraInfoConstPtr &info)
   {
+    StageTimes::Clock::time_point start = StageTimes::Clock::now();
     try
     {
       toGrey(*image, grey_);
@@ -230,14 +400,24 @@ private:
     camera_.initPersProjWithoutDistortion(info->K[0], info->K[4], info->K[2], info->K[5]);
     tracker_.setCameraParameters(camera_);
 
-    Detection found;
-    vpMatrix covariance(6, 6, 0.0);
-    bool tracked = false;
-    const bool decoded = detect(grey_, found);
+    times_.add(StageTimes::CONVERT, start);
+
+    start = StageTimes::Clock::now();
+    Detection &found = found_;
+    covariance_ = 0.0;
+    vpMatrix &covariance = covariance_;
+    bool tracked = false, in_region = false;
+    bool decoded = detectAnywhere(grey_, found, in_region);
+    times_.add(StageTimes::DECODE, start);
+    start = StageTimes::Clock::now();
+    vpHomogeneousMatrix from_corners;
+    decoded = decoded && poseFromCorners(found, from_corners, covariance);
     if (decoded)
     {
-      cMo_ = poseFromCorners(found, covariance);
+      cMo_ = from_corners;
       message_ = found.message;
+      times_.add(StageTimes::POSE, start);
+      start = StageTimes::Clock::now();
       try
       {
         // zbar's corners are good to a pixel; the printed square's edges, followed to sub-pixel by
@@ -281,12 +461,16 @@ private:
         tracked = false;
       }
     }
+    times_.add(StageTimes::REFINE, start);
     frames_without_code_ = decoded ? 0 : frames_without_code_ + 1;
     status_ = tracked ? TRACK_MODEL : (status_ == WAITING_FOR_INPUT || status_ == DETECT_FLASHCODE ?
                                          DETECT_FLASHCODE : REDETECT_FLASHCODE);
     if (!tracked)
       message_.clear();
+    start = StageTimes::Clock::now();
     publish(image->header, tracked, covariance);
+    times_.add(StageTimes::PUBLISH, start);
+    times_.frame(decoded, in_region, tracked);
   }
 
   void publish(const std_msgs::Header &image_header, bool tracked, const vpMatrix &covariance)
@@ -330,10 +514,16 @@ private:
   zbar::ImageScanner scanner_;
   vpCameraParameters camera_;
   vpImage<unsigned char> grey_;
+  std::vector<unsigned char> region_;  // the code's region, copied for zbar
+  Detection found_;
+  vpMatrix covariance_{ 6, 6, 0.0 };
+  StageTimes times_;
+  ros::WallTimer timing_timer_;
   vpHomogeneousMatrix cMo_;
   std::vector<vpPoint> corners_;
   std::string wanted_message_, ref_frame_, message_;
-  double max_projection_error_, refine_projection_error_, max_refine_shift_, max_refine_turn_;
+  double max_projection_error_, refine_projection_error_, max_refine_shift_, max_refine_turn_, roi_margin_,
+      max_corner_error_;
   Status status_;
   int frames_without_code_ = 0, max_frames_without_code_;
 };
@@ -348,7 +538,8 @@ int main(int argc, char **argv)
   }
   catch (const std::exception &error)
   {
-    ROS_FATAL("visp_auto_tracker: %s", error.what());
+    // straight to stderr: rosconsole's FATAL line is lost when the node exits this early
+    std::cerr << "[FATAL] visp_auto_tracker: " << error.what() << std::endl;
     return 1;
   }
   return 0;

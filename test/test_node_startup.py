@@ -97,6 +97,7 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("ekf_localization", "_odom0_confg:=[true]", "~odom0_confg"),
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
+    ("visp_auto_tracker", "_roi_margn:=1.0", "roi_margn (see config/visp_auto_tracker.yaml)"),
 ])
 def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
     env = dict(os.environ, ROS_MASTER_URI=master)

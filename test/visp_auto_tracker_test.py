@@ -122,6 +122,29 @@ class TrackerTest(unittest.TestCase):
                 # pose solutions); qr_marker takes the attitude from the IMU for that reason
                 self.assertLess(angle, 2.0, payload)
 
+    def test_a_code_followed_frame_to_frame_as_the_drone_slides(self):
+        # after the first frame zbar looks in the tracked code's region first: every pose published
+        # must still be a code's, to 2 cm; a code leaving the frame gives way to another (the
+        # full-frame scan), and a frame whose code is cut by the edge may have no pose, never a wrong one
+        markers = {marker.payload: marker for marker in load_map("square").qr_markers}
+        start = markers["1.85,1.45,0.00"].position
+        payloads = []
+        for step in range(16):
+            stamp = self.show([start[0] + 0.04 * step, start[1] + 0.02, 0.9], 0.4, repeat=1)
+            pose = self.pose.after(stamp, timeout=1.0)
+            if pose is None:
+                continue
+            payload = self.message.after(stamp).data
+            t_expected, _ = self.expected(markers[payload])
+            p = pose.pose.position
+            error = np.linalg.norm(np.array([p.x, p.y, p.z]) - t_expected)
+            rospy.loginfo("step %d: code %s, %.1f mm", step, payload, 1e3 * error)
+            self.assertLess(error, 0.02, (step, payload))
+            payloads.append(payload)
+        self.assertGreaterEqual(len(payloads), 12, payloads)
+        self.assertEqual(payloads[0], "1.85,1.45,0.00")
+        self.assertGreater(len(set(payloads)), 1, "the drone slid 0.6 m: another code took over")
+
     def test_no_code_in_view_means_detect_status_and_empty_message(self):
         stamp = self.show([2.5, 2.5, 0.03], 0.0)     # the camera almost on the floor: no whole code
         self.assertIn(self.status.after(stamp).data, (1, 3, 4))

@@ -1,10 +1,12 @@
-"""A ray caster for the simulator's world, which is planar: a floor with QR codes and vertical walls.
+"""A renderer for the simulator's world, which is planar: a floor with QR codes and vertical walls.
 
-pybullet's CPU renderer costs 15-80 ms a frame here; casting one ray per pixel against the floor
-plane and the wall rectangles in numpy draws the same scene in a few milliseconds, so the bottom
-camera can run at the real drone's 60 fps.  The floor with its codes is a texture sampled at a
-fraction of a code's module, so a module edge is placed to about a millimetre.  Colours match the
-pybullet scene of ``dron_path.sim.simulator`` (grey floor, light walls, black-on-white codes).
+pybullet's CPU renderer costs 15-80 ms a frame here.  Each face of this world is a plane, so a
+frame is drawn face by face with OpenCV (the floor one perspective warp of its texture, each wall
+a filled polygon, far to near) in one to two milliseconds, and the bottom camera runs at the real
+drone's 60 fps.  A numpy ray caster (one ray per pixel against the floor plane and the wall
+rectangles) is the reference the faces are tested against, and draws what they cannot.  The floor
+with its codes is a texture sampled at a fraction of a code's module, so a module edge is placed to
+about a millimetre.  Colours match the pybullet scene of ``dron_path.sim.simulator`` (grey floor, light walls, black-on-white codes).
 """
 
 import cv2
@@ -59,6 +61,82 @@ def _walls_meet_polygon(starts, directions, polygon):
         t = (r[..., 0] * edges[None, :, 1] - r[..., 1] * edges[None, :, 0]) / denominator
         u = (r[..., 0] * d[..., 1] - r[..., 1] * d[..., 0]) / denominator
     return bool(np.any((t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)))
+
+
+def _cross(a, b):
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _hides(starts, ends, eps):
+    """``hides[a, b]``: wall a lies between the eye (the origin) and part of wall b, for walls given
+    by their ends relative to the eye, (N, 2) each, that do not cross.
+
+    Two walls' views overlap when a direction (not a shared end) sees both.  Of two such walls one
+    lies wholly on one side of the other's line, which decides which is in front; collinear ones go
+    by distance."""
+    a0, a1 = starts[:, None, :], ends[:, None, :]
+    b0, b1 = starts[None, :, :], ends[None, :, :]
+
+    def inside(d, u0, u1):  # direction d strictly within the view of (u0, u1), less than half a turn
+        turn = _cross(u0, u1)
+        return (turn * _cross(u0, d) > eps) & (turn * _cross(d, u1) > eps)
+
+    same_view = (((np.abs(_cross(a0, b0)) <= eps) & (np.abs(_cross(a1, b1)) <= eps))
+                 | ((np.abs(_cross(a0, b1)) <= eps) & (np.abs(_cross(a1, b0)) <= eps))) \
+        & (np.sum((a0 + a1) * (b0 + b1), axis=-1) > 0)
+    overlap = inside(b0, a0, a1) | inside(b1, a0, a1) | inside(a0, b0, b1) | inside(a1, b0, b1) | same_view
+    edge_a, edge_b = a1 - a0, b1 - b0
+    eye_a, eye_b = _cross(edge_a, -a0), _cross(edge_b, -b0)  # the eye's side of each line
+    b_side = np.stack([_cross(edge_a, b0 - a0), _cross(edge_a, b1 - a0)]) * eye_a
+    a_side = np.stack([_cross(edge_b, a0 - b0), _cross(edge_b, a1 - b0)]) * eye_b
+    b_near, a_near = b_side.min(axis=0) >= -eps, a_side.min(axis=0) >= -eps
+    a_beyond, b_beyond = a_side.max(axis=0) <= eps, b_side.max(axis=0) <= eps
+    nearer = np.hypot(*np.moveaxis(a0 + a1, -1, 0)) < np.hypot(*np.moveaxis(b0 + b1, -1, 0))
+    in_front = np.where(b_near != a_near, a_near,
+                        np.where(~b_near & a_beyond, False, np.where(~b_near & b_beyond, True, nearer)))
+    hides = overlap & in_front
+    np.fill_diagonal(hides, False)
+    return hides
+
+
+def _clip(polygon, normal, offset):
+    """The part of a convex polygon (N, D) where ``points @ normal >= offset`` (Sutherland-Hodgman)."""
+    if len(polygon) == 0:
+        return polygon
+    side = polygon @ normal - offset
+    kept = []
+    for i in range(len(polygon)):
+        j = (i + 1) % len(polygon)
+        if side[i] >= 0:
+            kept.append(polygon[i])
+        if (side[i] >= 0) != (side[j] >= 0):
+            kept.append(polygon[i] + (polygon[j] - polygon[i]) * (side[i] / (side[i] - side[j])))
+    return np.array(kept).reshape(-1, polygon.shape[1])
+
+
+NEAR = 1e-3  # [m] the near clipping distance of the wall polygons
+WALL_NEAREST = 0.01  # [m] a camera nearer a wall than this goes to the ray caster: the near clip would show
+# (a ray within 70 degrees of the optical axis meets a wall this far at an optical depth > 3 NEAR)
+SUBPIXEL_BITS = 4
+
+
+def _frustum_planes(calibration):
+    """The view frustum in the optical frame, a pixel beyond the image on every side, as
+    (normal, offset) half-spaces ``p @ normal >= offset``: so clipped polygons project to bounded pixels."""
+    K = calibration.K
+    width, height = calibration.width, calibration.height
+    z = np.array([0.0, 0.0, 1.0])
+    return [(z, NEAR),
+            (K[0] + 1.5 * z, 0.0),                 # u >= -1.5
+            ((width + 0.5) * z - K[0], 0.0),       # u <= width + 0.5
+            (K[1] + 1.5 * z, 0.0),                 # v >= -1.5
+            ((height + 0.5) * z - K[1], 0.0)]      # v <= height + 0.5
+
+
+def _fill(image, pixels, grey):
+    """Fill the convex polygon with vertices at ``pixels`` (N, 2; pixel centres at integers)."""
+    points = np.round(pixels * (1 << SUBPIXEL_BITS)).astype(np.int32)
+    cv2.fillConvexPoly(image, points, grey, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
 
 
 def floor_texture(markers):
@@ -169,29 +247,68 @@ class PlanarScene:
     def render(self, camera, base_position, base_rotation):
         """The (H, W, 3) uint8 image ``camera`` (MountedCamera) sees from the body's pose.
 
-        When the camera sees nothing but floor (the bottom camera, most of a flight), the image is
-        one perspective warp of the floor texture (OpenCV, a fraction of a millisecond); otherwise
-        one ray per pixel (a few milliseconds)."""
+        Below the wall tops (every flight) the image is drawn face by face: a frame of nothing but
+        floor (the bottom camera, most of a flight) as one perspective warp of the floor texture
+        (``floor_warp``, under a millisecond), any other as the floor, the sky and the walls far to
+        near (``rasterize``, one to two ms); above the walls, or for a coarse pixel_step, by one ray
+        per pixel (``ray_cast``, 5-30 ms)."""
         eye, rotation = camera.pose_in_world(np.asarray(base_position, float), np.asarray(base_rotation, float))
         grey = self.floor_warp(camera, eye, rotation)
+        if grey is None:
+            grey = self.rasterize(camera, eye, rotation)
         if grey is not None:
             return cv2.cvtColor(grey, cv2.COLOR_GRAY2RGB)
         return self.ray_cast(camera, eye, rotation)
+
+    def rasterize(self, camera, eye, rotation):
+        """The (H, W) grey image drawn as planar faces, or None where only the ray caster can draw
+        it (a camera at or above the wall tops, a coarse pixel_step, walls in no visibility order).
+
+        Painter's algorithm: the floor first (seen from above it hides nothing), then the sky's
+        half-plane of the image (rays pointing up), then each wall's rectangle clipped to the view
+        frustum, projected and filled, far to near.  Walls that do not cross each other always have
+        such an order from a point; ``_painter_order`` finds it.
+        """
+        if camera.pixel_step != 1 or not 0 < eye[2] < self.wall_height \
+                or np.any(self._wall_distance(eye[:2]) < WALL_NEAREST):
+            return None
+        calibration = camera.calibration
+        to_world = rotation @ camera.inverse_intrinsics  # pixel (u, v, 1) -> ray in world
+        order = self._painter_order(eye[:2])
+        if order is None:
+            return None
+        grey = self._warp_floor(camera, eye, to_world)
+        width, height = calibration.width, calibration.height
+        frame = np.array([[-0.5, -0.5, 1.0], [width - 0.5, -0.5, 1.0], [width - 0.5, height - 0.5, 1.0],
+                          [-0.5, height - 0.5, 1.0]])
+        sky = _clip(frame, to_world[2], 0.0)  # pixels whose ray does not point down
+        if len(sky) >= 3:
+            _fill(grey, sky[:, :2], SKY_GREY)
+        planes = _frustum_planes(calibration)
+        for wall in order:
+            corners = self._wall_corners(wall) - eye
+            optical = corners @ rotation  # world -> optical frame
+            for normal, offset in planes:
+                optical = _clip(optical, normal, offset)
+                if len(optical) < 3:
+                    break
+            else:
+                pixels = optical @ calibration.K.T
+                _fill(grey, pixels[:, :2] / pixels[:, 2:], int(self.wall_grey[wall]))
+        return grey
 
     def floor_warp(self, camera, eye, rotation):
         """The (H, W) grey image as a warp of the floor texture, or None when anything but floor may
         be in view (a wall, the sky, a camera at or above the wall tops, a coarse pixel_step).
 
-        A pixel's ray ``R K^-1 (u, v, 1)`` meets the floor at ``eye_xy - eye_z d_xy / d_z``: a
-        homography of the pixel, which composed with the texture's affine map is the warp.  The
-        floor is all there is when every corner ray points down and no wall crosses the shadow of
+        The floor is all there is when every corner ray points down and no wall crosses the shadow of
         the view pyramid (the hull of the eye and the four floor corners), inflated for a margin.
         """
         calibration = camera.calibration
         if camera.pixel_step != 1 or not 0 < eye[2] < self.wall_height:
             return None
         width, height = calibration.width, calibration.height
-        to_world = rotation @ camera.inverse_intrinsics  # pixel (u, v, 1) -> ray in world
+        to_world = rotation @ camera.inverse_intrinsics
         corners = to_world @ np.array([[-0.5, -0.5, 1], [width - 0.5, -0.5, 1], [width - 0.5, height - 0.5, 1],
                                        [-0.5, height - 0.5, 1]]).T
         if np.any(corners[2] > -1e-6):
@@ -202,6 +319,13 @@ class PlanarScene:
         shadow = centre + (shadow - centre) * 1.01 + WARP_MARGIN * np.sign(shadow - centre)
         if _walls_meet_polygon(self.wall_start, self.wall_dir, _convex_hull(shadow)):
             return None
+        return self._warp_floor(camera, eye, to_world)
+
+    def _warp_floor(self, camera, eye, to_world):
+        """The floor texture warped into the image, every pixel (rays that miss the floor included).
+
+        A pixel's ray ``R K^-1 (u, v, 1)`` meets the floor at ``eye_xy - eye_z d_xy / d_z``: a
+        homography of the pixel, which composed with the texture's affine map is the warp."""
         floor = np.array([[-eye[2], 0.0, eye[0]], [0.0, -eye[2], eye[1]], [0.0, 0.0, 1.0]])  # ray -> floor (x, y, 1)
         # floor (x, y) -> texture (column = y axis, row = x axis), shifted so nearest rounding picks
         # the texel a point falls in, as the ray caster's truncation does
@@ -210,9 +334,34 @@ class PlanarScene:
         to_texture = np.array([[0.0, 1 / texel, -oy / texel - 0.5], [1 / texel, 0.0, -ox / texel - 0.5],
                                [0.0, 0.0, 1.0]])
         homography = to_texture @ floor @ to_world
-        return cv2.warpPerspective(self.texture, homography, (width, height),
-                                   flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
+        size = (camera.calibration.width, camera.calibration.height)
+        return cv2.warpPerspective(self.texture, homography, size, flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
                                    borderMode=cv2.BORDER_CONSTANT, borderValue=FLOOR_GREY)
+
+    def _wall_corners(self, wall):
+        """Wall ``wall``'s rectangle (4, 3) in world [m]: bottom start, bottom end, top end, top start."""
+        start, end = self.wall_start[wall], self.wall_start[wall] + self.wall_dir[wall]
+        h = self.wall_height
+        return np.array([[start[0], start[1], 0.0], [end[0], end[1], 0.0], [end[0], end[1], h],
+                         [start[0], start[1], h]])
+
+    def _painter_order(self, eye):
+        """Wall indices ordered so that no wall is drawn before one it hides, from ``eye`` (x, y);
+        None when the walls (crossing ones) have no such order."""
+        relative_start = self.wall_start - eye
+        count = len(relative_start)
+        scale = max(1.0, float(np.abs(self.wall_dir).max(initial=1.0)), float(np.abs(relative_start).max(initial=1.0)))
+        hides = _hides(relative_start, relative_start + self.wall_dir, 1e-9 * scale * scale)
+        distance = self._wall_distance(eye)  # draw the farthest first among those free to go
+        order, placed = [], np.zeros(count, dtype=bool)
+        for _ in range(count):
+            free = np.flatnonzero(~placed & ~np.any(hides & ~placed, axis=1))  # all they hide is drawn
+            if len(free) == 0:
+                return None
+            wall = free[np.argmax(distance[free])]
+            order.append(wall)
+            placed[wall] = True
+        return order
 
     def ray_cast(self, camera, eye, rotation):
         """The (H, W, 3) uint8 image by one ray per pixel (per pixel_step block)."""

@@ -1,0 +1,14 @@
+# visp_auto_tracker (§4.1.2): the QR code under the bottom camera, found by zbar, its pose by ViSP.
+# Parameters and topics as lagadic/vision_visp's visp_auto_tracker; the node refuses unknown keys.
+model_name: pattern          # <model_name>.cfg (the code's corners) and .cao (its square) in model_path
+tracker_ref_frame: ardrone_base_bottomcam  # frame_id of the poses it publishes (lagadic's default: /map)
+code_message: ""             # follow only the code with this payload; empty = any code
+debug_display: false         # lagadic's ViSP window: not available headless (a warning when true)
+max_projection_error: 25.0   # [deg] the model-based tracker's fit above which a followed square is lost
+refine_projection_error: 10.0  # [deg] the fit below which the edge-refined pose replaces the corners' pose
+max_refine_shift: 0.02       # [m] a refinement moving the code farther than this has slid onto a neighbour's edges
+max_refine_turn: 15.0        # [deg] ... or turning it more than this
+max_frames_without_code: 15  # frames the square is followed with no zbar decode (0.25 s at 60 fps)
+max_corner_error: 2.0        # [px] rms reprojection of zbar's corners above which a code's pose is refused
+roi_margin: 0.5              # zbar scans the tracked code's projection grown by this fraction of its size first
+timing_period: 30.0          # [s of wall time] how often the cost per frame is logged; 0 = only at exit
