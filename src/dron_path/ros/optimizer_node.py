@@ -7,7 +7,8 @@ coverage.png are written there), and config/coverage.yaml's sections (sonar, opt
 candidates, setcover, flight_margin, mission: the goal, take-off and landing timeouts [s of ROS
 time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
 odometry/filtered (the estimate the map is marked from), ground_truth/state (logged when present),
-ardrone/navdata, ardrone/takeoff and ardrone/land.  Goals are flown around the walls
+ardrone/navdata (its state, listened to only while taking off and landing), ardrone/takeoff and
+ardrone/land.  Goals are flown around the walls
 (dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
 (MarkerArray: poses planned and reached, the path).  Lands and exits when done.
 """
@@ -29,8 +30,9 @@ from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
 from dron_path.mission.flown import FlownMission, MissionError
-from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal, Navdata
+from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
+from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
@@ -55,10 +57,10 @@ class Optimizer:
         self.land_timeout = timeouts["land_timeout"]
         self.results_dir = params.get("results_dir", "")
         self.in_frame = PoseInFrame(self.frame_id)
-        self.odometry = self.truth = self.state = None
+        self.odometry = self.truth = None
+        self.navdata = None  # the drone's state, listened to only while taking off and landing
         rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
         rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
-        rospy.Subscriber("ardrone/navdata", Navdata, lambda m: setattr(self, "state", m.state), queue_size=1)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.poses_pub = Publisher("~poses", MarkerArray, queue_size=1, latch=True)
@@ -160,14 +162,23 @@ class Optimizer:
         markers.append(path)
         self.poses_pub.publish(MarkerArray(markers))
 
+    @property
+    def state(self):
+        return None if self.navdata is None else self.navdata.state
+
     def _take_off(self):
-        if not take_off(lambda: self.state, lambda: self.takeoff_pub.publish(Empty()), self.takeoff_timeout,
-                        period=0.5) and not rospy.is_shutdown():
-            raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
+        try:
+            if not take_off(lambda: self.state, lambda: self.takeoff_pub.publish(Empty()), self.takeoff_timeout,
+                            period=0.5) and not rospy.is_shutdown():
+                raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
+        finally:
+            self.navdata.close()  # 200 Hz of navdata the flight itself does not need
+            self.navdata = None
 
     def run(self):
         self.client.wait_for_server()
         self.check_pose.wait_for_service()
+        self.navdata = NavdataState()
         while self.state is None and not rospy.is_shutdown():
             rospy.sleep(0.2)
         self.log.sim_start, self.log.wall_start = rospy.get_time(), time.monotonic()
@@ -190,11 +201,16 @@ class Optimizer:
             rospy.loginfo("optimizer: results in %s", self.log.write(Path(self.results_dir)))
 
     def land(self):
-        deadline = rospy.get_time() + self.land_timeout
-        while self.state != DroneState.LANDED and rospy.get_time() < deadline and not rospy.is_shutdown():
-            if self.state != DroneState.LANDING:  # asked again only if the first request was lost
-                self.land_pub.publish(Empty())
-            rospy.sleep(0.5)
+        self.navdata = NavdataState()
+        try:
+            deadline = rospy.get_time() + self.land_timeout
+            while self.state != DroneState.LANDED and rospy.get_time() < deadline and not rospy.is_shutdown():
+                if self.state != DroneState.LANDING:  # asked again only if the first request was lost
+                    self.land_pub.publish(Empty())
+                rospy.sleep(0.5)
+        finally:
+            self.navdata.close()
+            self.navdata = None
 
 
 def main():

@@ -30,13 +30,10 @@ from dron_path.ardrone import DroneState
 from dron_path.control.drone_commands import DroneCommander
 from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
 from dron_path.control.outcome import GoalOutcome
-from dron_path.msg import (
-    MultiDofFollowJointTrajectoryAction,
-    MultiDofFollowJointTrajectoryFeedback,
-    Navdata,
-)
+from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryFeedback
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
+from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
@@ -50,7 +47,7 @@ class DroneController:
     def __init__(self, command_period):
         self.commander = DroneCommander()
         self.state_changed = threading.Condition()
-        rospy.Subscriber("ardrone/navdata", Navdata, self._on_navdata, queue_size=1)
+        self.navdata = NavdataState(on_state=self._on_state)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.reset_pub = Publisher("ardrone/reset", Empty, queue_size=1)
@@ -58,9 +55,9 @@ class DroneController:
         rospy.Timer(rospy.Duration(command_period), self._send_command)
         rospy.on_shutdown(self.send_land)
 
-    def _on_navdata(self, navdata):
+    def _on_state(self, state):
         with self.state_changed:
-            self.commander.on_navdata(navdata.state)
+            self.commander.on_navdata(state)
             self.state_changed.notify_all()
 
     @property
