@@ -79,6 +79,37 @@ def test_out_of_order_stamps_are_dropped_and_late_ones_correct_without_predictio
     assert localization.dropped["pose1"] == 0
 
 
+def test_set_pose_places_the_filter_at_rest_and_drops_what_came_before():
+    localization = LocalizationFilter(fresh(), sensor_timeout=0.1)
+    localization.enqueue(position(1.0, 0.0, 0.0, 0.0))
+    localization.update()
+    localization.ekf.state[VX] = 0.7
+    localization.enqueue(position(1.5, 9.0, 9.0, 9.0))       # queued, not yet used: cleared
+    covariance = np.diag([0.04, 0.04, 0.01, 1e-4, 1e-4, 0.02])
+    localization.set_pose(2.0, [1.0, 2.0, 1.5, 0.0, 0.0, 0.5], covariance)
+    ekf = localization.ekf
+    np.testing.assert_allclose(ekf.state[:6], [1.0, 2.0, 1.5, 0.0, 0.0, 0.5])
+    assert ekf.state[VX] == 0.0 and ekf.last_time == 2.0 and localization.update() == 0
+    np.testing.assert_allclose(ekf.covariance[:6, :6], covariance)
+    assert ekf.covariance[VX, VX] == pytest.approx(1e-6)
+    accepted, reason = localization.enqueue(position(1.9, 0.0, 0.0, 0.0))   # stamped before it
+    assert not accepted and "before the last set_pose" in reason
+    assert localization.enqueue(position(2.1, 1.0, 2.0, 1.5))[0]            # the same sensor, after it
+    assert localization.update() == 1
+
+
+@pytest.mark.parametrize("pose, covariance", [
+    ([1.0, 2.0, np.nan, 0, 0, 0], np.eye(6)), ([1.0, 2.0], np.eye(6)), ([0.0] * 6, np.full((6, 6), np.inf)),
+])
+def test_set_pose_refuses_what_is_not_a_pose_and_keeps_the_state(pose, covariance):
+    localization = LocalizationFilter(fresh(), sensor_timeout=0.1)
+    localization.enqueue(position(1.0, 3.0, 3.0, 1.0))
+    localization.update()
+    with pytest.raises(ValueError, match="set_pose needs"):
+        localization.set_pose(2.0, pose, covariance)
+    np.testing.assert_allclose(localization.ekf.state[:3], [3.0, 3.0, 1.0])
+
+
 def test_prediction_only_while_sensors_are_silent_and_two_d_mode():
     localization = LocalizationFilter(fresh(), sensor_timeout=0.1, two_d_mode=True)
     measurement = position(0.0, 0.0, 0.0, 1.0)

@@ -7,6 +7,8 @@ took 50 ms to compute while the IMU kept the filter current) corrects the state 
 prediction, as robot_localization does without smooth_lagged_data.  While no sensor speaks for
 ``sensor_timeout`` the filter only predicts.  In ``two_d_mode`` z, roll, pitch and their rates and
 z's acceleration are held at zero by a virtual measurement, as robot_localization does.
+``set_pose`` places the filter (robot_localization's set_pose): the state becomes the pose at rest,
+and measurements stamped before it are dropped.
 """
 
 import heapq
@@ -37,6 +39,28 @@ class LocalizationFilter:
         self.last_stamp = {}
         self.dropped = Counter()
         self.last_problem = ""
+        self.set_pose_time = -np.inf
+
+    def set_pose(self, time, pose, covariance):
+        """Place the filter at ``pose`` (x, y, z, roll, pitch, yaw) [m, rad] at ``time`` [s], with its
+        6x6 ``covariance``, as robot_localization's set_pose does: velocities and accelerations
+        zero, their variances 1e-6, the queue cleared, anything stamped before ``time`` dropped."""
+        pose = np.asarray(pose, dtype=float)
+        covariance = np.asarray(covariance, dtype=float)
+        if pose.shape != (6,) or covariance.shape != (6, 6) or not (np.all(np.isfinite(pose))
+                                                                 and np.all(np.isfinite(covariance))):
+            raise ValueError("set_pose needs 6 finite pose values and a finite 6x6 covariance")
+        if not np.isfinite(time):
+            raise ValueError("set_pose needs a finite stamp")
+        ekf = self.ekf
+        ekf.state = np.zeros(STATE_SIZE)
+        ekf.state[:6] = pose
+        ekf.covariance = np.eye(STATE_SIZE) * 1e-6
+        ekf.covariance[:6, :6] = covariance
+        ekf.initialized, ekf.last_time = True, float(time)
+        self.queue.clear()
+        self.last_stamp.clear()
+        self.set_pose_time = float(time)
 
     def enqueue(self, measurement):
         """Queue a measurement; returns (accepted, reason)."""
@@ -47,6 +71,9 @@ class LocalizationFilter:
                                       f"{previous:.3f} (out of order)")
         if not np.isfinite(measurement.time):
             return self._drop(source, f"{source}: non-finite stamp")
+        if measurement.time < self.set_pose_time:
+            return self._drop(source, f"{source}: stamp {measurement.time:.3f} is before the last set_pose "
+                                      f"({self.set_pose_time:.3f})")
         self.last_stamp[source] = measurement.time
         heapq.heappush(self.queue, (measurement.time, next(self._order), measurement))
         return True, ""

@@ -10,8 +10,12 @@ process_noise_covariance and initial_estimate_covariance (225 values, or 15 diag
 robot_localization does).  Publishes odometry/filtered (pose in world_frame, twist in
 base_link_frame) and TF world_frame -> base_link_frame (or map -> odom when world_frame is map),
 and diagnostics on /diagnostics.  Measurements in other frames are brought in through tf2.
+Placed like robot_localization by the ``set_pose`` topic (PoseWithCovarianceStamped) and service
+(dron_path/SetPose, robot_localization/SetPose's fields), and by rviz's ``/initialpose``: a pose in
+any frame tf2 can bring into world_frame; a zero stamp means now.
 """
 import re
+import threading
 
 import numpy as np
 import rospy
@@ -36,6 +40,7 @@ from dron_path.localization.measurements import (
 from dron_path.localization.pipeline import LocalizationFilter
 from dron_path.ros.publisher import Publisher
 from dron_path.settings import ConfigError
+from dron_path.srv import SetPose, SetPoseResponse
 
 KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
 # robot_localization's defaults, StateMembers order
@@ -126,6 +131,10 @@ class EkfLocalization:
         rospy.loginfo("ekf_localization: %s at %g Hz in %s -> %s", ", ".join(f"{s.name} {s.topic}" for s in self.sensors),
                       self.frequency, self.world_frame, self.base_frame)
         self.last_published = -float("inf")
+        self.lock = threading.Lock()  # the filter, between the sensors' threads, set_pose and the cycle
+        rospy.Subscriber("set_pose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
+        rospy.Subscriber("/initialpose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
+        rospy.Service("set_pose", SetPose, self._set_pose_service)
         rospy.Timer(rospy.Duration(1.0 / self.frequency), self.cycle)
         rospy.Timer(rospy.Duration(1.0), self.publish_diagnostics)
 
@@ -142,7 +151,8 @@ class EkfLocalization:
         def receive(message):
             try:
                 for measurement in self._measurements(sensor, message):
-                    accepted, reason = self.filter.enqueue(measurement)
+                    with self.lock:
+                        accepted, reason = self.filter.enqueue(measurement)
                     if not accepted:
                         rospy.logwarn_throttle(5.0, f"ekf_localization: dropped {reason}")
             except tf2_ros.TransformException as error:
@@ -201,28 +211,65 @@ class EkfLocalization:
             if differential is not None:
                 yield differential
 
+    # --- placing the filter ------------------------------------------------------------------------
+    def on_set_pose(self, message):
+        """Place the filter at a PoseWithCovarianceStamped (set_pose topic, /initialpose)."""
+        try:
+            self.set_pose(message)
+        except (tf2_ros.TransformException, ValueError) as error:
+            rospy.logerr(f"ekf_localization: set_pose refused: {error}")
+
+    def _set_pose_service(self, request):
+        try:
+            self.set_pose(request.pose)
+        except (tf2_ros.TransformException, ValueError) as error:
+            raise rospy.ServiceException(f"set_pose refused: {error}") from None
+        return SetPoseResponse()
+
+    def set_pose(self, message):
+        """The pose brought into world_frame (position, orientation and covariance rotated), then
+        robot_localization's set_pose; ValueError or a TransformException when it cannot be used."""
+        stamp = message.header.stamp if not message.header.stamp.is_zero() else rospy.Time.now()
+        rotation, translation = self._rotation_translation(message.header.frame_id, self.world_frame, rospy.Time(0))
+        p, q = message.pose.pose.position, message.pose.pose.orientation
+        quaternion = np.array([q.x, q.y, q.z, q.w])
+        if not np.all(np.isfinite(quaternion)) or abs(np.linalg.norm(quaternion) - 1.0) > 1e-3:
+            raise ValueError(f"orientation is not a unit quaternion: {quaternion.round(4).tolist()}")
+        position = rotation @ np.array([p.x, p.y, p.z]) + translation
+        attitude = (Rotation.from_matrix(rotation) * Rotation.from_quat(quaternion)).as_euler("xyz")
+        covariance = np.reshape(np.asarray(message.pose.covariance, dtype=float), (6, 6))
+        turn = np.kron(np.eye(2), rotation)
+        with self.lock:
+            self.filter.set_pose(stamp.to_sec(), np.concatenate([position, attitude]), turn @ covariance @ turn.T)
+            for sensor in self.sensors:
+                sensor.first_pose = sensor.previous_pose = None
+            self.last_published = -float("inf")
+        rospy.loginfo("ekf_localization: set_pose to %s in %s", np.round(np.concatenate([position, attitude]), 3).tolist(),
+                      self.world_frame)
+
     # --- the cycle -----------------------------------------------------------------------------
     def cycle(self, _event):
         now = rospy.get_time()
-        if not self.filter.update():
-            self.filter.predict_to(now)
         ekf = self.filter.ekf
-        if not ekf.initialized or ekf.last_time <= self.last_published:
-            return  # nothing new: robot_localization does not repeat a stamp either
-        self.last_published = ekf.last_time
-        stamp = rospy.Time.from_sec(ekf.last_time)
+        with self.lock:
+            if not self.filter.update():
+                self.filter.predict_to(now)
+            if not ekf.initialized or ekf.last_time <= self.last_published:
+                return  # nothing new: robot_localization does not repeat a stamp either
+            self.last_published = ekf.last_time
+            x, covariance = ekf.state.copy(), ekf.covariance.copy()
+        stamp = rospy.Time.from_sec(self.last_published)
         odometry = Odometry()
         odometry.header.stamp, odometry.header.frame_id = stamp, self.world_frame
         odometry.child_frame_id = self.base_frame
-        x = ekf.state
         pose, twist = odometry.pose.pose, odometry.twist.twist
         pose.position.x, pose.position.y, pose.position.z = x[0:3]
         q = Rotation.from_euler("xyz", x[3:6]).as_quat()
         pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = q
         twist.linear.x, twist.linear.y, twist.linear.z = x[6:9]
         twist.angular.x, twist.angular.y, twist.angular.z = x[9:12]
-        odometry.pose.covariance = ekf.covariance[0:6, 0:6].ravel().tolist()
-        odometry.twist.covariance = ekf.covariance[6:12, 6:12].ravel().tolist()
+        odometry.pose.covariance = covariance[0:6, 0:6].ravel().tolist()
+        odometry.twist.covariance = covariance[6:12, 6:12].ravel().tolist()
         self.odometry_pub.publish(odometry)
         if self.publish_tf:
             self._publish_tf(odometry)
