@@ -46,6 +46,7 @@ catkin_install_python(PROGRAMS
   scripts/pid_tuning
   scripts/localization_bench
   scripts/mission_bench
+  scripts/fault_bench
   scripts/render_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

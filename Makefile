@@ -100,6 +100,7 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.coverage --out $(RESULTS)/bench $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
+	$(ROS) python scripts/fault_bench --out $(RESULTS)/bench
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.

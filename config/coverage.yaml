@@ -21,6 +21,10 @@ mission:               # the optimizer node's flight around the cycles [s of ROS
   goal_timeout: 180.0  # a goal (its route's poses) still running after this is cancelled, the next one planned
   takeoff_timeout: 60.0  # the mission fails when the drone has not taken off by then
   land_timeout: 30.0   # land is requested until navdata says landed, or for this long
+  # faults, in s of wall time (simulated time stops with the simulator)
+  server_timeout: 60.0   # a server (server_waypoint, points_acomulador) or the estimate gone this long ends the mission
+  estimate_gap: 1.0      # odometry/filtered silent this long, then back from a restarted EKF: placed at its last estimate
+  clock_timeout: 3.0     # simulated time standing still this long (the simulator died) ends the mission; 0 = never
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

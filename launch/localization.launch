@@ -6,27 +6,31 @@
   <arg name="ekf_config" default="$(find dron_path)/config/ekf.yaml" doc="ekf_localization's parameters" />
   <arg name="odometry_config" default="$(find dron_path)/config/odometry.yaml" doc="simulador_odometry's parameters" />
   <arg name="camera" default="/ardrone/bottom" doc="the camera the tracker looks through" />
+  <arg name="resume" default="" doc="a results folder: odom starts where that mission's last cycle reached" />
   <arg name="select_bottom_camera" default="true" doc="call /ardrone/setcamchannel 1 at start: a real AR.Drone 2.0 streams one camera at a time" />
 
   <node if="$(arg select_bottom_camera)" pkg="rosservice" type="rosservice" name="select_bottom_camera"
         args="call --wait /ardrone/setcamchannel 1" />
 
-  <node pkg="dron_path" type="world_to_odom" name="world_to_odom" output="screen">
+  <!-- every node here respawns (docs/design.md, "Faults"): none holds state the mission cannot give back -->
+  <node pkg="dron_path" type="world_to_odom" name="world_to_odom" output="screen" respawn="true" respawn_delay="1">
     <param name="map" value="$(arg map)" />
+    <param name="resume" value="$(arg resume)" />
   </node>
-  <node pkg="dron_path" type="simulador_odometry" name="simulador_odometry" output="screen">
+  <node pkg="dron_path" type="simulador_odometry" name="simulador_odometry" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg odometry_config)" />
   </node>
-  <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen">
+  <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen" respawn="true" respawn_delay="1">
     <param name="model_path" value="$(find dron_path)/config/tracker" />
     <rosparam command="load" file="$(find dron_path)/config/visp_auto_tracker.yaml" />
     <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>
-  <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen">
+  <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(find dron_path)/config/qr_marker.yaml" />
   </node>
-  <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true">
+  <!-- a restarted EKF starts at odom's origin: the optimizer places it at the last estimate (set_pose) -->
+  <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg ekf_config)" />
   </node>
 </launch>

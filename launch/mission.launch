@@ -11,14 +11,17 @@
   <arg name="rviz" default="false" doc="open rviz with config/mission.rviz" />
   <arg name="record" default="true" doc="record the mission's topics with rosbag into results_dir" />
   <arg name="results_dir" default="" doc="where the bag, cycles.csv, summary.csv and coverage.png go ('' = nowhere)" />
+  <arg name="resume" default="" doc="a results folder of a stopped mission: go on from its record, the drone where it last reached" />
 
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
     <arg name="map" value="$(arg map)" />
     <arg name="real_time_factor" value="$(arg real_time_factor)" />
+    <arg name="resume" value="$(arg resume)" />
   </include>
   <include file="$(find dron_path)/launch/localization.launch">
     <arg name="map" value="$(arg map)" />
+    <arg name="resume" value="$(arg resume)" />
   </include>
   <include file="$(find dron_path)/launch/server_waypoint.launch">
     <arg name="map" value="$(arg map)" />
@@ -32,6 +35,7 @@
     <arg name="target" value="$(arg target)" />
     <arg name="max_cycles" value="$(arg max_cycles)" />
     <arg name="results_dir" value="$(arg results_dir)" />
+    <arg name="resume" value="$(arg resume)" />
   </include>
   <!-- the bag: everything but the camera images (a 60 fps stream would dominate it) and /clock
        (the bag is stamped in sim time, and rosbag play's clock option publishes it from those stamps) -->

@@ -6,8 +6,10 @@
   <arg name="max_cycles" default="500" doc="cycles before giving up" />
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate the map is marked from" />
   <arg name="results_dir" default="" doc="if set, the mission's CSVs and coverage plot are written there" />
+  <arg name="resume" default="" doc="a results folder: go on from that mission's record (its cycles, its seen set)" />
   <arg name="config" default="$(find dron_path)/config/coverage.yaml" doc="sonar, optimizer and planner parameters" />
 
+  <!-- required: the mission is the optimizer's; its end (or death: the record survives it) ends the launch -->
   <node pkg="dron_path" type="optimizer" name="optimizer" output="screen" required="true">
     <rosparam command="load" file="$(arg config)" />
     <param name="map" value="$(arg map)" />
@@ -15,6 +17,7 @@
     <param name="target" value="$(arg target)" />
     <param name="max_cycles" value="$(arg max_cycles)" />
     <param name="results_dir" value="$(arg results_dir)" />
+    <param name="resume" value="$(arg resume)" />
     <remap from="odometry/filtered" to="$(arg odometry)" />
   </node>
 </launch>

@@ -5,7 +5,7 @@
   <arg name="config" default="$(find dron_path)/config/coverage.yaml" doc="sonar and recommend parameters" />
   <arg name="odometry" default="/odometry/filtered" doc="the drone's pose estimate, for the live sonar cone" />
 
-  <node pkg="dron_path" type="points_acomulador" name="points_acomulador" output="screen" required="true">
+  <node pkg="dron_path" type="points_acomulador" name="points_acomulador" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg config)" />
     <param name="map" value="$(arg map)" />
     <param name="frame_id" value="$(arg frame_id)" />

@@ -6,7 +6,7 @@
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate to follow (nav_msgs/Odometry)" />
   <arg name="frame_id" default="world" doc="the frame goals are flown in" />
 
-  <node pkg="dron_path" type="server_waypoint" name="server_waypoint" output="screen" required="true">
+  <node pkg="dron_path" type="server_waypoint" name="server_waypoint" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg config)" />
     <rosparam command="load" file="$(arg ardrone)" ns="ardrone" />
     <param name="map" value="$(arg map)" />

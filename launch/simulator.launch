@@ -11,14 +11,18 @@
   <arg name="camera_streams" default="both" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
   <arg name="calibration_dir" default="$(find dron_path)/config/cameras" doc="the cameras' calibration files" />
 
+  <arg name="resume" default="" doc="a results folder: the drone starts where that mission's last cycle reached" />
   <param name="/use_sim_time" value="$(eval clock == 'sim')" />
-  <node pkg="dron_path" type="pybullet_bridge" name="pybullet_bridge" output="screen" required="true">
+  <!-- neither required nor respawned, as a real drone: its death must not tear the launch down
+       before the optimizer has written the mission's record (it ends the mission when /clock stops) -->
+  <node pkg="dron_path" type="pybullet_bridge" name="pybullet_bridge" output="screen">
     <rosparam command="load" file="$(arg config)" />
     <rosparam command="load" file="$(arg ardrone)" ns="ardrone" />
     <param name="map" value="$(arg map)" />
     <param name="real_time_factor" value="$(arg real_time_factor)" />
     <param name="navdata_demo" value="$(arg navdata_demo)" />
     <param name="calibration_dir" value="$(arg calibration_dir)" />
+    <param name="resume" value="$(arg resume)" />
     <param name="clock" value="$(arg clock)" />
     <param name="camera_streams" value="$(arg camera_streams)" />
     <param unless="$(arg ground_truth)" name="publish_rates/ground_truth" value="0" />

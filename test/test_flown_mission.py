@@ -107,3 +107,46 @@ def test_goals_behind_a_wall_are_flown_as_a_route_around_it():
             assert flown.free_space.segment_free(start, end), f"leg {start} -> {end} crosses a wall"
         turned += len(drone.goals[-1]) > 1
     assert turned > 0  # some goal was around the corner, flown as a route of several poses
+
+
+def test_a_resumed_mission_goes_on_from_the_record(square, tmp_path):
+    from dron_path.mission.log import read_record, resume_pose
+
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0])
+    first = mission(square, drone)
+    first.log.sim_start = 2.5  # the clock reads 12.5: 10 s of simulated time
+    for _ in range(4):
+        first.step()
+    first.log.write(tmp_path, plot=False)
+    record = read_record(tmp_path)
+    assert len(record.cycles) == 4 and record.sim_seconds == pytest.approx(10.0)
+    assert first.log.summary()["ended"] == "interrupted"  # what a killed mission's record says
+    np.testing.assert_allclose(resume_pose(tmp_path, square.start_pose)[[0, 1, 3]], drone.pose[[0, 1, 3]], atol=1e-4)
+
+    again = mission(square, drone)
+    again.resume(record)
+    np.testing.assert_array_equal(again.coverage.seen, first.coverage.seen)  # the seen set rebuilt exactly
+    np.testing.assert_array_equal(again.planning.seen, first.coverage.seen)
+    cycle = again.step()
+    assert cycle.cycle == 5 and len(again.log.cycles) == 5
+    summary = again.log.summary()
+    assert summary["cycles"] == 5 and summary["sim_seconds"] == pytest.approx(10.0)
+
+
+def test_a_record_of_another_map_or_a_broken_one_is_refused_by_name(square, tmp_path):
+    from dron_path.mission.log import MissionRecordError, read_record
+
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0])
+    first = mission(square, drone)
+    for _ in range(2):
+        first.step()
+    first.log.write(tmp_path, plot=False)
+    other = mission(load_map("H"), FakeDrone([1.0, 1.0, 1.0, 0.0]))
+    with pytest.raises(ValueError, match="not a mission of this map"):
+        other.resume(read_record(tmp_path))
+    lines = (tmp_path / "cycles.csv").read_text().splitlines()
+    (tmp_path / "cycles.csv").write_text("\n".join(lines[:2] + [lines[2].replace("succeeded,", "succeeded,x", 1)]))
+    with pytest.raises(MissionRecordError, match=r"cycles.csv, line 3"):
+        read_record(tmp_path)
+    with pytest.raises(MissionRecordError, match="cannot read"):
+        read_record(tmp_path / "nowhere")

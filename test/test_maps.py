@@ -79,10 +79,7 @@ def _write(tmp_path, name, text):
     ("height: 3\nrows: 50\nspacing: 0.1\nwalls: [{from: [0, 0], to: [0, 0]}]\n", "zero length"),
     ("height: 3\nrows: 50\nspacing: 0.1\nwalls: [{from: [0, .nan], to: [1, 0]}]\n", "finite numbers"),
     ("height: 3\nrows: 50\nspacing: 0.1\nwalls: [{from: [0, 0], to: [1, 0], corners: some}]\n", "corners must be one of"),
-    ("height: 3\nrows: 50\nspacing: 0.1\nwalls: [{from: [0, 0], to: [1, 0]}]\nbounds: {x: [2, 1]}\n", "min < max"),
-    ("height: 3\nrows: 50\nspacing: 0.1\nwalls: [{from: [0, 0], to: [1, 0]}, {from: [1, 0], to: [1, 1]}]\n"
-     "start_pose: [1, 2]\n", "start_pose must be a list of 4"),
-])
+])  # bounds, start_pose, open and crossing walls, clouds: test_malformed_maps.py
 def test_bad_map_files_are_refused_naming_file_and_fault(tmp_path, text, complaint):
     path = _write(tmp_path, "bad.yaml", text)
     with pytest.raises(MapFileError, match=complaint) as error:

@@ -41,13 +41,29 @@ def master():
     process.wait(10)
 
 
-@pytest.mark.parametrize("node", ["pybullet_bridge", "points_acomulador"])
+MAP_NODES = ["pybullet_bridge", "points_acomulador", "optimizer", "server_waypoint", "world_to_odom"]
+
+
+@pytest.mark.parametrize("node", MAP_NODES)
 def test_missing_map_stops_the_node_with_the_fault_named(master, node):
     env = dict(os.environ, ROS_MASTER_URI=master)
     done = subprocess.run([str(DEVEL_BIN / node), "_map:=/no/such/room.yaml", f"__name:={node}_bad_map"],
                           env=env, capture_output=True, text=True, timeout=60)
     assert done.returncode == 1
     assert "/no/such/room.yaml" in done.stdout + done.stderr
+
+
+@pytest.mark.parametrize("node", MAP_NODES)
+def test_a_malformed_map_stops_the_node_with_the_fault_named(master, node, tmp_path):
+    bad = tmp_path / "bow_tie.yaml"  # walls that cross (test_malformed_maps.py has forty more)
+    bad.write_text("height: 3\nrows: 5\nspacing: 0.5\nwalls:\n  - {from: [0, 0], to: [4, 4]}\n"
+                   "  - {from: [4, 4], to: [4, 0]}\n  - {from: [4, 0], to: [0, 4]}\n  - {from: [0, 4], to: [0, 0]}\n")
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    done = subprocess.run([str(DEVEL_BIN / node), f"_map:={bad}", f"__name:={node}_malformed_map"],
+                          env=env, capture_output=True, text=True, timeout=60)
+    output = done.stdout + done.stderr
+    assert done.returncode == 1 and "bow_tie.yaml: walls[0] and walls[2] cross" in output, output[-2000:]
+    assert "Traceback" not in output
 
 
 @pytest.mark.parametrize("setting, named", [("_clock:=sundial", "~clock"), ("_camera_streams:=all", "~camera_streams")])

@@ -45,8 +45,9 @@ def test_shipped_maps_keep_codes_inside_their_walls():
 def test_bad_layout_in_a_map_file_names_the_file(tmp_path):
     path = tmp_path / "room.yaml"
     path.write_text("height: 3\nrows: 5\nspacing: 0.5\nwalls:\n  - {from: [0, 0], to: [1, 0]}\n"
-                    "  - {from: [1, 0], to: [0, 0]}\nqr_markers: {size: -1, grid: {spacing: 1}}\n")
-    with pytest.raises(MapFileError, match="room.yaml"):
+                    "  - {from: [1, 0], to: [0, 1]}\n  - {from: [0, 1], to: [0, 0]}\n"
+                    "qr_markers: {size: -1, grid: {spacing: 1}}\n")
+    with pytest.raises(MapFileError, match="room.yaml.*size"):
         load_map(path)
 
 

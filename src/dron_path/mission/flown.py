@@ -51,6 +51,7 @@ class FlownMission:
                                  coverage.cone.shrunk(margin["range"], margin["angle"]),
                                  coverage.recommend_depth, coverage.recommend_standoff)
         self.planning.assign_seen(coverage.seen)
+        self.config = config
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
         self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose)
@@ -94,6 +95,22 @@ class FlownMission:
                              self.clock())
         self.log.add(cycle)
         return cycle
+
+    def resume(self, record):
+        """Go on from an earlier mission's Record (``mission.log.read_record``): its reached poses
+        are marked again in order, which rebuilds its seen set exactly, and its cycles stay in the
+        log, so the count goes on.  The method starts afresh from that seen set.  ValueError when
+        the record is of another map or its coverage does not come out the same."""
+        for cycle in record.cycles:
+            if np.all(np.isfinite(cycle.reached)):
+                self.coverage.mark(self.coverage.clip(cycle.reached))
+        if record.cycles and abs(self.coverage.fraction - record.cycles[-1].coverage) > 1e-4:
+            raise ValueError(f"the record's poses cover {100 * self.coverage.fraction:.2f} % of map "
+                             f"{self.coverage.map.name}, the record says {100 * record.cycles[-1].coverage:.2f} %: "
+                             "not a mission of this map and sonar")
+        self.planning.assign_seen(self.coverage.seen)
+        self.method = make_method(self.planning, self.log.method, self.config)
+        self.log.resume(record)
 
     def done(self, target, max_cycles):
         """True once ``target`` coverage is reached or ``max_cycles`` cycles are flown."""

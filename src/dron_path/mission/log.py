@@ -3,12 +3,14 @@
 Rows hold the pose planned, the pose reached (the estimate the map was marked from), the ground
 truth when known, the points new, the coverage and the simulated time; the summary gives cycles
 to 25/50/75/100 %, sim and wall time (both from the start to the last cycle), the path flown, and
-how far the estimate was from the ground truth at the cycles' ends.
+how far the estimate was from the ground truth at the cycles' ends, and how the mission ended
+("interrupted" until it ends: what a killed mission's record says).  ``read_cycles`` reads a
+record back, so a mission can resume where another stopped.
 """
 
 import csv
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Optional
 
@@ -17,6 +19,7 @@ import numpy as np
 from dron_path.localization.error_stats import position_errors
 from dron_path.planning.optimization import cycles_to_reach
 from dron_path.planning.tour import path_length
+from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 
@@ -43,6 +46,8 @@ class MissionLog:
     wall_start: float = field(default_factory=time.monotonic)
     sim_start: float = 0.0
     wall_end: Optional[float] = None  # monotonic time of the last cycle's end
+    ended: str = "interrupted"        # done, or stopped and why; interrupted while the mission runs
+    wall_before: float = 0.0          # [s] wall time of the cycles resumed from an earlier record
 
     def add(self, cycle):
         self.cycles.append(cycle)
@@ -55,8 +60,8 @@ class MissionLog:
         truth = [c.truth for c in self.cycles if np.all(np.isfinite(c.truth))]
         sim_seconds = (self.cycles[-1].sim_time - self.sim_start) if self.cycles else 0.0
         # both to the last cycle, so a stopped mission's real-time factor is not diluted by the stop
-        wall_seconds = (self.wall_end - self.wall_start) if self.cycles else 0.0
-        figures = {"map": self.map_name, "method": self.method, "cycles": len(self.cycles),
+        wall_seconds = self.wall_before + ((self.wall_end - self.wall_start) if self.wall_end is not None else 0.0)
+        figures = {"map": self.map_name, "method": self.method, "ended": self.ended, "cycles": len(self.cycles),
                    "coverage": coverages[-1] if coverages else 0.0,
                    "sim_seconds": round(sim_seconds, 1), "wall_seconds": round(wall_seconds, 1),
                    "real_time_factor": round(sim_seconds / wall_seconds, 2) if wall_seconds > 0 else 0.0,
@@ -79,6 +84,13 @@ class MissionLog:
                 "estimate_error_p95_m": round(float(np.percentile(errors, 95)), 3),
                 "estimate_error_max_m": round(float(errors.max()), 3)}
 
+    def resume(self, record):
+        """Take over an earlier Record's cycles, wall and simulated time: the cycle count and the
+        summary's figures go on from them (the clock logged must go on from the last cycle's)."""
+        self.cycles = list(record.cycles)
+        self.wall_before = record.wall_seconds
+        self.sim_start = (self.cycles[-1].sim_time - record.sim_seconds) if self.cycles else 0.0
+
     def write(self, folder, plot=True):
         """cycles.csv, summary.csv and (with ``plot``) coverage.png under ``folder``; returns the folder.
 
@@ -88,9 +100,7 @@ class MissionLog:
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / "cycles.csv", "w", newline="") as stream:
             writer = csv.writer(stream)
-            writer.writerow(["cycle", "kind", "outcome", "planned_x", "planned_y", "planned_z", "planned_yaw",
-                             "reached_x", "reached_y", "reached_z", "reached_yaw", "truth_x", "truth_y", "truth_z",
-                             "truth_yaw", "new_points", "coverage", "sim_time"])
+            writer.writerow(CYCLE_COLUMNS)
             for c in self.cycles:
                 writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *np.round(c.reached, 4),
                                  *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(c.sim_time, 3)])
@@ -117,3 +127,77 @@ class MissionLog:
         fig.tight_layout()
         fig.savefig(path, dpi=100)
         plt.close(fig)
+
+
+CYCLE_COLUMNS = ["cycle", "kind", "outcome", "planned_x", "planned_y", "planned_z", "planned_yaw", "reached_x",
+                 "reached_y", "reached_z", "reached_yaw", "truth_x", "truth_y", "truth_z", "truth_yaw", "new_points",
+                 "coverage", "sim_time"]
+
+
+class MissionRecordError(ValueError):
+    """A mission record that cannot be resumed from, with the file and the fault named."""
+
+
+@dataclass
+class Record:
+    """A mission's record read back: its cycles and the wall and simulated seconds they took."""
+
+    cycles: list
+    wall_seconds: float
+    sim_seconds: float
+
+
+def read_record(folder):
+    """The Record of ``folder`` (cycles.csv, and summary.csv's times: zero without one);
+    MissionRecordError naming the file and row when it cannot be read."""
+    path = Path(folder) / "cycles.csv"
+    try:
+        with open(path, newline="") as stream:
+            rows = list(csv.reader(stream))
+    except OSError as error:
+        raise MissionRecordError(f"{path}: cannot read the mission's record ({error.strerror})") from None
+    if not rows or rows[0] != CYCLE_COLUMNS:
+        raise MissionRecordError(f"{path}: not a mission's cycles.csv (its header is not {','.join(CYCLE_COLUMNS)})")
+    cycles = []
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            if len(row) != len(CYCLE_COLUMNS):
+                raise ValueError(f"{len(row)} columns, not {len(CYCLE_COLUMNS)}")
+            values = np.array(row[3:15], dtype=float)
+            cycle = MissionCycle(int(row[0]), row[1], row[2], values[0:4], values[4:8], values[8:12], int(row[15]),
+                                 float(row[16]), float(row[17]))
+        except ValueError as error:
+            raise MissionRecordError(f"{path}, line {number}: {error}") from None
+        if cycle.cycle != len(cycles) + 1:
+            raise MissionRecordError(f"{path}, line {number}: cycle {cycle.cycle} follows cycle {len(cycles)}")
+        cycles.append(cycle)
+    wall_seconds = sim_seconds = 0.0
+    summary = Path(folder) / "summary.csv"
+    if summary.exists():
+        try:
+            with open(summary, newline="") as stream:
+                header, values = list(csv.reader(stream))[:2]
+            figures = dict(zip(header, values))
+            wall_seconds, sim_seconds = float(figures["wall_seconds"]), float(figures["sim_seconds"])
+        except (OSError, ValueError, KeyError):
+            raise MissionRecordError(f"{summary}: no wall_seconds and sim_seconds to resume from") from None
+    return Record(cycles, wall_seconds, sim_seconds)
+
+
+def resume_pose(folder, start_pose):
+    """Where a mission resumed from ``folder`` starts: the last pose reached there (x, y, yaw), on
+    the floor at ``start_pose``'s height; ``start_pose`` when no cycle reached one."""
+    for cycle in reversed(read_record(folder).cycles):
+        if np.all(np.isfinite(cycle.reached)):
+            x, y, _, yaw = cycle.reached
+            return np.array([x, y, start_pose[2], yaw])
+    return np.asarray(start_pose, dtype=float)
+
+
+def start_map(name, resume=""):
+    """The map ``name`` (world.maps.load_map), its start_pose moved to ``resume_pose`` when a mission
+    resumes from the results folder ``resume``: where the simulator puts the drone and odom begins."""
+    coverage_map = load_map(name)
+    if not resume:
+        return coverage_map
+    return replace(coverage_map, start_pose=resume_pose(resume, coverage_map.start_pose))

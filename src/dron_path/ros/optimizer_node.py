@@ -3,14 +3,18 @@
 Parameters: ~map, ~method (default Powell; any scipy method or greedy / setcover), ~target
 (coverage fraction to stop at) and ~max_cycles (defaults: config/coverage.yaml's optimizer
 section), ~frame_id (world), ~results_dir (if set, the mission's cycles.csv, summary.csv and
-coverage.png are written there), and config/coverage.yaml's sections (sonar, optimizer, recommend,
-candidates, setcover, flight_margin, mission: the goal, take-off and landing timeouts [s of ROS
-time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
+coverage.png are written there), ~resume (a results folder: the mission goes on from its record),
+and config/coverage.yaml's sections (sonar, optimizer, recommend, candidates, setcover,
+flight_margin, mission: the goal, take-off and landing timeouts [s of ROS time], the fault
+timeouts [s of wall time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
 odometry/filtered (the estimate the map is marked from), ground_truth/state (logged when present),
 ardrone/navdata (its state, listened to only while taking off and landing), ardrone/takeoff and
 ardrone/land.  Goals are flown around the walls
 (dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
 (MarkerArray: poses planned and reached, the path).  Lands and exits when done.
+Faults (dron_path.ros.mission_watch): each cycle waits for its servers and a fresh estimate; a
+restarted EKF is placed at the last estimate (its set_pose service); the mission ends, its record
+written with the reason, when a server stays away for server_timeout or simulated time stops.
 """
 
 import time
@@ -30,8 +34,10 @@ from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
 from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.mission.log import read_record
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
+from dron_path.ros.mission_watch import SERVER_SILENCE, MissionWatch
 from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
@@ -41,7 +47,7 @@ from dron_path.srv import CheckPose, SetSeen
 from dron_path.world.maps import MapFileError, load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
-OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir")
+OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir", "resume")
 
 
 class Optimizer:
@@ -59,7 +65,11 @@ class Optimizer:
         self.in_frame = PoseInFrame(self.frame_id)
         self.odometry = self.truth = None
         self.navdata = None  # the drone's state, listened to only while taking off and landing
-        rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
+        self.clock_offset = 0.0  # [s] added to ROS time in the log: a resumed mission's clock goes on
+        self.stop_reason = None
+        self.watch = MissionWatch(timeouts, on_estimate=lambda m: setattr(self, "odometry", m),
+                                  on_clock_stopped=self._clock_stopped)
+        rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
         rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
@@ -71,8 +81,13 @@ class Optimizer:
         self.set_seen = rospy.ServiceProxy("points_acomulador/set_seen", SetSeen)
         self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
-                                    mirror=self._mirror, clock=rospy.get_time)
+                                    mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time())
         self.log = self.mission.log
+        self.resume_from = params.get("resume", "")
+        if self.resume_from:  # MissionRecordError (a ValueError) names the file when it cannot be used
+            self.mission.resume(read_record(self.resume_from))
+            rospy.loginfo("optimizer: resuming %s: %d cycles, coverage %.1f %%", self.resume_from,
+                          len(self.log.cycles), 100 * self.mission.coverage.fraction)
         rospy.loginfo("optimizer: %s on map %s to %.0f %% in at most %d cycles", self.method_name, self.map.name,
                       100 * self.target, self.max_cycles)
 
@@ -107,7 +122,10 @@ class Optimizer:
         goal.trajectory.joint_names = ["ardrone_base_link"]
         goal.trajectory.points = [MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)]) for pose in poses]
         handle = self.client.send_goal(goal)
-        if not self._wait_done(handle, self.goal_timeout):
+        ended = self._wait_done(handle, self.goal_timeout)
+        if ended == "lost":
+            return GoalOutcome.LOST, f"server_waypoint silent for {SERVER_SILENCE:g} s of wall time"
+        if ended == "timeout":
             handle.cancel()
             self._wait_done(handle, 10.0)
             return GoalOutcome.TIMED_OUT, f"cancelled after {self.goal_timeout:g} s"
@@ -119,19 +137,26 @@ class Optimizer:
                           np.round(poses[-1], 2).tolist(), outcome.value, reason)
         return outcome, reason
 
-    @staticmethod
-    def _wait_done(handle, timeout):
-        """Wait up to ``timeout`` [s of ROS time] for the goal to end; True when it did."""
+    def _wait_done(self, handle, timeout):
+        """Wait up to ``timeout`` [s of ROS time] for the goal to end: done, timeout, or lost (the
+        server went silent: a respawned server_waypoint knows nothing of the goal)."""
         deadline = rospy.get_time() + timeout
         while not rospy.is_shutdown() and rospy.get_time() < deadline:
             if handle.get_comm_state() == CommState.DONE:
-                return True
-            rospy.sleep(0.05)
-        return handle.get_comm_state() == CommState.DONE
+                return "done"
+            if not self.watch.server_alive():
+                return "lost"
+            time.sleep(0.05)  # wall time: a dead simulator stops ROS time
+        return "done" if handle.get_comm_state() == CommState.DONE else "timeout"
 
     # --- the mission ------------------------------------------------------------------------------
     def cycle(self):
-        """One cycle of the mission's core; False when the method has nothing left to propose."""
+        """One cycle of the mission's core, once its servers are there; False when the method has
+        nothing left to propose."""
+        try:
+            self.watch.wait_for_servers(self.check_pose)
+        except RuntimeError as error:
+            raise MissionError(str(error)) from None
         cycle = self.mission.step()
         if cycle is None:
             return False
@@ -181,22 +206,39 @@ class Optimizer:
         self.navdata = NavdataState()
         while self.state is None and not rospy.is_shutdown():
             rospy.sleep(0.2)
-        self.log.sim_start, self.log.wall_start = rospy.get_time(), time.monotonic()
-        ended = "stopped"
+        if self.resume_from:
+            self.set_seen(seen=self.mission.coverage.seen.astype(np.uint8).tobytes())
+            self.clock_offset = self.log.cycles[-1].sim_time - rospy.get_time() if self.log.cycles else 0.0
+        else:
+            self.log.sim_start = rospy.get_time()
+        self.log.wall_start = time.monotonic()
+        self.watch.start_clock_watch()
+        self.log.ended = "stopped"
         try:
             self._take_off()
             while not rospy.is_shutdown() and not self.mission.done(self.target, self.max_cycles):
                 if not self.cycle():
                     break
             self.land()
-            ended = "stopped" if rospy.is_shutdown() else "done"
+            self.log.ended = "stopped" if rospy.is_shutdown() else "done"
+        except MissionError as error:
+            self.log.ended = f"failed: {error}"
+            raise
         finally:  # also when the mission is stopped (Ctrl-C) or fails: the record is written
-            self.finish(ended)
+            if self.stop_reason:
+                self.log.ended = f"stopped: {self.stop_reason}"
+            self.finish()
 
-    def finish(self, ended):
-        """Log the summary (``ended``: done or stopped) and write the mission's record."""
+    def _clock_stopped(self, reason):
+        """The simulator is gone: end the mission (the main thread's sleep raises on shutdown)."""
+        rospy.logerr("optimizer: %s; ending the mission", reason)
+        self.stop_reason = reason
+        rospy.signal_shutdown(reason)
+
+    def finish(self):
+        """Log the summary and write the mission's record."""
         summary = self.log.summary()
-        rospy.loginfo("optimizer: %s, %s", ended, ", ".join(f"{k} {v}" for k, v in summary.items()))
+        rospy.loginfo("optimizer: %s", ", ".join(f"{k} {v}" for k, v in summary.items()))
         if self.results_dir:
             rospy.loginfo("optimizer: results in %s", self.log.write(Path(self.results_dir)))
 

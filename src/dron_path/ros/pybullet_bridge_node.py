@@ -28,15 +28,16 @@ from std_srvs.srv import Empty as EmptyService
 from std_srvs.srv import EmptyResponse
 
 from dron_path.ardrone import HOVER, Command
+from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
 from dron_path.ros.publisher import Publisher
 from dron_path.sim.cameras import CalibrationError
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
 from dron_path.srv import CamSelect, CamSelectResponse
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import MapFileError
 
 NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
-OWN = ("map", "calibration_dir")  # the node's parameters besides config/simulator.yaml's keys and ~ardrone
+OWN = ("map", "calibration_dir", "resume")  # the node's parameters besides config/simulator.yaml's keys and ~ardrone
 BASE_FRAME = "ardrone_base_link"
 
 
@@ -71,7 +72,8 @@ class PyBulletBridge:
         # which the simulator reads strictly over the package's files: plain rosrun flies the defaults
         given = dict(rospy.get_param("~", {}))
         own = {key: given.pop(key) for key in OWN if key in given}
-        self.sim = Simulator(load_map(own.get("map", "square")), given, own.get("calibration_dir", CALIBRATION_DIR))
+        self.sim = Simulator(start_map(own.get("map", "square"), own.get("resume", "")), given,
+                             own.get("calibration_dir", CALIBRATION_DIR))
         config = self.sim.config
         self.lock = threading.Lock()
         self.real_time_factor = float(config["real_time_factor"])

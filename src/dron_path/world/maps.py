@@ -126,7 +126,66 @@ def _parse_walls(path, spec):
         if np.allclose(start, end):
             raise MapFileError(f"{path}: walls[{i}] has zero length")
         walls.append(Wall(start, end, corners))
+    _check_loop(path, walls)
     return walls
+
+
+LOOP_TOLERANCE = 1e-6  # [m] how near a wall's end must be to the next wall's start
+
+
+def _check_loop(path, walls):
+    """The walls, in order, must be one closed loop that does not cross itself, the room on its left."""
+    starts = np.array([wall.start for wall in walls])
+    ends = np.array([wall.end for wall in walls])
+    gaps = np.flatnonzero(np.linalg.norm(ends - np.roll(starts, -1, axis=0), axis=1) > LOOP_TOLERANCE)
+    if len(gaps) == 1 and gaps[0] == len(walls) - 1:
+        raise MapFileError(f"{path}: the walls do not close: walls[{len(walls) - 1}] ends at {ends[-1].tolist()}, "
+                           f"walls[0] starts at {starts[0].tolist()}")
+    if len(gaps):
+        i = int(gaps[0])
+        following = (i + 1) % len(walls)
+        raise MapFileError(f"{path}: walls[{i}] ends at {ends[i].tolist()} but walls[{following}] starts at "
+                           f"{starts[following].tolist()}: the walls must be one closed loop, each starting where "
+                           "the one before ends (a room with a pillar or a partition is not supported)")
+    if len(walls) < 3:
+        raise MapFileError(f"{path}: {len(walls)} walls cannot close a room (a loop needs at least 3)")
+    crossing = _crossing_walls(starts, ends)
+    if crossing:
+        raise MapFileError(f"{path}: walls[{crossing[0]}] and walls[{crossing[1]}] cross: the loop must not cross itself")
+    twice_area = np.sum(starts[:, 0] * ends[:, 1] - ends[:, 0] * starts[:, 1])
+    if twice_area <= 0:
+        raise MapFileError(f"{path}: the walls run clockwise: the room must lie on the left of each from -> to "
+                           "(list them in the opposite order, from and to swapped)")
+
+
+def _crossing_walls(starts, ends):
+    """The first pair (i, j) of walls that touch or cross other than at the end they share with
+    their neighbour in the loop; None when there is none."""
+    n = len(starts)
+    d = ends - starts
+    r = starts[None, :, :] - starts[:, None, :]          # from wall i's start to wall j's start
+
+    def cross(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    denominator = cross(d[:, None, :], d[None, :, :])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(r, d[None, :, :]) / denominator        # along wall i
+        u = cross(r, d[:, None, :]) / denominator        # along wall j
+    eps = 1e-9
+    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
+    # collinear walls that overlap
+    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
+    length2 = np.sum(d * d, axis=1)[:, None]
+    along_start = np.einsum("ijk,ik->ij", r, d) / length2
+    along_end = np.einsum("ijk,ik->ij", r + d[None, :, :], d) / length2
+    overlap = collinear & (np.maximum(along_start, along_end) > eps) & (np.minimum(along_start, along_end) < 1 - eps)
+    index = np.arange(n)
+    neighbours = (np.abs(index[:, None] - index[None, :]) == 1) | (np.abs(index[:, None] - index[None, :]) == n - 1)
+    # neighbours share one end: only an overlap along their length counts
+    bad = np.triu((meets & ~neighbours) | overlap, k=1)
+    pairs = np.argwhere(bad)
+    return tuple(int(k) for k in pairs[0]) if len(pairs) else None
 
 
 def _corner_normal(walls, vertex, own_normal):
@@ -226,7 +285,8 @@ def _map_from_cloud(path, spec):
     try:
         points, normals = cloud_io.read_cloud(cloud_path)
     except (OSError, ValueError) as exc:
-        raise MapFileError(f"{cloud_path}: {exc}") from None
+        named = f"{path}: cloud {cloud_path}" if spec else str(cloud_path)
+        raise MapFileError(f"{named}: {exc}") from None
     if normals is None:
         viewpoint = spec.get("normals_viewpoint")
         viewpoint = None if viewpoint is None else _number_list(path, spec, "normals_viewpoint", 3)

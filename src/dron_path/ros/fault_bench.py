@@ -1,0 +1,189 @@
+"""The fault benchmark: the real mission.launch on a master of its own, one fault injected per run
+at a fixed simulated time, and what the system did.
+
+Each case flies the same short mission (setcover to 20 % of the square, real_time_factor 0) and
+kills one node with SIGKILL once /clock passes ``--at`` simulated seconds; "optimizer + resume"
+then starts the mission again with ``resume:=<the first run's folder>``.  The table says, per
+fault, how the mission ended (summary.csv's ``ended``), whether it survived (reached its target,
+or ended in a defined state with its reason: the simulator's death), whether the record is intact
+(cycles.csv reads back and agrees with summary.csv; the bag reopens), the coverage and cycles, the
+failed goals, and the estimate's error against the ground truth at the cycles' ends.
+
+    rosrun dron_path fault_bench [--cases ekf_localization,pybullet_bridge] [--at 30] [--out results/bench]
+"""
+
+import argparse
+import csv
+import multiprocessing
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import rospy
+
+from dron_path.mission.log import MissionRecordError, read_record
+from dron_path.ros.mission_bench import ClockSpan, _master_up, free_port, process_name, process_tree
+
+# the node killed in each case ("none": the mission without a fault, the reference)
+CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
+         "points_acomulador", "pybullet_bridge", "optimizer")
+# what a case must end in to have survived: the bridge's death ends the mission, with its reason
+EXPECTED_END = {"pybullet_bridge": "stopped: simulated time stood still"}
+
+
+def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
+    """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``.
+    Returns (launch log text, wall seconds, simulated time of the kill or None).  Runs in a fresh
+    interpreter: rospy joins one master per process, and each mission has its own."""
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(_fly, (extra_args, str(results), kill, at, timeout, record))
+
+
+def _fly(extra_args, results, kill, at, timeout, record):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
+    command = ["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=setcover", "map:=square",
+               "target:=0.2", "real_time_factor:=0", f"record:={str(record).lower()}", f"results_dir:={results}",
+               *extra_args]
+    began = time.monotonic()
+    launch = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              start_new_session=True)
+    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
+    log = Path(results) / "launch.log"
+    Path(results).mkdir(parents=True, exist_ok=True)
+    reader = subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
+    clock, killed_at = None, None
+    try:
+        while launch.poll() is None and time.monotonic() - began < timeout:
+            if clock is None and _master_up(port):
+                rospy.init_node("fault_bench", anonymous=True, disable_signals=True)
+                clock = ClockSpan()
+            if kill and killed_at is None and clock is not None and clock.last is not None and clock.last >= at:
+                victims = [pid for pid in process_tree(launch.pid) if process_name(pid) == kill]
+                for pid in victims:
+                    os.kill(pid, signal.SIGKILL)
+                killed_at = clock.last if victims else None
+            time.sleep(0.2)
+    finally:
+        if launch.poll() is None:
+            os.killpg(launch.pid, signal.SIGINT)
+            try:
+                launch.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(launch.pid, signal.SIGKILL)
+        reader.wait(10)
+    return log.read_text(errors="replace"), time.monotonic() - began, killed_at
+
+
+def summary_of(results):
+    path = Path(results) / "summary.csv"
+    if not path.exists():
+        return {}
+    with open(path, newline="") as stream:
+        return next(csv.DictReader(stream), {})
+
+
+def record_intact(results, summary):
+    """'yes', or what is wrong: cycles.csv must read back with as many cycles as summary.csv says,
+    and a bag, if any, must open (after ``rosbag reindex`` when it was left active)."""
+    try:
+        record = read_record(results)
+    except MissionRecordError as error:
+        return f"no: {error}"
+    if str(len(record.cycles)) != summary.get("cycles"):
+        return f"no: {len(record.cycles)} cycles in cycles.csv, {summary.get('cycles')} in summary.csv"
+    bags = list(Path(results).glob("mission.bag*"))
+    for bag in bags:
+        if bag.name.endswith(".active"):
+            subprocess.run(["rosbag", "reindex", str(bag)], capture_output=True, timeout=300)
+        info = subprocess.run(["rosbag", "info", str(bag)], capture_output=True, text=True, timeout=300)
+        if info.returncode != 0:
+            return f"no: {bag.name} does not open ({info.stderr.strip()[:80]})"
+    return "yes" + (" (bag opens)" if bags else "")
+
+
+def what_happened(log, kill):
+    """A short account from the launch's output: respawns, placements, waits, the end."""
+    notes = []
+    respawns = len(re.findall(rf"\[{kill}-\d+\] restarting process", log)) if kill else 0
+    if respawns:
+        notes.append(f"respawned x{respawns}")
+    if "restarted; placed at its last estimate" in log:
+        notes.append("EKF placed at the last estimate")
+    waits = len(re.findall(r"optimizer: waiting for", log))
+    if waits:
+        notes.append(f"optimizer waited x{waits}")
+    if "restoring its copy" in log:
+        notes.append("seen set restored")
+    if kill and f"[{kill}-" in log and "process has died" in log and not respawns and kill != "optimizer":
+        notes.append("not respawned")
+    return ", ".join(notes) or "-"
+
+
+def run_case(case, at, out, timeout):
+    """One row of the table (a dict)."""
+    results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
+    kill = None if case == "none" else case
+    log, wall, killed_at = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
+    summary = summary_of(results)
+    happened = what_happened(log, kill)
+    first = results
+    if case == "optimizer":
+        intact = record_intact(results, summary)
+        before = summary.get("cycles", "?")
+        results = Path(tempfile.mkdtemp(prefix="fault_resumed_", dir=out))
+        log, more_wall, _ = fly([f"resume:={first}"], results, timeout=timeout)
+        wall += more_wall
+        summary = summary_of(results)
+        happened = f"record left at cycle {before} ({summary_of(first).get('ended', '?')}); resumed"
+        resumed = read_record(results).cycles if (results / "cycles.csv").exists() else []
+        continuous = [c.cycle for c in resumed] == list(range(1, len(resumed) + 1)) and len(resumed) > int(before)
+        intact = intact if continuous else f"no: resumed cycles {[c.cycle for c in resumed][:5]}..."
+    else:
+        intact = record_intact(results, summary)
+    ended = summary.get("ended", "no summary")
+    expected = EXPECTED_END.get(case)
+    reached = float(summary.get("coverage") or 0.0) >= 0.2 - 1e-9
+    survived = ended.startswith(expected) if expected else (ended == "done" and reached)
+    return {"fault": "kill -9 " + case if kill else "none", "at_sim_s": "-" if killed_at is None else f"{killed_at:.1f}",
+            "what_happened": happened, "ended": ended, "survived": "yes" if survived else "no",
+            "record_intact": intact, "coverage": summary.get("coverage", ""), "cycles": summary.get("cycles", ""),
+            "failed_goals": summary.get("failed_goals", ""),
+            "estimate_error_m": "/".join(summary.get(k) or "-" for k in ("estimate_error_median_m", "estimate_error_p95_m",
+                                                                         "estimate_error_max_m")),
+            "wall_s": f"{wall:.0f}", "folder": str(results)}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
+    parser.add_argument("--at", type=float, default=30.0, help="simulated second of the fault")
+    parser.add_argument("--out", default="results/bench", help="folder for fault_bench.csv and the runs")
+    parser.add_argument("--timeout", type=float, default=600.0, help="wall seconds per mission before it is stopped")
+    args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
+    cases = [case for case in args.cases.split(",") if case]
+    unknown = [case for case in cases if case not in CASES]
+    if unknown:
+        parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for case in cases:
+        rows.append(run_case(case, args.at, out, args.timeout))
+        print(f"fault bench: {rows[-1]['fault']}: {rows[-1]['ended']}", flush=True)
+    with open(out / "fault_bench.csv", "w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    columns = ("fault", "at_sim_s", "what_happened", "ended", "survived", "record_intact", "coverage", "cycles",
+               "failed_goals", "estimate_error_m", "wall_s")
+    print("\n| " + " | ".join(columns) + " |\n|" + "---|" * len(columns))
+    for row in rows:
+        print("| " + " | ".join(str(row[column]) for column in columns) + " |")
+    print(f"\nwritten to {out / 'fault_bench.csv'}")
+    return 0 if all(row["survived"] == "yes" and row["record_intact"].startswith("yes") for row in rows) else 1

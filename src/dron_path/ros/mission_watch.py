@@ -1,0 +1,152 @@
+"""What the optimizer watches so that a mission survives its nodes' faults (docs/design.md, "Faults").
+
+Everything here runs on wall time: simulated time stops when the simulator dies.
+
+- The estimate (odometry/filtered) and server_waypoint (its action status, 5 Hz) beat a heart;
+  ``wait_for_servers`` holds the next cycle until server_waypoint, points_acomulador and a fresh
+  estimate are there (a respawned node comes back within seconds), so no cycle is flown blind.
+- A restarted EKF starts at the origin of odom: when the estimate comes back after ``estimate_gap``
+  from a node with a new XML-RPC address (a new process), the filter is placed at the last
+  estimate before the gap through its set_pose service (robot_localization's), its variance grown
+  by the time it was gone; until then no pose is given out.
+- Simulated time standing still for ``clock_timeout`` (the simulator died; a real driver's /clock
+  does not exist and time is wall time) ends the mission: ``on_clock_stopped(reason)`` is called once.
+"""
+
+import threading
+import time
+
+import numpy as np
+import rosgraph
+import rospy
+from actionlib_msgs.msg import GoalStatusArray
+from geometry_msgs.msg import PoseWithCovarianceStamped
+
+from dron_path.srv import SetPose
+
+SERVER_SILENCE = 2.0  # [s wall] server_waypoint publishes its status at 5 Hz: this long without is gone
+ESTIMATE_STALE = 0.25  # [s wall] no estimate this long holds the next cycle (it comes at 50 Hz of sim time)
+DRIFT_SPEED = 0.1     # [m/s] how fast a hovering drone may drift while its EKF is gone (the placement's sigma)
+
+
+class MissionWatch:
+    """The liveness of the mission's servers and estimate; see the module docstring.
+
+    ``on_estimate(odometry)`` is called with every estimate that may be used (not while a restarted
+    EKF is being placed)."""
+
+    def __init__(self, config, on_estimate, on_clock_stopped, node_name=None):
+        self.server_timeout = float(config["server_timeout"])
+        self.estimate_gap = float(config["estimate_gap"])
+        self.clock_timeout = float(config["clock_timeout"])
+        self.on_estimate, self.on_clock_stopped = on_estimate, on_clock_stopped
+        self._heard = {}
+        self._last_estimate = None
+        self._estimator_uri = None
+        self.placing = False  # a restarted EKF is being placed at the last estimate
+        self._master = rosgraph.Master(node_name or rospy.get_name())
+        self._set_pose = rospy.ServiceProxy("set_pose", SetPose)
+        rospy.Subscriber("server_waypoint/status", GoalStatusArray, lambda _: self._beat("server_waypoint"),
+                         queue_size=1)
+
+    # --- heartbeats --------------------------------------------------------------------------------
+    def _beat(self, name):
+        self._heard[name] = time.monotonic()
+
+    def silent_for(self, name):
+        """Wall seconds since ``name`` (estimate, server_waypoint) was last heard (inf: never)."""
+        return time.monotonic() - self._heard.get(name, -np.inf)
+
+    def server_alive(self):
+        return self.silent_for("server_waypoint") < SERVER_SILENCE
+
+    def estimate(self, odometry):
+        """Feed one odometry/filtered message; rospy tells which node sent it (its callerid)."""
+        gap = self.silent_for("estimate")
+        self._beat("estimate")
+        caller = getattr(odometry, "_connection_header", {}).get("callerid", "")
+        uri = self._uri_of(caller) if caller and (self._estimator_uri is None or gap > self.estimate_gap) else None
+        if uri is not None and self._estimator_uri is not None and uri != self._estimator_uri \
+                and self._last_estimate is not None and not self.placing:
+            self.placing = True
+            threading.Thread(target=self._place, args=(self._last_estimate, caller), daemon=True).start()
+        if uri is not None:
+            self._estimator_uri = uri
+        if not self.placing:
+            self._last_estimate = odometry
+            self.on_estimate(odometry)
+
+    def _uri_of(self, node):
+        try:
+            return self._master.lookupNode(node)
+        except (rosgraph.MasterException, OSError):
+            return None
+
+    def _place(self, last, node):
+        """Put the restarted EKF back at ``last`` (an Odometry), the variance grown by the gap."""
+        gone = max(0.0, rospy.get_time() - last.header.stamp.to_sec())
+        placement = PoseWithCovarianceStamped()
+        placement.header.frame_id = last.header.frame_id
+        placement.pose.pose = last.pose.pose
+        covariance = np.reshape(np.asarray(last.pose.covariance, float), (6, 6)).copy()
+        covariance[[0, 1, 2], [0, 1, 2]] += (DRIFT_SPEED * gone) ** 2
+        placement.pose.covariance = covariance.ravel().tolist()
+        try:
+            self._set_pose.wait_for_service(timeout=self.server_timeout)
+            self._set_pose(placement)
+            p = last.pose.pose.position
+            rospy.logwarn("optimizer: %s restarted; placed at its last estimate (%.2f, %.2f, %.2f) in %s, "
+                          "%.1f s old", node, p.x, p.y, p.z, placement.header.frame_id, gone)
+        except (rospy.ROSException, rospy.ServiceException) as error:
+            rospy.logerr("optimizer: could not place the restarted %s: %s", node, error)
+        finally:
+            self.placing = False
+
+    # --- waiting for the servers --------------------------------------------------------------------
+    def missing(self, check_pose):
+        """What the next cycle still waits for (empty when nothing)."""
+        missing = []
+        if not self.server_alive():
+            missing.append("server_waypoint")
+        try:
+            check_pose.wait_for_service(timeout=0.2)
+        except rospy.ROSException:
+            missing.append("points_acomulador")
+        if self.placing or self.silent_for("estimate") > ESTIMATE_STALE:
+            missing.append("the estimate (odometry/filtered)")
+        return missing
+
+    def wait_for_servers(self, check_pose):
+        """Return once nothing is missing; RuntimeError naming what stayed away for server_timeout,
+        rospy.ROSInterruptException when ROS shuts down meanwhile."""
+        waited_since, missing = time.monotonic(), self.missing(check_pose)
+        if not missing:
+            return
+        rospy.logwarn("optimizer: waiting for %s", ", ".join(missing))
+        while missing and not rospy.is_shutdown():
+            if time.monotonic() - waited_since > self.server_timeout:
+                raise RuntimeError(f"{', '.join(missing)} gone for {self.server_timeout:g} s")
+            time.sleep(0.2)
+            missing = self.missing(check_pose)
+        if rospy.is_shutdown():
+            raise rospy.ROSInterruptException("shut down while waiting for the servers")
+        rospy.loginfo("optimizer: every server is back after %.1f s", time.monotonic() - waited_since)
+
+    # --- the clock ----------------------------------------------------------------------------------
+    def start_clock_watch(self):
+        """On simulated time, a thread that calls on_clock_stopped once time stands still."""
+        if self.clock_timeout <= 0 or not rospy.get_param("/use_sim_time", False):
+            return
+        threading.Thread(target=self._watch_clock, daemon=True).start()
+
+    def _watch_clock(self):
+        last, since = rospy.get_time(), time.monotonic()
+        while not rospy.is_shutdown():
+            time.sleep(0.25)
+            now = rospy.get_time()
+            if now != last:
+                last, since = now, time.monotonic()
+            elif time.monotonic() - since > self.clock_timeout:
+                self.on_clock_stopped(f"simulated time stood still at {now:.1f} s for {self.clock_timeout:g} s of "
+                                      "wall time (the simulator is gone)")
+                return
