@@ -8,6 +8,11 @@ odom_frame: odom               # ... the continuous odometry frame (world -> odo
 base_link_frame: ardrone_base_link  # ... and the drone
 # world_frame: odom            # the frame the filter estimates in (default odom_frame, as the thesis leaves it)
 publish_tf: true               # odom -> ardrone_base_link
+# Not robot_localization's (it trusts stamps): a measurement stamped more than this ahead of the
+# clock (a few /clock periods) or behind the filter is dropped, so one bad stamp cannot throw the
+# filter's time forward or correct it with stale data.
+max_future_stamp: 0.05         # [s] ahead of now
+max_stamp_lag: 1.0             # [s] behind the filter's time (a QR fix is ~50 ms late)
 
 # Each sensor's _config selects what it updates, in this order:
 #   x, y, z, roll, pitch, yaw, vx, vy, vz, vroll, vpitch, vyaw, ax, ay, az
@@ -20,12 +25,17 @@ odom0_config: [true,  true,  true,
 odom0_pose_rejection_threshold: 5.0   # not in the thesis: a fix this many sigmas off is refused, as when
                                       # the tracker slides onto a neighbouring code (0.4 m away)
 odom1: /ardrone/odometry       # simulador_odometry: height, attitude and velocities from navdata (§4.1.1)
+odom1_pose_rejection_threshold: 10.0   # not in the thesis: a height or attitude this many sigmas off is a
+odom1_twist_rejection_threshold: 10.0  # glitch (a burst of absurd navdata), refused whole; normal flight
+                                       # stays well inside (fault_bench's bad-data cases measure it)
 odom1_config: [false, false, true,     # z: not in the thesis (which takes z from the codes alone): altd,
                true,  true,  true,     #    the altimeter; above ~2 m no code is read and z integrated
                true,  true,  true,     #    from vz drifted until the z PID flew the drone over the walls
                false, false, false,
                false, false, false]
 imu0: /ardrone/imu             # attitude and body rates
+imu0_pose_rejection_threshold: 10.0    # the same gates for the IMU's attitude ...
+imu0_twist_rejection_threshold: 10.0   # ... and body rates
 imu0_config: [false, false, false,
               true,  true,  true,
               false, false, false,

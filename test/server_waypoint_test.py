@@ -6,6 +6,7 @@ import unittest
 import actionlib
 import rospy
 import rostest
+from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Transform
 from nav_msgs.msg import Odometry
@@ -150,6 +151,36 @@ class ServerWaypointTest(unittest.TestCase):
                              GoalOutcome.ODOMETRY_SILENT)  # told apart from a failed take-off
         finally:
             self.relay.silent = False
+
+    def test_a_flood_of_goals_ends_every_one_and_the_drone_stays_in_bounds(self):
+        # goals at 100 Hz from a low-level client, a fifth of them with an empty transform list or
+        # a frame tf does not know: every one ends in a terminal state with its reason, the server
+        # lives, and the drone stays inside the map's bounds
+        self.hover_at((2.5, 2.5, 1.0, 0.0))
+        client = actionlib.ActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)))
+        handles = []
+        for k in range(100):
+            message = goal((1.5 + (k % 5) * 0.5, 2.0 + (k % 3) * 0.5, 1.0, 0.0))
+            if k % 10 == 3:
+                message.trajectory.points[0].transforms = []
+            elif k % 10 == 7:
+                message.trajectory.header.frame_id = "nowhere"
+            handles.append(client.send_goal(message))
+            rospy.sleep(0.01)
+            x, y, z = self.relay.position()
+            self.assertTrue(0.0 <= x <= 5.0 and 0.0 <= y <= 5.0 and 0.0 <= z <= 3.0, (x, y, z))
+        client.cancel_all_goals()
+        deadline = rospy.get_time() + 60.0
+        while rospy.get_time() < deadline and any(h.get_comm_state() != CommState.DONE for h in handles):
+            rospy.sleep(0.1)
+        terminal = {GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED, GoalStatus.RECALLED,
+                    GoalStatus.REJECTED}
+        states = [h.get_terminal_state() for h in handles]
+        self.assertTrue(all(state in terminal for state in states), states)
+        for k in (3, 7, 13, 17):
+            self.assertIn(states[k], (GoalStatus.ABORTED, GoalStatus.RECALLED, GoalStatus.PREEMPTED), k)
+        self.hover_at((2.5, 2.5, 1.0, 0.0))  # the server still flies
 
 
 if __name__ == "__main__":

@@ -33,3 +33,20 @@ def test_nan_and_old_stamps_change_nothing():
     assert odometry.update(1.5, 0, 0, 0, (0, 0, 0), 500).position[0] == 0.0
     with pytest.raises(ValueError):
         DeadReckoningNoise(velocity=0)
+
+
+@pytest.mark.parametrize("bad, fault", [
+    ({"vx": 1e6}, "out of what the drone can report"), ({"vz": -2e4}, "out of what the drone can report"),
+    ({"altd": -5}, "out of what the drone can report"), ({"altd": 1e9}, "out of what the drone can report"),
+    ({"rot": (120.0, 0.0, 0.0)}, "out of what the drone can report"), ({"rot": (0.0, 0.0, 1e4)}, "out of what"),
+    ({"vy": float("inf")}, "non-finite"), ({"stamp": 12.0}, "in the future"),
+])
+def test_absurd_navdata_and_stamps_from_the_future_change_nothing(bad, fault):
+    odometry = DeadReckoning()
+    odometry.update(1.0, 100, 0, 0, (0, 0, 0), 500, now=1.0)
+    message = {"stamp": 1.1, "vx": 100, "vy": 0, "vz": 0, "rot": (0.0, 0.0, 0.0), "altd": 500, **bad}
+    with pytest.raises(ValueError, match=fault):
+        odometry.update(message["stamp"], message["vx"], message["vy"], message["vz"], message["rot"], message["altd"],
+                        now=1.1)
+    after = odometry.update(1.2, 100, 0, 0, (0, 0, 0), 500, now=1.2)  # the next good message goes on as if
+    assert after.position[0] == pytest.approx(0.02) and after.position[2] == pytest.approx(0.5)

@@ -98,6 +98,21 @@ def test_set_pose_places_the_filter_at_rest_and_drops_what_came_before():
     assert localization.update() == 1
 
 
+def test_stamps_from_the_future_or_long_behind_the_filter_are_dropped():
+    localization = LocalizationFilter(fresh(), sensor_timeout=0.1, max_future=0.05, max_lag=1.0)
+    assert localization.enqueue(position(10.0, 0.0, 0.0, 1.0), now=10.0)[0]
+    localization.update()
+    accepted, reason = localization.enqueue(position(10.2, 5.0, 5.0, 5.0), now=10.1)
+    assert not accepted and "in the future" in reason
+    assert localization.enqueue(position(10.14, 0.0, 0.0, 1.0), now=10.1)[0]   # within max_future
+    localization.update()
+    stale = position(8.5, 5.0, 5.0, 5.0)
+    stale.source = "pose1"
+    accepted, reason = localization.enqueue(stale, now=10.2)
+    assert not accepted and "behind the filter" in reason
+    assert localization.ekf.last_time == pytest.approx(10.14) and np.all(np.abs(localization.ekf.state[:2]) < 1e-6)
+
+
 @pytest.mark.parametrize("pose, covariance", [
     ([1.0, 2.0, np.nan, 0, 0, 0], np.eye(6)), ([1.0, 2.0], np.eye(6)), ([0.0] * 6, np.full((6, 6), np.inf)),
 ])

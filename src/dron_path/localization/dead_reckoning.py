@@ -12,6 +12,13 @@ from math import cos, radians, sin
 
 import numpy as np
 
+# What an AR.Drone 2.0 can report: beyond these a message is a glitch and is dropped whole, so one
+# bad message cannot throw the integrated pose kilometres off (or freeze it with a stamp from the future).
+MAX_SPEED_MM = 10_000.0      # [mm/s] per axis; the drone flies at up to ~5 m/s
+MAX_ALTITUDE_MM = 20_000.0   # [mm]
+MAX_TILT_DEG = 90.0          # [deg] rotX, rotY
+MAX_FUTURE = 0.05            # [s] a stamp this far ahead of the clock is not believed
+
 
 @dataclass(frozen=True)
 class DeadReckoningNoise:
@@ -48,12 +55,19 @@ class DeadReckoning:
         self.xy_variance = 0.0
         self.last_stamp = None
 
-    def update(self, stamp, vx_mm, vy_mm, vz_mm, rot_deg, altd_mm):
-        """Advance with one navdata message; ValueError on non-finite input or a stamp that is not
-        after the previous one (the message is then ignored)."""
+    def update(self, stamp, vx_mm, vy_mm, vz_mm, rot_deg, altd_mm, now=None):
+        """Advance with one navdata message; ValueError on non-finite or implausible input (the
+        MAX_* bounds), a stamp that is not after the previous one or (given the clock ``now`` [s])
+        more than MAX_FUTURE ahead of it: the message is then ignored."""
         values = np.array([stamp, vx_mm, vy_mm, vz_mm, *rot_deg, altd_mm], dtype=float)
         if not np.all(np.isfinite(values)):
             raise ValueError(f"navdata has non-finite values {values.tolist()}")
+        if max(abs(vx_mm), abs(vy_mm), abs(vz_mm)) > MAX_SPEED_MM or not 0 <= altd_mm <= MAX_ALTITUDE_MM \
+                or max(abs(rot_deg[0]), abs(rot_deg[1])) > MAX_TILT_DEG or abs(rot_deg[2]) > 360.0:
+            raise ValueError(f"navdata out of what the drone can report: v {[vx_mm, vy_mm, vz_mm]} mm/s, "
+                             f"rot {list(rot_deg)} deg, altd {altd_mm} mm")
+        if now is not None and stamp > now + MAX_FUTURE:
+            raise ValueError(f"navdata stamp {stamp:.3f} is {stamp - now:.3f} s in the future")
         if self.last_stamp is not None and stamp <= self.last_stamp:
             raise ValueError(f"navdata stamp {stamp:.3f} is not after the previous {self.last_stamp:.3f}")
         vx, vy, vz = vx_mm / 1000.0, vy_mm / 1000.0, vz_mm / 1000.0

@@ -8,7 +8,10 @@ prediction, as robot_localization does without smooth_lagged_data.  While no sen
 ``sensor_timeout`` the filter only predicts.  In ``two_d_mode`` z, roll, pitch and their rates and
 z's acceleration are held at zero by a virtual measurement, as robot_localization does.
 ``set_pose`` places the filter (robot_localization's set_pose): the state becomes the pose at rest,
-and measurements stamped before it are dropped.
+and measurements stamped before it are dropped.  Stamps are gated too (not in robot_localization,
+which trusts them): one more than ``max_future`` ahead of the clock, or more than ``max_lag``
+behind the filter, is dropped, so one bad stamp cannot throw the filter's time forward or correct
+it with stale data.
 """
 
 import heapq
@@ -26,7 +29,7 @@ TWO_D_VARIANCE = 1e-6
 class LocalizationFilter:
     """An Ekf fed from a queue of Measurements (see the module docstring)."""
 
-    def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False):
+    def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False, max_future=0.05, max_lag=1.0):
         if not isinstance(ekf, Ekf):
             raise TypeError("ekf must be a dron_path.localization.ekf.Ekf")
         if not sensor_timeout > 0:
@@ -34,6 +37,7 @@ class LocalizationFilter:
         self.ekf = ekf
         self.sensor_timeout = float(sensor_timeout)
         self.two_d_mode = bool(two_d_mode)
+        self.max_future, self.max_lag = float(max_future), float(max_lag)
         self.queue = []
         self._order = count()
         self.last_stamp = {}
@@ -62,8 +66,9 @@ class LocalizationFilter:
         self.last_stamp.clear()
         self.set_pose_time = float(time)
 
-    def enqueue(self, measurement):
-        """Queue a measurement; returns (accepted, reason)."""
+    def enqueue(self, measurement, now=None):
+        """Queue a measurement; returns (accepted, reason).  ``now`` [s] (the clock) gates stamps
+        from the future; without it only the lag behind the filter is checked."""
         source = measurement.source
         previous = self.last_stamp.get(source)
         if previous is not None and measurement.time <= previous:
@@ -71,6 +76,12 @@ class LocalizationFilter:
                                       f"{previous:.3f} (out of order)")
         if not np.isfinite(measurement.time):
             return self._drop(source, f"{source}: non-finite stamp")
+        if now is not None and measurement.time > now + self.max_future:
+            return self._drop(source, f"{source}: stamp {measurement.time:.3f} is {measurement.time - now:.3f} s "
+                                      f"in the future (more than max_future {self.max_future:g} s)")
+        if self.ekf.initialized and measurement.time < self.ekf.last_time - self.max_lag:
+            return self._drop(source, f"{source}: stamp {measurement.time:.3f} is {self.ekf.last_time - measurement.time:.3f}"
+                                      f" s behind the filter (more than max_lag {self.max_lag:g} s)")
         if measurement.time < self.set_pose_time:
             return self._drop(source, f"{source}: stamp {measurement.time:.3f} is before the last set_pose "
                                       f"({self.set_pose_time:.3f})")

@@ -4,7 +4,8 @@ Parameters (robot_localization's names and meanings): frequency [Hz], sensor_tim
 two_d_mode, map_frame, odom_frame, base_link_frame, world_frame (default odom_frame), publish_tf,
 odomN / poseN / twistN / imuN topics with _config (15 booleans), _differential, _relative,
 _queue_size, _pose_rejection_threshold, _twist_rejection_threshold (Mahalanobis) and (imu)
-_remove_gravitational_acceleration, gravitational_acceleration,
+_remove_gravitational_acceleration, gravitational_acceleration, and two of our own (stamp gates:
+max_future_stamp, max_stamp_lag [s]),
 process_noise_covariance and initial_estimate_covariance (225 values, or 15 diagonal values under
 *_diagonal), initial_state (15 values; any other length is ignored with a warning, as
 robot_localization does).  Publishes odometry/filtered (pose in world_frame, twist in
@@ -16,6 +17,7 @@ any frame tf2 can bring into world_frame; a zero stamp means now.
 """
 import re
 import threading
+from dataclasses import replace
 
 import numpy as np
 import rospy
@@ -54,7 +56,7 @@ DEFAULT_INITIAL_COVARIANCE = [1e-9] * STATE_SIZE
 FILTER_PARAMETERS = {"frequency", "sensor_timeout", "two_d_mode", "map_frame", "odom_frame", "base_link_frame",
                      "world_frame", "publish_tf", "gravitational_acceleration", "initial_state",
                      "process_noise_covariance", "process_noise_covariance_diagonal", "initial_estimate_covariance",
-                     "initial_estimate_covariance_diagonal"}
+                     "initial_estimate_covariance_diagonal", "max_future_stamp", "max_stamp_lag"}
 SENSOR_PARAMETER = re.compile(r"(odom|pose|twist|imu)[0-9]+(_config|_differential|_relative|_queue_size|"
                               r"_pose_rejection_threshold|_twist_rejection_threshold|"
                               r"_remove_gravitational_acceleration)?")
@@ -112,7 +114,9 @@ class EkfLocalization:
         ekf = Ekf(matrix_param("process_noise_covariance", DEFAULT_PROCESS_NOISE),
                   matrix_param("initial_estimate_covariance", DEFAULT_INITIAL_COVARIANCE), initial_state)
         self.filter = LocalizationFilter(ekf, float(rospy.get_param("~sensor_timeout", 1.0 / self.frequency)),
-                                         bool(rospy.get_param("~two_d_mode", False)))
+                                         bool(rospy.get_param("~two_d_mode", False)),
+                                         float(rospy.get_param("~max_future_stamp", 0.05)),
+                                         float(rospy.get_param("~max_stamp_lag", 1.0)))
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
@@ -152,7 +156,7 @@ class EkfLocalization:
             try:
                 for measurement in self._measurements(sensor, message):
                     with self.lock:
-                        accepted, reason = self.filter.enqueue(measurement)
+                        accepted, reason = self.filter.enqueue(measurement, now=rospy.get_time())
                     if not accepted:
                         rospy.logwarn_throttle(5.0, f"ekf_localization: dropped {reason}")
             except tf2_ros.TransformException as error:
@@ -169,10 +173,17 @@ class EkfLocalization:
         if sensor.kind == "imu":
             rotation, _ = self._rotation_translation(message.header.frame_id, self.base_frame, stamp)
             o, w, a = message.orientation, message.angular_velocity, message.linear_acceleration
-            yield imu_measurement(time, (o.x, o.y, o.z, o.w), message.orientation_covariance, (w.x, w.y, w.z),
-                                  message.angular_velocity_covariance, (a.x, a.y, a.z),
-                                  message.linear_acceleration_covariance, sensor.mask, sensor.remove_gravity, rotation,
-                                  self.filter.ekf.state[3:6], self.gravity, source)
+            whole = imu_measurement(time, (o.x, o.y, o.z, o.w), message.orientation_covariance, (w.x, w.y, w.z),
+                                    message.angular_velocity_covariance, (a.x, a.y, a.z),
+                                    message.linear_acceleration_covariance, sensor.mask, sensor.remove_gravity,
+                                    rotation, self.filter.ekf.state[3:6], self.gravity, source)
+            # as robot_localization: the orientation and the rates are gated apart, each by its threshold
+            for part, members, threshold in (("_pose", slice(3, 6), sensor.pose_rejection),
+                                             ("_twist", slice(9, 15), sensor.twist_rejection)):
+                update = np.zeros_like(whole.update)
+                update[members] = whole.update[members]
+                if update.any():
+                    yield replace(whole, update=update, source=source + part, rejection_threshold=threshold)
             return
         if sensor.kind in ("odom", "pose") and sensor.mask[:6].any():
             pose = message.pose

@@ -32,15 +32,97 @@ from dron_path.ros.mission_bench import ClockSpan, _master_up, free_port, proces
 # the node killed in each case ("none": the mission without a fault, the reference)
 CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
          "points_acomulador", "pybullet_bridge", "optimizer")
+# bad data published beside the real sensors' for a few seconds (a second publisher on their topics)
+BAD_DATA = ("bad_navdata", "bad_imu", "bad_landmarks", "spoofed_landmark", "bad_stamps")
 # what a case must end in to have survived: the bridge's death ends the mission, with its reason
 EXPECTED_END = {"pybullet_bridge": "stopped: simulated time stood still"}
 
 
+class Injector:
+    """Publishes bad data on the sensors' topics: bursts of NaN, Inf and absurd values, stamps from
+    the future and from long ago, a landmark 2 m from where the drone is."""
+
+    def __init__(self):
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import Imu
+
+        from dron_path.msg import Navdata
+
+        self.Navdata, self.Imu, self.Odometry = Navdata, Imu, Odometry
+        self.latest = {}
+        for topic, kind in (("/ardrone/navdata", Navdata), ("/ardrone/imu", Imu), ("/ground_truth/state", Odometry)):
+            rospy.Subscriber(topic, kind, lambda message, topic=topic: self.latest.__setitem__(topic, message),
+                             queue_size=1)
+        self.publishers = {topic: rospy.Publisher(topic, kind, queue_size=10) for topic, kind in
+                           (("/ardrone/navdata", Navdata), ("/ardrone/imu", Imu), ("/landmark_odom", Odometry))}
+
+    def run(self, case, seconds=3.0, rate=50.0):
+        """``case`` for ``seconds`` of wall time."""
+        time.sleep(0.5)  # the subscribers connect to this second publisher
+        end = time.monotonic() + seconds
+        count = 0
+        while time.monotonic() < end and not rospy.is_shutdown():
+            getattr(self, case)(count)
+            count += 1
+            time.sleep(1.0 / rate)
+
+    def bad_navdata(self, count):
+        message = self.Navdata(state=3, batteryPercent=80.0)
+        message.header.stamp = rospy.Time.now()
+        nan, inf = float("nan"), float("inf")
+        message.vx, message.vy, message.vz = [(nan, 0.0, 0.0), (1e6, -1e6, 0.0), (0.0, inf, 0.0)][count % 3]
+        message.rotX, message.rotY, message.rotZ = [(0.0, 0.0, nan), (500.0, 0.0, 0.0), (0.0, 0.0, 1e5)][count % 3]
+        message.altd = [10 ** 9, 0, 500][count % 3]
+        self.publishers["/ardrone/navdata"].publish(message)
+
+    def bad_imu(self, count):
+        message = self.Imu()
+        message.header.stamp, message.header.frame_id = rospy.Time.now(), "ardrone_base_link"
+        nan, inf = float("nan"), float("inf")
+        o = message.orientation
+        o.x, o.y, o.z, o.w = [(nan, 0.0, 0.0, 1.0), (0.0, 0.0, 0.7071, 0.7071), (0.0, 0.0, 0.0, 0.0)][count % 3]
+        w = message.angular_velocity
+        w.x, w.y, w.z = [(inf, 0.0, 0.0), (0.0, 0.0, 1e6), (0.0, nan, 0.0)][count % 3]
+        message.orientation_covariance = [1e-5, 0, 0, 0, 1e-5, 0, 0, 0, 1e-5]
+        message.angular_velocity_covariance = [1e-5, 0, 0, 0, 1e-5, 0, 0, 0, 1e-5]
+        self.publishers["/ardrone/imu"].publish(message)
+
+    def _landmark(self, position):
+        message = self.Odometry()
+        message.header.stamp, message.header.frame_id = rospy.Time.now(), "world"
+        message.child_frame_id = "ardrone_base_link"
+        p = message.pose.pose.position
+        p.x, p.y, p.z = position
+        message.pose.pose.orientation.w = 1.0
+        message.pose.covariance = [1e-4 if i in (0, 7, 14) else 0.0 for i in range(36)]
+        self.publishers["/landmark_odom"].publish(message)
+
+    def bad_landmarks(self, count):
+        nan = float("nan")
+        self._landmark([(nan, 1.0, 1.0), (1e9, -1e9, 1.0), (2.0, float("inf"), nan)][count % 3])
+
+    def spoofed_landmark(self, _count):
+        truth = self.latest.get("/ground_truth/state")
+        if truth is not None:
+            p = truth.pose.pose.position
+            self._landmark((p.x + 2.0, p.y, p.z))  # a code whose payload lies by 2 m
+
+    def bad_stamps(self, count):
+        for topic in ("/ardrone/navdata", "/ardrone/imu"):
+            message = self.latest.get(topic)
+            if message is not None:
+                now = rospy.get_time()  # 10 s ahead, or 20 s ago (the mission's first seconds)
+                message.header.stamp = rospy.Time.from_sec(now + 10.0 if count % 2 else max(0.001, now - 20.0))
+                self.publishers[topic].publish(message)
+
+
 def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
-    """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``.
-    Returns (launch log text, wall seconds, simulated time of the kill or None).  Runs in a fresh
-    interpreter: rospy joins one master per process, and each mission has its own."""
-    with multiprocessing.get_context("spawn").Pool(1) as pool:
+    """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``
+    (or, for a case of BAD_DATA, the Injector publishes it then).
+    Returns (launch log text, wall seconds, simulated time of the kill or None).  Runs in a child
+    process: rospy joins one master per process, and each mission has its own (forked: this
+    process never starts rospy, and has no threads)."""
+    with multiprocessing.get_context("fork").Pool(1) as pool:
         return pool.apply(_fly, (extra_args, str(results), kill, at, timeout, record))
 
 
@@ -57,13 +139,18 @@ def _fly(extra_args, results, kill, at, timeout, record):
     log = Path(results) / "launch.log"
     Path(results).mkdir(parents=True, exist_ok=True)
     reader = subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
-    clock, killed_at = None, None
+    clock, killed_at, injector = None, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and _master_up(port):
                 rospy.init_node("fault_bench", anonymous=True, disable_signals=True)
                 clock = ClockSpan()
-            if kill and killed_at is None and clock is not None and clock.last is not None and clock.last >= at:
+                injector = Injector() if kill in BAD_DATA else None
+            due = killed_at is None and clock is not None and clock.last is not None and clock.last >= at
+            if due and injector is not None:
+                killed_at = clock.last
+                injector.run(kill)
+            elif due and kill and kill not in BAD_DATA:
                 victims = [pid for pid in process_tree(launch.pid) if process_name(pid) == kill]
                 for pid in victims:
                     os.kill(pid, signal.SIGKILL)
@@ -128,7 +215,7 @@ def what_happened(log, kill):
 def run_case(case, at, out, timeout):
     """One row of the table (a dict)."""
     results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
-    kill = None if case == "none" else case
+    kill = None if case == "none" else case  # a node to kill, or a BAD_DATA case to inject
     log, wall, killed_at = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
     summary = summary_of(results)
     happened = what_happened(log, kill)
@@ -150,7 +237,8 @@ def run_case(case, at, out, timeout):
     expected = EXPECTED_END.get(case)
     reached = float(summary.get("coverage") or 0.0) >= 0.2 - 1e-9
     survived = ended.startswith(expected) if expected else (ended == "done" and reached)
-    return {"fault": "kill -9 " + case if kill else "none", "at_sim_s": "-" if killed_at is None else f"{killed_at:.1f}",
+    fault = "none" if not kill else (case.replace("_", " ") if case in BAD_DATA else "kill -9 " + case)
+    return {"fault": fault, "at_sim_s": "-" if killed_at is None else f"{killed_at:.1f}",
             "what_happened": happened, "ended": ended, "survived": "yes" if survived else "no",
             "record_intact": intact, "coverage": summary.get("coverage", ""), "cycles": summary.get("cycles", ""),
             "failed_goals": summary.get("failed_goals", ""),
@@ -159,23 +247,47 @@ def run_case(case, at, out, timeout):
             "wall_s": f"{wall:.0f}", "folder": str(results)}
 
 
+def judge_estimates(rows):
+    """With the fault-free run in the table, a bad-data case survives only if its estimate's largest
+    error stays within twice that run's (or 0.1 m above it, whichever is more)."""
+    reference = next((row for row in rows if row["fault"] == "none"), None)
+    if reference is None:
+        return
+    limit = None
+    try:
+        worst = float(reference["estimate_error_m"].split("/")[2])
+        limit = max(2 * worst, worst + 0.1)
+    except (ValueError, IndexError):
+        return
+    for row in rows:
+        if row["fault"].replace(" ", "_") in BAD_DATA:
+            try:
+                error = float(row["estimate_error_m"].split("/")[2])
+            except (ValueError, IndexError):
+                error = float("inf")
+            if error > limit:
+                row["survived"] = f"no (estimate off {error:.2f} m, limit {limit:.2f})"
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
+    parser.add_argument("--cases", default=",".join(CASES + BAD_DATA),
+                        help=f"comma-separated, of {', '.join(CASES + BAD_DATA)}")
     parser.add_argument("--at", type=float, default=30.0, help="simulated second of the fault")
     parser.add_argument("--out", default="results/bench", help="folder for fault_bench.csv and the runs")
     parser.add_argument("--timeout", type=float, default=600.0, help="wall seconds per mission before it is stopped")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     cases = [case for case in args.cases.split(",") if case]
-    unknown = [case for case in cases if case not in CASES]
+    unknown = [case for case in cases if case not in CASES + BAD_DATA]
     if unknown:
-        parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES)}")
+        parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES + BAD_DATA)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for case in cases:
         rows.append(run_case(case, args.at, out, args.timeout))
-        print(f"fault bench: {rows[-1]['fault']}: {rows[-1]['ended']}", flush=True)
+        print(f"fault bench: {rows[-1]}", flush=True)
+    judge_estimates(rows)
     with open(out / "fault_bench.csv", "w", newline="") as stream:
         writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
         writer.writeheader()

@@ -213,7 +213,6 @@ class Optimizer:
             self.log.sim_start = rospy.get_time()
         self.log.wall_start = time.monotonic()
         self.watch.start_clock_watch()
-        self.log.ended = "stopped"
         try:
             self._take_off()
             while not rospy.is_shutdown() and not self.mission.done(self.target, self.max_cycles):
@@ -227,6 +226,8 @@ class Optimizer:
         finally:  # also when the mission is stopped (Ctrl-C) or fails: the record is written
             if self.stop_reason:
                 self.log.ended = f"stopped: {self.stop_reason}"
+            elif self.log.ended == "interrupted":  # Ctrl-C, or ROS shut down under the mission
+                self.log.ended = "stopped"
             self.finish()
 
     def _clock_stopped(self, reason):

@@ -2,7 +2,8 @@
 
 Parameters: ~frame_id (odom), ~child_frame_id (ardrone_base_link), ~noise/{velocity, altitude,
 attitude, yaw} (standard deviations behind the published covariances; config/odometry.yaml).
-A navdata message with NaN or an old stamp is dropped with a throttled warning and changes nothing.
+A navdata message with NaN, values no AR.Drone reports, an old stamp or one from the future is
+dropped with a throttled warning and changes nothing.
 """
 import rospy
 from nav_msgs.msg import Odometry
@@ -27,7 +28,8 @@ class SimuladorOdometry:
     def on_navdata(self, navdata):
         try:
             estimate = self.dead_reckoning.update(navdata.header.stamp.to_sec(), navdata.vx, navdata.vy, navdata.vz,
-                                                  (navdata.rotX, navdata.rotY, navdata.rotZ), navdata.altd)
+                                                  (navdata.rotX, navdata.rotY, navdata.rotZ), navdata.altd,
+                                                  now=rospy.get_time())
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"simulador_odometry: dropped: {error}")
             return

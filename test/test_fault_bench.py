@@ -1,0 +1,38 @@
+"""Three of the fault benchmark's cases on the real mission.launch (the rest run in make bench): a
+killed EKF comes back where the drone is, the simulator's death ends the mission with its reason,
+a killed optimizer's record is resumed.  Each ends in a defined state with its record intact."""
+import shutil
+
+import pytest
+
+pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
+
+from dron_path.mission.log import read_record  # noqa: E402
+from dron_path.ros.fault_bench import run_case  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def needs_roslaunch():
+    if shutil.which("roslaunch") is None:
+        pytest.skip("no roslaunch")
+
+
+def test_a_killed_ekf_respawns_placed_at_the_last_estimate(tmp_path):
+    row = run_case("ekf_localization", at=25.0, out=tmp_path, timeout=400)
+    assert row["survived"] == "yes" and row["record_intact"].startswith("yes"), row
+    assert "respawned" in row["what_happened"] and "EKF placed at the last estimate" in row["what_happened"], row
+
+
+def test_the_simulators_death_ends_the_mission_with_its_reason(tmp_path):
+    row = run_case("pybullet_bridge", at=25.0, out=tmp_path, timeout=400)
+    assert row["ended"].startswith("stopped: simulated time stood still"), row
+    assert row["record_intact"] == "yes", row
+
+
+def test_a_killed_optimizers_mission_is_resumed_from_its_record(tmp_path):
+    row = run_case("optimizer", at=25.0, out=tmp_path, timeout=400)
+    assert row["survived"] == "yes" and row["record_intact"].startswith("yes"), row
+    assert "(interrupted); resumed" in row["what_happened"], row  # the killed run's summary says so
+    cycles = read_record(row["folder"]).cycles
+    assert [c.cycle for c in cycles] == list(range(1, len(cycles) + 1))
+    assert cycles[-1].coverage >= 0.2
