@@ -239,7 +239,7 @@ class Optimizer:
     def finish(self):
         """Log the summary and write the mission's record."""
         summary = self.log.summary()
-        rospy.loginfo("optimizer: %s", ", ".join(f"{k} {v}" for k, v in summary.items()))
+        rospy.loginfo("optimizer: %s, %s", summary.pop("ended"), ", ".join(f"{k} {v}" for k, v in summary.items()))
         if self.results_dir:
             rospy.loginfo("optimizer: results in %s", self.log.write(Path(self.results_dir)))
 
