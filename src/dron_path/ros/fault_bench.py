@@ -27,7 +27,15 @@ from pathlib import Path
 import rospy
 
 from dron_path.mission.log import MissionRecordError, read_record
-from dron_path.ros.mission_bench import ClockSpan, _master_up, free_port, process_name, process_tree
+from dron_path.ros.mission_bench import (
+    ClockSpan,
+    _master_up,
+    free_port,
+    process_name,
+    process_tree,
+    start_launch,
+    stop_launch,
+)
 
 # the node killed in each case ("none": the mission without a fault, the reference)
 CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
@@ -128,17 +136,11 @@ def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
 
 def _fly(extra_args, results, kill, at, timeout, record):
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
-    command = ["roslaunch", "-p", str(port), "dron_path", "mission.launch", "method:=setcover", "map:=square",
-               "target:=0.2", "real_time_factor:=0", f"record:={str(record).lower()}", f"results_dir:={results}",
-               *extra_args]
     began = time.monotonic()
-    launch = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              start_new_session=True)
-    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
     log = Path(results) / "launch.log"
     Path(results).mkdir(parents=True, exist_ok=True)
-    reader = subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
+    launch, reader = start_launch(port, ["method:=setcover", "map:=square", "target:=0.2", "real_time_factor:=0",
+                                         f"record:={str(record).lower()}", f"results_dir:={results}", *extra_args], log)
     clock, killed_at, injector = None, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
@@ -157,13 +159,7 @@ def _fly(extra_args, results, kill, at, timeout, record):
                 killed_at = clock.last if victims else None
             time.sleep(0.2)
     finally:
-        if launch.poll() is None:
-            os.killpg(launch.pid, signal.SIGINT)
-            try:
-                launch.wait(30)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-        reader.wait(10)
+        stop_launch(launch, reader)
     return log.read_text(errors="replace"), time.monotonic() - began, killed_at
 
 

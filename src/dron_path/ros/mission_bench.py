@@ -89,20 +89,38 @@ class ClockSpan:
         return 0.0 if self.first is None else self.last - self.first
 
 
+def start_launch(port, arguments, log):
+    """roslaunch dron_path mission.launch ``arguments`` on its own master at ``port`` (loopback), its
+    output copied to ``log``; this process's ROS environment points at that master too.
+    Returns (launch, the copier); stop them with ``stop_launch``."""
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
+    launch = subprocess.Popen(["roslaunch", "-p", str(port), "dron_path", "mission.launch", *arguments], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
+    return launch, subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
+
+
+def stop_launch(launch, copier):
+    """Ctrl-C the launch if it still runs (SIGKILL to its process group after 30 s), then its copier."""
+    if launch.poll() is None:
+        os.killpg(launch.pid, signal.SIGINT)
+        try:
+            launch.wait(30)
+        except subprocess.TimeoutExpired:
+            os.killpg(launch.pid, signal.SIGKILL)
+    copier.wait(10)
+
+
 def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     """Fly one mission; returns (rows: name, cpu_s, cpu_per_sim_s; sim seconds; wall seconds; ended)."""
     port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
     results = Path(tempfile.mkdtemp(prefix="mission_bench_"))
-    command = ["roslaunch", "-p", str(port), "dron_path", "mission.launch", f"method:={method}", f"map:={map_name}",
-               f"target:={target}", "real_time_factor:=0", f"record:={str(record).lower()}", f"results_dir:={results}"]
     began = time.monotonic()
-    launch = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              start_new_session=True)
-    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
-    cpu, names, clock = {}, {}, None
     log = results / "launch.log"
-    reader = subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
+    launch, reader = start_launch(port, [f"method:={method}", f"map:={map_name}", f"target:={target}",
+                                         "real_time_factor:=0", f"record:={str(record).lower()}",
+                                         f"results_dir:={results}"], log)
+    cpu, names, clock = {}, {}, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and _master_up(port):
@@ -116,13 +134,7 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
             time.sleep(period)
         ended = "done" if launch.poll() is not None else "timed out"
     finally:
-        if launch.poll() is None:
-            os.killpg(launch.pid, signal.SIGINT)
-            try:
-                launch.wait(30)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-        reader.wait(10)
+        stop_launch(launch, reader)
         if clock is not None:
             rospy.signal_shutdown("mission over")
     wall = time.monotonic() - began
