@@ -152,6 +152,21 @@ class ServerWaypointTest(unittest.TestCase):
         finally:
             self.relay.silent = False
 
+    def test_a_goal_right_after_a_gap_waits_for_the_estimate(self):
+        # odometry silent for 1 s, then a goal, then the odometry back 0.1 s later: the goal is
+        # flown (the silence counts from the goal's start), not aborted as odometry_silent at once
+        self.hover_at((2.0, 2.0, 1.0, 0.0))
+        self.relay.silent = True
+        try:
+            rospy.sleep(1.0)
+            self.client.send_goal(goal((2.5, 2.0, 1.0, 0.0)))
+            rospy.sleep(0.1)
+        finally:
+            self.relay.silent = False
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(60)))
+        self.assertEqual(self.outcome(self.client.get_state(), self.client.get_result(),
+                                      self.client.get_goal_status_text()), GoalOutcome.SUCCEEDED)
+
     def test_a_flood_of_goals_ends_every_one_and_the_drone_stays_in_bounds(self):
         # goals at 100 Hz from a low-level client, a fifth of them with an empty transform list or
         # a frame tf does not know: every one ends in a terminal state with its reason, the server

@@ -101,13 +101,21 @@ def start_launch(port, arguments, log):
 
 
 def stop_launch(launch, copier):
-    """Ctrl-C the launch if it still runs (SIGKILL to its process group after 30 s), then its copier."""
+    """Ctrl-C the launch if it still runs (SIGKILL to its process group after 30 s), then SIGKILL
+    whatever it started that outlived it (a master left behind by a launch that died starting),
+    then its copier."""
+    started = process_tree(launch.pid)[1:]
     if launch.poll() is None:
         os.killpg(launch.pid, signal.SIGINT)
         try:
             launch.wait(30)
         except subprocess.TimeoutExpired:
             os.killpg(launch.pid, signal.SIGKILL)
+    for pid in started:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
     copier.wait(10)
 
 

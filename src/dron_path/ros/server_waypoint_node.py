@@ -168,6 +168,12 @@ class ServerWaypoint:
         velocity = np.array([c * v.x - s * v.y, s * v.x + c * v.y, v.z])
         return pose, velocity, odometry.header.stamp.to_sec()
 
+    def silent_for(self, since):
+        """[s] how long the odometry has been silent, counted from ``since`` at the earliest: a goal
+        that starts right after a gap waits up to odometry_timeout for a fresh estimate."""
+        stamp = -np.inf if self.odometry is None else self.odometry.header.stamp.to_sec()
+        return rospy.get_time() - max(stamp, since)
+
     # --- execution -----------------------------------------------------------------------------
     def _finish(self, outcome, reason):
         self.controller.hover()
@@ -197,6 +203,7 @@ class ServerWaypoint:
                             stop=self.server.is_preempt_requested):
                 self._finish(GoalOutcome.TAKEOFF_FAILED, f"the drone did not take off within {self.takeoff_timeout:g} s")
                 return
+        started = rospy.get_time()
         follower = WaypointFollower(self.gains, self.tolerances, self.stage)
         feedback = MultiDofFollowJointTrajectoryFeedback(joint_names=list(goal.trajectory.joint_names))
         rate = rospy.Rate(self.rate)
@@ -211,8 +218,12 @@ class ServerWaypoint:
                     return
                 state = self.current()
                 if state is None:
-                    self._finish(GoalOutcome.ODOMETRY_SILENT, f"no odometry for {self.odometry_timeout:g} s; hovering")
-                    return
+                    if self.silent_for(started) > self.odometry_timeout:
+                        self._finish(GoalOutcome.ODOMETRY_SILENT, f"no odometry for {self.odometry_timeout:g} s; hovering")
+                        return
+                    self.controller.hover()  # stale, but not for odometry_timeout within this goal yet
+                    rate.sleep()
+                    continue
                 pose, velocity, stamp = state
                 control = follower.update(pose, velocity, stamp)
                 self.controller.set_command(control.roll, control.pitch, control.yaw_velocity, control.z_velocity)
