@@ -4,16 +4,28 @@ import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
 
+def suites(path):
+    root = ElementTree.parse(path).getroot()
+    return [root] if root.tag == "testsuite" else root.findall("testsuite")
+
+
 def main(folder):
     totals = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
-    # pytest's file, and rostest's one per .test file (its rosunit-*.xml repeat the same cases)
-    files = sorted(Path(folder).glob("pytest.xml")) + sorted(Path(folder).rglob("rostest-*.xml"))
+    # pytest's file and each rostest test node's cases (rosunit-*.xml); a .test file's own
+    # rostest-*.xml holds one case for the whole launch (passed even when a case inside failed),
+    # counted only when the launch itself failed (a test node that crashed or never reported)
+    files = sorted(Path(folder).glob("pytest.xml")) + sorted(Path(folder).rglob("rosunit-*.xml"))
     for path in files:
-        root = ElementTree.parse(path).getroot()
-        suites = [root] if root.tag == "testsuite" else root.findall("testsuite")
-        for suite in suites:
+        for suite in suites(path):
             for key in totals:
                 totals[key] += int(suite.get(key, 0) or 0)
+    launches = sorted(Path(folder).rglob("rostest-*.xml"))
+    for path in launches:
+        for suite in suites(path):
+            broken = int(suite.get("failures", 0) or 0) + int(suite.get("errors", 0) or 0)
+            totals["tests"] += broken
+            totals["errors"] += broken
+    files += launches
     failed = totals["failures"] + totals["errors"]
     passed = totals["tests"] - failed - totals["skipped"]
     print(f"tests: {passed} passed, {failed} failed, {totals['skipped']} skipped")
