@@ -246,16 +246,15 @@ class EkfLocalization:
         quaternion = np.array([q.x, q.y, q.z, q.w])
         if not np.all(np.isfinite(quaternion)) or abs(np.linalg.norm(quaternion) - 1.0) > 1e-3:
             raise ValueError(f"orientation is not a unit quaternion: {quaternion.round(4).tolist()}")
-        position = rotation @ np.array([p.x, p.y, p.z]) + translation
-        attitude = (Rotation.from_matrix(rotation) * Rotation.from_quat(quaternion)).as_euler("xyz")
-        covariance = np.reshape(np.asarray(message.pose.covariance, dtype=float), (6, 6))
-        turn = np.kron(np.eye(2), rotation)
+        placed = pose_measurement(stamp.to_sec(), (p.x, p.y, p.z), quaternion, message.pose.covariance,
+                                  np.arange(STATE_SIZE) < 6, rotation, translation, "set_pose")
+        pose = placed.values[:6]
         with self.lock:
-            self.filter.set_pose(stamp.to_sec(), np.concatenate([position, attitude]), turn @ covariance @ turn.T)
+            self.filter.set_pose(placed.time, pose, placed.covariance[:6, :6])
             for sensor in self.sensors:
                 sensor.first_pose = sensor.previous_pose = None
             self.last_published = -float("inf")
-        rospy.loginfo("ekf_localization: set_pose to %s in %s", np.round(np.concatenate([position, attitude]), 3).tolist(),
+        rospy.loginfo("ekf_localization: set_pose to %s in %s", np.round(pose, 3).tolist(),
                       self.world_frame)
 
     # --- the cycle -----------------------------------------------------------------------------

@@ -249,7 +249,6 @@ def judge_estimates(rows):
     reference = next((row for row in rows if row["fault"] == "none"), None)
     if reference is None:
         return
-    limit = None
     try:
         worst = float(reference["estimate_error_m"].split("/")[2])
         limit = max(2 * worst, worst + 0.1)

@@ -11,6 +11,7 @@ about a millimetre.  Colours match the pybullet scene of ``dron_path.sim.simulat
 
 import cv2
 import numpy as np
+from scipy.spatial import ConvexHull  # 2-D vertices come counter-clockwise
 
 from dron_path.world.qr_images import qr_modules
 
@@ -20,23 +21,6 @@ SKY_GREY = 40
 TEXELS_PER_MODULE = 4
 MAX_TEXELS = 64_000_000  # beyond this the floor texture gets coarser rather than larger
 WARP_MARGIN = 0.02  # [m] a wall this close to the view's floor shadow sends the frame to the ray caster
-
-
-def _convex_hull(points):
-    """The convex hull (K, 2), counter-clockwise, of a few points (Andrew's monotone chain)."""
-    points = sorted(map(tuple, np.asarray(points, float)))
-
-    def half(sequence):
-        chain = []
-        for p in sequence:
-            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1])
-                                       - (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])) <= 0:
-                chain.pop()
-            chain.append(p)
-        return chain
-
-    lower, upper = half(points), half(reversed(points))
-    return np.array(lower[:-1] + upper[:-1])
 
 
 def _walls_meet_polygon(starts, directions, polygon):
@@ -317,7 +301,7 @@ class PlanarScene:
         shadow = np.column_stack([eye[:2, None], footprint]).T
         centre = shadow.mean(axis=0)
         shadow = centre + (shadow - centre) * 1.01 + WARP_MARGIN * np.sign(shadow - centre)
-        if _walls_meet_polygon(self.wall_start, self.wall_dir, _convex_hull(shadow)):
+        if _walls_meet_polygon(self.wall_start, self.wall_dir, shadow[ConvexHull(shadow).vertices]):
             return None
         return self._warp_floor(camera, eye, to_world)
 

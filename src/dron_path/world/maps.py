@@ -16,6 +16,7 @@ import yaml
 from dron_path.resources import config_path
 from dron_path.world import cloud_io
 from dron_path.world.qr_markers import marker_layout
+from dron_path.world.room import crossing_walls
 
 PACKAGE_MAPS = config_path("maps")
 _CORNER_RULES = {"both": (True, True), "start": (True, False), "end": (False, True), "none": (False, False)}
@@ -149,7 +150,7 @@ def _check_loop(path, walls):
                            "the one before ends (a room with a pillar or a partition is not supported)")
     if len(walls) < 3:
         raise MapFileError(f"{path}: {len(walls)} walls cannot close a room (a loop needs at least 3)")
-    crossing = _crossing_walls(starts, ends)
+    crossing = crossing_walls(starts, ends)
     if crossing:
         raise MapFileError(f"{path}: walls[{crossing[0]}] and walls[{crossing[1]}] cross: the loop must not cross itself")
     twice_area = np.sum(starts[:, 0] * ends[:, 1] - ends[:, 0] * starts[:, 1])
@@ -157,35 +158,6 @@ def _check_loop(path, walls):
         raise MapFileError(f"{path}: the walls run clockwise: the room must lie on the left of each from -> to "
                            "(list them in the opposite order, from and to swapped)")
 
-
-def _crossing_walls(starts, ends):
-    """The first pair (i, j) of walls that touch or cross other than at the end they share with
-    their neighbour in the loop; None when there is none."""
-    n = len(starts)
-    d = ends - starts
-    r = starts[None, :, :] - starts[:, None, :]          # from wall i's start to wall j's start
-
-    def cross(a, b):
-        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-    denominator = cross(d[:, None, :], d[None, :, :])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = cross(r, d[None, :, :]) / denominator        # along wall i
-        u = cross(r, d[:, None, :]) / denominator        # along wall j
-    eps = 1e-9
-    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
-    # collinear walls that overlap
-    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
-    length2 = np.sum(d * d, axis=1)[:, None]
-    along_start = np.einsum("ijk,ik->ij", r, d) / length2
-    along_end = np.einsum("ijk,ik->ij", r + d[None, :, :], d) / length2
-    overlap = collinear & (np.maximum(along_start, along_end) > eps) & (np.minimum(along_start, along_end) < 1 - eps)
-    index = np.arange(n)
-    neighbours = (np.abs(index[:, None] - index[None, :]) == 1) | (np.abs(index[:, None] - index[None, :]) == n - 1)
-    # neighbours share one end: only an overlap along their length counts
-    bad = np.triu((meets & ~neighbours) | overlap, k=1)
-    pairs = np.argwhere(bad)
-    return tuple(int(k) for k in pairs[0]) if len(pairs) else None
 
 
 def _corner_normal(walls, vertex, own_normal):

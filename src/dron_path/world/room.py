@@ -1,4 +1,4 @@
-"""Plan-view geometry of a room's walls: its polygon and the distance to its walls."""
+"""Plan-view geometry of a room's walls: its polygon, the distance to its walls, whether they cross."""
 
 import numpy as np
 from matplotlib.path import Path as Polygon
@@ -35,3 +35,33 @@ def inside_room(xy, walls, clearance=0.0):
     if clearance > 0:
         inside &= wall_distance(xy, list(walls)) >= clearance
     return inside
+
+
+def crossing_walls(starts, ends):
+    """The first pair (i, j) of walls that touch or cross other than at the end they share with
+    their neighbour in the loop; None when there is none."""
+    n = len(starts)
+    d = ends - starts
+    r = starts[None, :, :] - starts[:, None, :]          # from wall i's start to wall j's start
+
+    def cross(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    denominator = cross(d[:, None, :], d[None, :, :])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(r, d[None, :, :]) / denominator        # along wall i
+        u = cross(r, d[:, None, :]) / denominator        # along wall j
+    eps = 1e-9
+    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
+    # collinear walls that overlap
+    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
+    length2 = np.sum(d * d, axis=1)[:, None]
+    along_start = np.einsum("ijk,ik->ij", r, d) / length2
+    along_end = np.einsum("ijk,ik->ij", r + d[None, :, :], d) / length2
+    overlap = collinear & (np.maximum(along_start, along_end) > eps) & (np.minimum(along_start, along_end) < 1 - eps)
+    index = np.arange(n)
+    neighbours = (np.abs(index[:, None] - index[None, :]) == 1) | (np.abs(index[:, None] - index[None, :]) == n - 1)
+    # neighbours share one end: only an overlap along their length counts
+    bad = np.triu((meets & ~neighbours) | overlap, k=1)
+    pairs = np.argwhere(bad)
+    return tuple(int(k) for k in pairs[0]) if len(pairs) else None
