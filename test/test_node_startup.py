@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+import rosgraph
 
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 DEVEL_BIN = Path(__file__).resolve().parents[1] / "build" / "devel" / "lib" / "dron_path"
@@ -128,9 +129,17 @@ def test_a_frozen_estimate_does_not_freeze_the_simulation(master):
     """The bridge waits for odometry/filtered when it is max_lead behind, but gives up after lead_wait:
     an estimate stuck at 1 s lets simulated time go on (with a warning)."""
     env = dict(os.environ, ROS_MASTER_URI=master, PYTHONUNBUFFERED="1")
-    estimate = subprocess.Popen(["rostopic", "pub", "-r", "2", "/odometry/filtered", "nav_msgs/Odometry",
+    estimate = subprocess.Popen(["rostopic", "pub", "-l", "-r", "2", "/odometry/filtered", "nav_msgs/Odometry",
                                  "{header: {stamp: {secs: 1}, frame_id: world}}", "__name:=frozen_estimate"],
                                 env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # the bridge paces itself only once it has heard an estimate: start it when the estimate is on
+    # the master (latched, so the bridge gets it as it subscribes), or it may run 10 s before hearing it
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        publishers = rosgraph.Master("/frozen_estimate_probe", master_uri=master).getSystemState()[0]
+        if any(topic == "/odometry/filtered" and "/frozen_estimate" in nodes for topic, nodes in publishers):
+            break
+        time.sleep(0.1)
     bridge = subprocess.Popen([str(DEVEL_BIN / "pybullet_bridge"), "_real_time_factor:=0", "_report_period:=5.0",
                                "__name:=pybullet_bridge_paced"], env=env, stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, text=True)
