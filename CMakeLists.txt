@@ -18,7 +18,7 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES Navdata.msg)
-add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetPose.srv SetSeen.srv)
+add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetBattery.srv SetPose.srv SetSeen.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 
@@ -39,6 +39,7 @@ catkin_install_python(PROGRAMS
   nodes/simulador_odometry
   nodes/qr_marker
   nodes/world_to_odom
+  nodes/flight_guard
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
@@ -71,4 +72,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ekf_set_pose.test)
   add_rostest(test/visp_auto_tracker.test)
   add_rostest(test/simulador_odometry.test)
+  add_rostest(test/flight_guard.test)
 endif()

@@ -35,7 +35,10 @@ firmware:                  # the on-board loop's first-order response (tum_ardro
   takeoff_altitude: 1.0    # [m] where takeoff ends and hover begins
   takeoff_speed: 0.7       # [m/s]
   landing_speed: 0.5       # [m/s]
-  command_timeout: 0.5     # [s] no /cmd_vel for this long while flying means hover
+  command_timeout: 0.5     # [s] the firmware's watchdog: no command for this long while flying means hover. As
+                           # ardrone_autonomy, the bridge resends the last /cmd_vel at every step while the link
+                           # is up (a dead commander leaves the drone flying it: flight_guard hovers it), so this
+                           # fires only when the link drops (the bridge's ~drop_link)
 battery:
   drain: false             # the thesis's missions outlast a battery (Powell on the square: 35 min of flight)
   start_percent: 100.0

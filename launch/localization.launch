@@ -28,6 +28,7 @@
   </node>
   <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(find dron_path)/config/qr_marker.yaml" />
+    <param name="map" value="$(arg map)" />
   </node>
   <!-- a restarted EKF starts at odom's origin: the optimizer places it at the last estimate (set_pose) -->
   <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true" respawn="true" respawn_delay="1">

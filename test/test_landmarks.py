@@ -3,7 +3,15 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from dron_path.localization.landmarks import OBJECT_IN_WORLD, attitude_from_code, base_position, position_variance
+from dron_path.localization.landmarks import (
+    OBJECT_IN_WORLD,
+    MapCodes,
+    attitude_from_code,
+    base_position,
+    position_variance,
+)
+from dron_path.world.maps import load_map
+from dron_path.world.qr_markers import parse_payload
 
 MOUNT_ROTATION = Rotation.from_euler("xyz", [np.pi, 0.0, np.pi / 2]).as_matrix()  # ardrone_base_bottomcam
 MOUNT_TRANSLATION = np.array([0.0, -0.02, 0.0])
@@ -32,3 +40,16 @@ def test_position_and_attitude_are_recovered(rpy):
 def test_variance_grows_with_distance():
     assert position_variance(2.0) == pytest.approx(4 * position_variance(1.0))
     assert position_variance(0.0) > 0
+
+
+def test_a_payload_must_name_one_of_the_maps_codes():
+    square = load_map("square")
+    codes = MapCodes([marker.position for marker in square.qr_markers], 0.05, square.name)
+    for marker in square.qr_markers:
+        codes.check(parse_payload(marker.payload))  # every printed payload of the map passes
+    first = np.array(square.qr_markers[0].position, float)
+    codes.check(first + [0.03, -0.03, 0.0])  # within the tolerance: rounding, a hand-made map
+    with pytest.raises(ValueError, match="map square has none"):
+        codes.check(first + [0.2, 0.0, 0.0])  # between the codes: a spoofed or foreign code
+    with pytest.raises(ValueError, match="has no codes"):
+        MapCodes([], 0.05, "bare").check(first)

@@ -42,7 +42,8 @@ def master():
     process.wait(10)
 
 
-MAP_NODES = ["pybullet_bridge", "points_acomulador", "optimizer", "server_waypoint", "world_to_odom"]
+MAP_NODES = ["pybullet_bridge", "points_acomulador", "optimizer", "server_waypoint", "world_to_odom", "qr_marker",
+             "flight_guard"]
 
 
 @pytest.mark.parametrize("node", MAP_NODES)
@@ -115,6 +116,8 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
     ("visp_auto_tracker", "_roi_margn:=1.0", "roi_margn (see config/visp_auto_tracker.yaml)"),
+    ("flight_guard", "_min_batery:=20", "flight_guard: unknown parameter(s) min_batery"),
+    ("flight_guard", "_foreign_commands:=shoot", "foreign_commands must be land or yield"),
 ])
 def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
     env = dict(os.environ, ROS_MASTER_URI=master)

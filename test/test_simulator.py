@@ -216,3 +216,24 @@ def test_bad_calibration_and_renderer_are_refused(tmp_path, square):
 def test_missing_map_is_a_clear_error():
     with pytest.raises(MapFileError, match="no_such_room"):
         load_map("no_such_room")
+
+
+def test_the_drivers_last_command_holds_until_the_link_drops(sim, square):
+    """As ardrone_autonomy: the last /cmd_vel is resent, so a silent commander leaves the drone flying
+    it (flight_guard's job); with the link down the firmware's watchdog hovers the drone."""
+    hovering(sim)
+    sim.driver_command = Command(forward=0.3)
+    fly(sim, 2.0)
+    assert sim.state == DroneState.FLYING and np.linalg.norm(sim.truth().velocity[:2]) > 0.3
+    sim.link_up = False
+    fly(sim, 4.0)
+    assert sim.state == DroneState.HOVERING and np.linalg.norm(sim.truth().velocity) < 0.05
+
+
+def test_hidden_codes_leave_a_bare_floor(sim, square):
+    hovering(sim)
+    assert pyzbar.decode(sim.render("bottom"))
+    sim.codes_hidden = True
+    assert not pyzbar.decode(sim.render("bottom"))
+    sim.codes_hidden = False
+    assert pyzbar.decode(sim.render("bottom"))

@@ -145,6 +145,28 @@ class TrackerTest(unittest.TestCase):
         self.assertEqual(payloads[0], "1.85,1.45,0.00")
         self.assertGreater(len(set(payloads)), 1, "the drone slid 0.6 m: another code took over")
 
+    def test_a_code_that_lies_about_its_place_gives_no_fix(self):
+        """qr_marker refuses a payload that names no code of the map (a spoofed landmark): the same
+        tracked pose with a true payload gives a fix, with one 0.2 m off the grid none."""
+        payload_pub = rospy.Publisher("/visp_auto_tracker/code_message", String, queue_size=1)
+        pose_pub = rospy.Publisher("/visp_auto_tracker/object_position", PoseStamped, queue_size=1)
+        rospy.sleep(1.0)  # the second publishers connect
+        true_payload = load_map("square").qr_markers[0].payload
+        x, y, z = (float(v) for v in true_payload.split(","))
+        for payload, fixes in ((true_payload, True), (f"{x + 0.2:.2f},{y:.2f},{z:.2f}", False)):
+            rospy.sleep(0.5)  # beyond max_message_age: no pose pairs with the payload before
+            stamp = rospy.Time.now()
+            imu = Imu()
+            imu.header.stamp, imu.orientation.w = stamp, 1.0
+            self.imu_pub.publish(imu)
+            code = PoseStamped()
+            code.header.stamp, code.header.frame_id = stamp, "ardrone_base_bottomcam"
+            code.pose.position.z, code.pose.orientation.x = 1.0, 1.0  # 1 m below the camera, face up
+            payload_pub.publish(String(data=payload))
+            pose_pub.publish(code)
+            fix = self.landmark.after(stamp, timeout=2.0)
+            self.assertEqual(fix is not None, fixes, payload)
+
     def test_no_code_in_view_means_detect_status_and_empty_message(self):
         stamp = self.show([2.5, 2.5, 0.03], 0.0)     # the camera almost on the floor: no whole code
         self.assertIn(self.status.after(stamp).data, (1, 3, 4))

@@ -32,3 +32,26 @@ def base_position(code_world, code_translation, mount_rotation, mount_translatio
 def position_variance(distance, sigma_at_1m=0.01):
     """Variance [m^2] of a landmark fix from a code ``distance`` [m] away: sigma grows with it."""
     return (sigma_at_1m * max(distance, 0.1)) ** 2
+
+
+class MapCodes:
+    """The floor codes a map lays out: a payload is believed only when it names one of them.
+
+    A second line behind the EKF's gate: a code whose payload lies about where it lies (a spoofed
+    landmark), or a code of another floor, is refused before it becomes a fix.  ``positions`` (N, 3)
+    [m] in world; ``tolerance`` [m] (payloads carry two decimals).
+    """
+
+    def __init__(self, positions, tolerance, map_name=""):
+        self.positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+        self.tolerance = float(tolerance)
+        self.map_name = map_name
+
+    def check(self, position):
+        """Raise ValueError naming the payload's position when no code of the map is within tolerance."""
+        if not len(self.positions):
+            raise ValueError(f"map {self.map_name} has no codes")
+        distance = np.linalg.norm(self.positions - np.asarray(position, float), axis=1)
+        if distance.min() > self.tolerance:
+            raise ValueError(f"a code says it lies at {np.round(position, 2).tolist()}, where map {self.map_name} has none "
+                             f"(the nearest is {distance.min():.2f} m away): refused")

@@ -3,10 +3,12 @@ at a fixed simulated time, and what the system did.
 
 Each case flies the same short mission (setcover to 20 % of the square, real_time_factor 0) and
 kills one node with SIGKILL once /clock passes ``--at`` simulated seconds; "optimizer + resume"
-then starts the mission again with ``resume:=<the first run's folder>``.  The table says, per
-fault, how the mission ended (summary.csv's ``ended``), whether it survived (reached its target,
-or ended in a defined state with its reason: the simulator's death), whether the record is intact
-(cycles.csv reads back and agrees with summary.csv; the bag reopens), the coverage and cycles, the
+then starts the mission again with ``resume:=<the first run's folder>``; the bad-data and drone
+cases (``INJECTED``) inject instead: bursts of bad sensor data, the link dropped for 2 s, the
+battery at 10 %, a second node flooding /cmd_vel at 1 kHz.  The table says, per fault, how the
+mission ended (summary.csv's ``ended``), whether it survived (reached its target, or ended in a
+defined state with its reason: the simulator's death, flight_guard's landing), whether the record
+is intact (cycles.csv reads back and agrees with summary.csv; the bag reopens), the coverage and cycles, the
 failed goals, and the estimate's error against the ground truth at the cycles' ends.
 
     rosrun dron_path fault_bench [--cases ekf_localization,pybullet_bridge] [--at 30] [--out results/bench]
@@ -25,6 +27,8 @@ import time
 from pathlib import Path
 
 import rospy
+from geometry_msgs.msg import Twist
+from std_srvs.srv import SetBool
 
 from dron_path.mission.log import MissionRecordError, read_record
 from dron_path.ros.mission_bench import (
@@ -36,14 +40,21 @@ from dron_path.ros.mission_bench import (
     start_launch,
     stop_launch,
 )
+from dron_path.srv import SetBattery
 
 # the node killed in each case ("none": the mission without a fault, the reference)
 CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
          "points_acomulador", "pybullet_bridge", "optimizer")
 # bad data published beside the real sensors' for a few seconds (a second publisher on their topics)
 BAD_DATA = ("bad_navdata", "bad_imu", "bad_landmarks", "spoofed_landmark", "bad_stamps")
-# what a case must end in to have survived: the bridge's death ends the mission, with its reason
-EXPECTED_END = {"pybullet_bridge": "stopped: simulated time stood still"}
+# the drone's faults: the bridge drops its link for 2 s or its battery to 10 %; a second node floods
+# /cmd_vel at 1 kHz for 3 s (flight_guard's failsafes, docs/design.md "Failsafes")
+DRONE_FAULTS = ("link_drop", "low_battery", "cmd_vel_flood")
+INJECTED = BAD_DATA + DRONE_FAULTS
+# what a case must end in to have survived: the bridge's death ends the mission, with its reason;
+# flight_guard lands a drone whose battery is low or whose /cmd_vel another node took
+EXPECTED_END = {"pybullet_bridge": "stopped: simulated time stood still",
+                "low_battery": "stopped: flight_guard: battery", "cmd_vel_flood": "stopped: flight_guard: /fault_bench"}
 
 
 class Injector:
@@ -63,9 +74,30 @@ class Injector:
                              queue_size=1)
         self.publishers = {topic: rospy.Publisher(topic, kind, queue_size=10) for topic, kind in
                            (("/ardrone/navdata", Navdata), ("/ardrone/imu", Imu), ("/landmark_odom", Odometry))}
+        self.publishers["/cmd_vel"] = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        self.flood = Twist()
+        self.flood.linear.x, self.flood.linear.y = 1.0, 0.5  # full tilt forward and left
+
+    def cmd_vel_flood(self, _count):
+        self.publishers["/cmd_vel"].publish(self.flood)
+
+    def link_drop(self, seconds=2.0):
+        drop = rospy.ServiceProxy("/pybullet_bridge/drop_link", SetBool)
+        drop.wait_for_service(timeout=10)
+        drop(True)
+        time.sleep(seconds)
+        drop(False)
+
+    def low_battery(self):
+        set_battery = rospy.ServiceProxy("/pybullet_bridge/set_battery", SetBattery)
+        set_battery.wait_for_service(timeout=10)
+        set_battery(10.0)
 
     def run(self, case, seconds=3.0, rate=50.0):
         """``case`` for ``seconds`` of wall time."""
+        if case in ("link_drop", "low_battery"):
+            return getattr(self, case)()
+        rate = 1000.0 if case == "cmd_vel_flood" else rate
         time.sleep(0.5)  # the subscribers connect to this second publisher
         end = time.monotonic() + seconds
         count = 0
@@ -126,7 +158,7 @@ class Injector:
 
 def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
     """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``
-    (or, for a case of BAD_DATA, the Injector publishes it then).
+    (or, for a case of INJECTED, the Injector injects it then).
     Returns (launch log text, wall seconds, simulated time of the kill or None).  Runs in a child
     process: rospy joins one master per process, and each mission has its own (forked: this
     process never starts rospy, and has no threads)."""
@@ -147,12 +179,12 @@ def _fly(extra_args, results, kill, at, timeout, record):
             if clock is None and _master_up(port):
                 rospy.init_node("fault_bench", anonymous=True, disable_signals=True)
                 clock = ClockSpan()
-                injector = Injector() if kill in BAD_DATA else None
+                injector = Injector() if kill in INJECTED else None
             due = killed_at is None and clock is not None and clock.last is not None and clock.last >= at
             if due and injector is not None:
                 killed_at = clock.last
                 injector.run(kill)
-            elif due and kill and kill not in BAD_DATA:
+            elif due and kill and kill not in INJECTED:
                 victims = [pid for pid in process_tree(launch.pid) if process_name(pid) == kill]
                 for pid in victims:
                     os.kill(pid, signal.SIGKILL)
@@ -203,6 +235,12 @@ def what_happened(log, kill):
         notes.append(f"optimizer waited x{waits}")
     if "restoring its copy" in log:
         notes.append("seen set restored")
+    guarded = []  # what flight_guard did, in order (its mode changes other than back to nominal)
+    for mode in re.findall(r"flight_guard: ([a-z_]+): ", log):
+        if mode not in guarded and mode != "reset":
+            guarded.append(mode)
+    if guarded:
+        notes.append("flight_guard " + ", ".join(guarded))
     if kill and f"[{kill}-" in log and "process has died" in log and not respawns and kill != "optimizer":
         notes.append("not respawned")
     return ", ".join(notes) or "-"
@@ -211,7 +249,7 @@ def what_happened(log, kill):
 def run_case(case, at, out, timeout):
     """One row of the table (a dict)."""
     results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
-    kill = None if case == "none" else case  # a node to kill, or a BAD_DATA case to inject
+    kill = None if case == "none" else case  # a node to kill, or a case to inject
     log, wall, killed_at = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
     summary = summary_of(results)
     happened = what_happened(log, kill)
@@ -233,7 +271,7 @@ def run_case(case, at, out, timeout):
     expected = EXPECTED_END.get(case)
     reached = float(summary.get("coverage") or 0.0) >= 0.2 - 1e-9
     survived = ended.startswith(expected) if expected else (ended == "done" and reached)
-    fault = "none" if not kill else (case.replace("_", " ") if case in BAD_DATA else "kill -9 " + case)
+    fault = "none" if not kill else (case.replace("_", " ") if case in INJECTED else "kill -9 " + case)
     return {"fault": fault, "at_sim_s": "-" if killed_at is None else f"{killed_at:.1f}",
             "what_happened": happened, "ended": ended, "survived": "yes" if survived else "no",
             "record_intact": intact, "coverage": summary.get("coverage", ""), "cycles": summary.get("cycles", ""),
@@ -266,16 +304,16 @@ def judge_estimates(rows):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--cases", default=",".join(CASES + BAD_DATA),
-                        help=f"comma-separated, of {', '.join(CASES + BAD_DATA)}")
+    parser.add_argument("--cases", default=",".join(CASES + INJECTED),
+                        help=f"comma-separated, of {', '.join(CASES + INJECTED)}")
     parser.add_argument("--at", type=float, default=30.0, help="simulated second of the fault")
     parser.add_argument("--out", default="results/bench", help="folder for fault_bench.csv and the runs")
     parser.add_argument("--timeout", type=float, default=600.0, help="wall seconds per mission before it is stopped")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     cases = [case for case in args.cases.split(",") if case]
-    unknown = [case for case in cases if case not in CASES + BAD_DATA]
+    unknown = [case for case in cases if case not in CASES + INJECTED]
     if unknown:
-        parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES + BAD_DATA)}")
+        parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES + INJECTED)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []

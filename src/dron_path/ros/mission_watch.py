@@ -11,6 +11,8 @@ Everything here runs on wall time: simulated time stops when the simulator dies.
   by the time it was gone; until then no pose is given out.
 - Simulated time standing still for ``clock_timeout`` (the simulator died; a real driver's /clock
   does not exist and time is wall time) ends the mission: ``on_clock_stopped(reason)`` is called once.
+- flight_guard's status turning final (battery low, position or navdata lost, a second node on
+  /cmd_vel: the guard lands the drone) ends the mission: ``on_guard_final(reason)`` is called once.
 """
 
 import threading
@@ -20,6 +22,7 @@ import numpy as np
 import rosgraph
 import rospy
 from actionlib_msgs.msg import GoalStatusArray
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
 
 from dron_path.srv import SetPose
@@ -35,11 +38,12 @@ class MissionWatch:
     ``on_estimate(odometry)`` is called with every estimate that may be used (not while a restarted
     EKF is being placed)."""
 
-    def __init__(self, config, on_estimate, on_clock_stopped, node_name=None):
+    def __init__(self, config, on_estimate, on_clock_stopped, on_guard_final=lambda reason: None, node_name=None):
         self.server_timeout = float(config["server_timeout"])
         self.estimate_gap = float(config["estimate_gap"])
         self.clock_timeout = float(config["clock_timeout"])
-        self.on_estimate, self.on_clock_stopped = on_estimate, on_clock_stopped
+        self.on_estimate, self.on_clock_stopped, self.on_guard_final = on_estimate, on_clock_stopped, on_guard_final
+        self.guard_final = None  # the reason flight_guard ended the mission with
         self._heard = {}
         self._last_estimate = None
         self._estimator_uri = None
@@ -48,6 +52,13 @@ class MissionWatch:
         self._set_pose = rospy.ServiceProxy("set_pose", SetPose)
         rospy.Subscriber("server_waypoint/status", GoalStatusArray, lambda _: self._beat("server_waypoint"),
                          queue_size=1)
+        rospy.Subscriber("flight_guard/status", DiagnosticStatus, self._guard_status, queue_size=1)
+
+    def _guard_status(self, status):
+        values = {pair.key: pair.value for pair in status.values}
+        if values.get("final") == "true" and self.guard_final is None:
+            self.guard_final = status.message
+            self.on_guard_final(status.message)
 
     # --- heartbeats --------------------------------------------------------------------------------
     def _beat(self, name):
@@ -123,7 +134,7 @@ class MissionWatch:
         if not missing:
             return
         rospy.logwarn("optimizer: waiting for %s", ", ".join(missing))
-        while missing and not rospy.is_shutdown():
+        while missing and not rospy.is_shutdown() and self.guard_final is None:
             if time.monotonic() - waited_since > self.server_timeout:
                 raise RuntimeError(f"{', '.join(missing)} gone for {self.server_timeout:g} s")
             time.sleep(0.2)

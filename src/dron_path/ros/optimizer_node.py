@@ -14,7 +14,8 @@ ardrone/land.  Goals are flown around the walls
 (MarkerArray: poses planned and reached, the path).  Lands and exits when done.
 Faults (dron_path.ros.mission_watch): each cycle waits for its servers and a fresh estimate; a
 restarted EKF is placed at the last estimate (its set_pose service); the mission ends, its record
-written with the reason, when a server stays away for server_timeout or simulated time stops.
+written with the reason, when a server stays away for server_timeout, simulated time stops or
+flight_guard ends it (its status final: it is landing the drone).
 """
 
 import time
@@ -68,7 +69,7 @@ class Optimizer:
         self.clock_offset = 0.0  # [s] added to ROS time in the log: a resumed mission's clock goes on
         self.stop_reason = None
         self.watch = MissionWatch(timeouts, on_estimate=lambda m: setattr(self, "odometry", m),
-                                  on_clock_stopped=self._clock_stopped)
+                                  on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended)
         rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
         rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
@@ -123,6 +124,9 @@ class Optimizer:
         goal.trajectory.points = [MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)]) for pose in poses]
         handle = self.client.send_goal(goal)
         ended = self._wait_done(handle, self.goal_timeout)
+        if ended == "stopped":
+            handle.cancel()
+            return GoalOutcome.PREEMPTED, f"the mission was stopped: {self.stop_reason}"
         if ended == "lost":
             return GoalOutcome.LOST, f"server_waypoint silent for {SERVER_SILENCE:g} s of wall time"
         if ended == "timeout":
@@ -139,11 +143,14 @@ class Optimizer:
 
     def _wait_done(self, handle, timeout):
         """Wait up to ``timeout`` [s of ROS time] for the goal to end: done, timeout, or lost (the
-        server went silent: a respawned server_waypoint knows nothing of the goal)."""
+        server went silent: a respawned server_waypoint knows nothing of the goal) or stopped (the
+        mission is ending)."""
         deadline = rospy.get_time() + timeout
         while not rospy.is_shutdown() and rospy.get_time() < deadline:
             if handle.get_comm_state() == CommState.DONE:
                 return "done"
+            if self.stop_reason:
+                return "stopped"
             if not self.watch.server_alive():
                 return "lost"
             time.sleep(0.05)  # wall time: a dead simulator stops ROS time
@@ -194,7 +201,8 @@ class Optimizer:
     def _take_off(self):
         try:
             if not take_off(lambda: self.state, lambda: self.takeoff_pub.publish(Empty()), self.takeoff_timeout,
-                            period=0.5) and not rospy.is_shutdown():
+                            stop=lambda: bool(self.stop_reason), period=0.5) \
+                    and not rospy.is_shutdown() and not self.stop_reason:
                 raise MissionError(f"the drone did not take off within {self.takeoff_timeout:g} s")
         finally:
             self.navdata.close()  # 200 Hz of navdata the flight itself does not need
@@ -215,7 +223,8 @@ class Optimizer:
         self.watch.start_clock_watch()
         try:
             self._take_off()
-            while not rospy.is_shutdown() and not self.mission.done(self.target, self.max_cycles):
+            while not rospy.is_shutdown() and not self.stop_reason \
+                    and not self.mission.done(self.target, self.max_cycles):
                 if not self.cycle():
                     break
             self.land()
@@ -235,6 +244,11 @@ class Optimizer:
         rospy.logerr("optimizer: %s; ending the mission", reason)
         self.stop_reason = reason
         rospy.signal_shutdown(reason)
+
+    def _guard_ended(self, reason):
+        """flight_guard is landing the drone: the mission ends after the cycle under way."""
+        rospy.logerr("optimizer: flight_guard: %s; ending the mission", reason)
+        self.stop_reason = f"flight_guard: {reason}"
 
     def finish(self):
         """Log the summary and write the mission's record."""

@@ -11,7 +11,11 @@ cmd_vel, ardrone/{takeoff,land,reset} and, with ~clock sim, odometry/filtered (o
 Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
 ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
 camera), static TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
-ardrone/setcamchannel, ardrone/flattrim.
+ardrone/setcamchannel, ardrone/flattrim.  As ardrone_autonomy, the last /cmd_vel holds until the next.
+Fault injection (tests, fault_bench), what a real drone does to its user: ~drop_link (std_srvs/SetBool:
+no navdata, IMU, sonar or images out and no command in; the firmware's watchdog hovers the drone),
+~hide_codes (SetBool: the bottom camera sees a bare floor; planar renderer), ~set_battery
+(dron_path/SetBattery).
 """
 import threading
 import time
@@ -25,7 +29,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, Imu, Range
 from std_msgs.msg import Empty
 from std_srvs.srv import Empty as EmptyService
-from std_srvs.srv import EmptyResponse
+from std_srvs.srv import EmptyResponse, SetBool, SetBoolResponse
 
 from dron_path.ardrone import HOVER, Command
 from dron_path.mission.log import start_map
@@ -33,7 +37,7 @@ from dron_path.msg import Navdata
 from dron_path.ros.publisher import Publisher
 from dron_path.sim.cameras import CalibrationError
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
-from dron_path.srv import CamSelect, CamSelectResponse
+from dron_path.srv import CamSelect, CamSelectResponse, SetBattery, SetBatteryResponse
 from dron_path.world.maps import MapFileError
 
 NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
@@ -123,6 +127,9 @@ class PyBulletBridge:
         rospy.Service("ardrone/togglecam", EmptyService, self.on_togglecam)
         rospy.Service("ardrone/setcamchannel", CamSelect, self.on_setcamchannel)
         rospy.Service("ardrone/flattrim", EmptyService, lambda _: EmptyResponse())  # level by construction
+        rospy.Service("~drop_link", SetBool, self.on_drop_link)
+        rospy.Service("~hide_codes", SetBool, self.on_hide_codes)
+        rospy.Service("~set_battery", SetBattery, self.on_set_battery)
         rospy.loginfo("pybullet_bridge: map %s, %d QR codes, start %s, real_time_factor %g, %s clock",
                       self.sim.map.name, len(self.sim.map.qr_markers), self.sim.map.start_pose.round(2).tolist(),
                       self.real_time_factor, self.clock)
@@ -135,10 +142,14 @@ class PyBulletBridge:
             rospy.logwarn_throttle(1.0, f"pybullet_bridge: {error}; hovering")
             command = HOVER
         with self.lock:
-            self.sim.firmware.command(command)
+            if self.sim.link_up:
+                self.sim.driver_command = command
 
     def _event(self, name):
         with self.lock:
+            if not self.sim.link_up:
+                rospy.logwarn("pybullet_bridge: %s lost: the link is down", name)
+                return
             accepted = getattr(self.sim.firmware, name)()
             state = self.sim.state.name
         if not accepted:
@@ -155,6 +166,25 @@ class PyBulletBridge:
         except ValueError as error:
             rospy.logwarn("pybullet_bridge: %s", error)
             return CamSelectResponse(result=False)
+
+    def on_drop_link(self, request):
+        with self.lock:
+            self.sim.link_up = not request.data
+        rospy.logwarn("pybullet_bridge: link %s (fault injection)", "dropped" if request.data else "back")
+        return SetBoolResponse(success=True, message="link down" if request.data else "link up")
+
+    def on_hide_codes(self, request):
+        self.sim.codes_hidden = bool(request.data)
+        rospy.logwarn("pybullet_bridge: floor codes %s (fault injection)", "hidden" if request.data else "shown")
+        return SetBoolResponse(success=True, message="codes hidden" if request.data else "codes shown")
+
+    def on_set_battery(self, request):
+        if not 0.0 <= request.percent <= 100.0:  # NaN too
+            return SetBatteryResponse(success=False, message=f"percent must be in [0, 100], got {request.percent}")
+        with self.lock:
+            self.sim.battery = float(request.percent)
+        rospy.logwarn("pybullet_bridge: battery set to %.0f %% (fault injection)", request.percent)
+        return SetBatteryResponse(success=True, message=f"battery {request.percent:.0f} %")
 
     # --- outputs ---------------------------------------------------------------------------
     def _publish_camera_frames(self):
@@ -174,6 +204,10 @@ class PyBulletBridge:
         sim = self.sim
         if self.clock == "sim" and self.clock_schedule.due(sim.time):
             self.clock_pub.publish(Clock(clock=stamp))
+        if not sim.link_up:  # the world goes on (clock, ground truth); the drone is out of reach
+            if self.truth_schedule is not None and self.truth_schedule.due(sim.time):
+                self._publish_truth(stamp)
+            return
         if self.navdata_schedule.due(sim.time):
             sensors = sim.sensors()
             navdata = Navdata(**sim.navdata_fields(sensors))

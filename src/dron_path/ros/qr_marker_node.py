@@ -6,8 +6,10 @@ ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  P
 /landmark_odom (nav_msgs/Odometry in ~world_frame, child ~base_frame).  Parameters: ~world_frame
 (world), ~odom_frame (odom), ~base_frame (ardrone_base_link), ~attitude_source (imu, as the thesis
 uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m], ~max_message_age [s]
-(a payload and a pose are paired when they arrive within it, in either order).  An unparsable
-payload is dropped with a throttled warning and changes nothing.
+(a payload and a pose are paired when they arrive within it, in either order), ~payload_tolerance
+[m] and ~map (a shipped map's name or a file; default square): a payload that names no code of the
+map is refused.  An unparsable or refused payload is dropped with a throttled warning and changes
+nothing.
 """
 import threading
 
@@ -21,9 +23,10 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
 from dron_path import settings
-from dron_path.localization.landmarks import attitude_from_code, base_position, position_variance
+from dron_path.localization.landmarks import MapCodes, attitude_from_code, base_position, position_variance
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
+from dron_path.world.maps import MapFileError, load_map
 from dron_path.world.qr_markers import parse_payload
 
 
@@ -34,7 +37,9 @@ def rotation_of(q):
 class QrMarker:
     def __init__(self):
         # config/qr_marker.yaml read strictly over the package's file (plain rosrun runs on it)
-        _, config = private_params((), "qr_marker.yaml", tuple(settings.defaults("qr_marker.yaml")))
+        params, config = private_params(("map",), "qr_marker.yaml", tuple(settings.defaults("qr_marker.yaml")))
+        floor = load_map(params.get("map", "square"))
+        self.codes = MapCodes([marker.position for marker in floor.qr_markers], config["payload_tolerance"], floor.name)
         self.world_frame, self.odom_frame = config["world_frame"], config["odom_frame"]
         self.base_frame = config["base_frame"]
         self.attitude_source = config["attitude_source"]
@@ -58,8 +63,11 @@ class QrMarker:
             return  # the tracker publishes an empty message while it sees no code
         try:
             payload = parse_payload(message.data)
+            self.codes.check(payload)
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"qr_marker: dropped: {error}")
+            with self.lock:  # the pose that comes with it is that code's, not the last good one's
+                self.code = self.pending = None
             return
         now = rospy.get_time()
         with self.lock:
@@ -120,7 +128,7 @@ def main():
     rospy.init_node("qr_marker")
     try:
         QrMarker()
-    except ValueError as error:
+    except (MapFileError, ValueError) as error:
         rospy.logfatal("qr_marker: %s", error)
         raise SystemExit(1)
     rospy.spin()

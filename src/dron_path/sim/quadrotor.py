@@ -31,7 +31,8 @@ class FirmwareResponse:
     hover_velocity_gain [1/s]: in hover the firmware brakes horizontal speed at this rate.
     altitude_hold_gain [1/s]: with no vertical command the altitude is held by this P term.
     takeoff_altitude [m], takeoff_speed [m/s], landing_speed [m/s]: the automatic manoeuvres.
-    command_timeout [s]: no /cmd_vel for this long while flying means hover.
+    command_timeout [s]: the communication watchdog: no command for this long while flying means
+    hover (the driver resends the last /cmd_vel, so it fires only when the link is down).
     """
 
     attitude_gain: float = _FIRMWARE["attitude_gain"]

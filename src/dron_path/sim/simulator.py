@@ -126,6 +126,13 @@ class Simulator:
         self.cameras = {name: _camera(name, spec, calibration_dir)
                         for name, spec in config["cameras"].items()}
         self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers)
+        self._bare_scene = None  # the same room without its codes (hide_codes)
+        # The link to the driver (docs/design.md, "Faults"): ardrone_autonomy resends the last
+        # /cmd_vel to the firmware at its loop rate, so the firmware's watchdog (command_timeout)
+        # fires only when the link is down; a fault bench or a test drops it, hides the codes.
+        self.link_up = True
+        self.codes_hidden = False
+        self.driver_command = None  # the driver's last /cmd_vel (None: no driver, the firmware alone)
         self._textures = None
         self._client = pybullet.connect(pybullet.DIRECT)
         self._build_world(any(camera.renderer == "pybullet" for camera in self.cameras.values()))
@@ -205,6 +212,8 @@ class Simulator:
         position, _ = self._call(p.getBasePositionAndOrientation, self.body)
         velocity, _ = self._call(p.getBaseVelocity, self.body)
         touching = len(self._call(p.getContactPoints, self.body)) > 0
+        if self.link_up and self.driver_command is not None:
+            self.firmware.command(self.driver_command)
         actuation = self.firmware.step(self.dt, position[2], velocity, touching)
         if actuation.motors_on:
             quaternion = p.getQuaternionFromEuler(actuation.rpy.tolist())
@@ -299,12 +308,19 @@ class Simulator:
         low, high = self.sonar_range
         return float(np.inf) if sensors["altitude"] > high else max(sensors["altitude"], low)
 
+    def _scene(self):
+        if not self.codes_hidden:
+            return self.scene
+        if self._bare_scene is None:
+            self._bare_scene = PlanarScene(self.map.walls, self.map.height, [])
+        return self._bare_scene
+
     def render(self, name):
         """The (H, W, 3) uint8 image of camera ``name`` now, by its configured renderer."""
         camera = self.cameras[name]
         truth = self.truth()
         if camera.renderer == "planar":
-            return self.scene.render(camera, truth.position, truth.rotation)
+            return self._scene().render(camera, truth.position, truth.rotation)
         view, projection = camera.pybullet_matrices(pybullet, truth.position, truth.rotation)
         width, height = camera.calibration.width // camera.pixel_step, camera.calibration.height // camera.pixel_step
         _, _, rgba, _, _ = self._call(pybullet.getCameraImage, width, height, view, projection, shadow=0,

@@ -1,0 +1,160 @@
+"""flight_guard: the failsafes that hold /cmd_vel's last word (dron_path.control.flight_guard).
+
+The commander (server_waypoint) publishes to ~cmd_vel; the guard passes each command on to cmd_vel
+(the driver's) while nothing is wrong, and otherwise hovers, flies back inside the flight bounds,
+descends to reacquire the floor codes, stops commanding or lands, as config/flight_guard.yaml says.
+Listens to ardrone/navdata (state and battery, read raw), landmark_odom (the code fixes' arrival),
+odometry/filtered (brought into ~frame_id through tf2) and cmd_vel itself (a second publisher there
+is a fault).  Publishes ~status (diagnostic_msgs/DiagnosticStatus, latched: level OK / WARN while
+overriding / ERROR once the mission must end; values ``mode`` and ``final``) on each change and
+every second, and ardrone/land when landing.  The geofence is the mission's flight bounds: the map's
+bounds inset by config/coverage.yaml's flight_margin (wall_clearance, min_height).  Service ~reset (std_srvs/Trigger): re-arm after a
+final mode, with the drone landed.  Parameters: config/flight_guard.yaml's keys, ~map
+(its flight bounds are the geofence), ~frame_id (world), ~ardrone (config/ardrone.yaml: control_vz_max).
+"""
+import threading
+
+import numpy as np
+import rospy
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Empty
+from std_srvs.srv import Trigger, TriggerResponse
+
+from dron_path import settings
+from dron_path.ardrone import DroneState, driver_params
+from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig
+from dron_path.poses import inset_bounds
+from dron_path.ros.conversions import PoseInFrame
+from dron_path.ros.navdata_state import NavdataState
+from dron_path.ros.publisher import Publisher
+from dron_path.world.maps import MapFileError, load_map
+
+OWN = ("map", "frame_id", "ardrone")
+LAND_REPEAT = 1.0  # [s] a landing request is repeated this often until the drone is landing
+LEVEL = {Action.FORWARD: DiagnosticStatus.OK}
+
+
+def position_std(covariance):
+    """The horizontal position's standard deviation [m]: the larger axis of the x-y covariance."""
+    xy = np.reshape(np.asarray(covariance, dtype=float), (6, 6))[:2, :2]
+    return float(np.sqrt(max(np.linalg.eigvalsh(xy)[-1], 0.0)))
+
+
+class FlightGuardNode:
+    def __init__(self):
+        given = dict(rospy.get_param("~", {}))
+        own = {key: given.pop(key) for key in OWN if key in given}
+        config = settings.merged(settings.defaults("flight_guard.yaml"), given, "flight_guard")
+        self.map = load_map(own.get("map", "square"))
+        vz_max = driver_params(own.get("ardrone"))["control_vz_max"] / 1000.0
+        margin = settings.load("coverage.yaml", sections=("flight_margin",))["flight_margin"]
+        self.bounds = inset_bounds(self.map.bounds, margin["wall_clearance"], margin["min_height"])
+        self.guard = FlightGuard(GuardConfig.from_dict({k: v for k, v in config.items() if k != "rate"}),
+                                 self.bounds, vz_max)
+        self.in_frame = PoseInFrame(own.get("frame_id", "world"))
+        self.lock = threading.Lock()
+        self.name = rospy.get_name()
+        self.odometry = None
+        self.last = None  # the last Decision
+        self.status_at = self.land_at = -np.inf
+
+        self.cmd_pub = Publisher("cmd_vel", Twist, queue_size=1)
+        self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
+        self.status_pub = Publisher("~status", DiagnosticStatus, queue_size=1, latch=True)
+        self.navdata = NavdataState(on_state=self._on_navdata)
+        rospy.Subscriber("~cmd_vel", Twist, self._on_command, queue_size=1)
+        rospy.Subscriber("cmd_vel", rospy.AnyMsg, self._on_driver_command, queue_size=10)
+        rospy.Subscriber("landmark_odom", rospy.AnyMsg, lambda _: self._locked(self.guard.landmark), queue_size=1)
+        rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
+        rospy.Service("~reset", Trigger, self._on_reset)
+        rospy.Timer(rospy.Duration(1.0 / float(config["rate"])), lambda _: self.tick())
+        rospy.loginfo("flight_guard: geofence %s + %g m, min battery %g %%, foreign commands: %s",
+                      self.bounds[:3].round(2).tolist(), self.guard.config.geofence_margin,
+                      self.guard.config.min_battery, self.guard.config.foreign_commands)
+
+    def _locked(self, update, *args):
+        with self.lock:
+            update(rospy.get_time(), *args)
+
+    # --- inputs -----------------------------------------------------------------------------------
+    def _on_navdata(self, state):
+        self._locked(self.guard.navdata, state, self.navdata.battery)
+
+    def _on_command(self, twist):
+        with self.lock:
+            now = rospy.get_time()
+            self.guard.command(now)
+            decision = self._decide(now)
+        if decision.action == Action.FORWARD:
+            self.cmd_pub.publish(twist)
+
+    def _on_driver_command(self, message):
+        caller = message._connection_header.get("callerid", "")
+        if caller and caller != self.name:
+            self._locked(self.guard.foreign_command, caller)
+
+    def _estimate(self, now):
+        odometry = self.odometry
+        if odometry is None:
+            return
+        try:
+            x, y, z, yaw = self.in_frame.odometry(odometry, latest=True)
+        except ValueError as error:  # FrameError too: no estimate for the geofence this time
+            rospy.logwarn_throttle(5.0, f"flight_guard: {error}")
+            return
+        v = odometry.twist.twist.linear
+        self.guard.estimate(now, (x, y, z), yaw, (v.x, v.y, v.z), position_std(odometry.pose.covariance))
+
+    def _on_reset(self, _request):
+        with self.lock:
+            done, why = self.guard.reset()
+        (rospy.loginfo if done else rospy.logwarn)("flight_guard: reset: %s", why)
+        return TriggerResponse(success=done, message=why)
+
+    # --- the decision -----------------------------------------------------------------------------
+    def _decide(self, now):
+        decision = self.guard.decide(now)
+        if self.last is None or decision.mode != self.last.mode:
+            log = rospy.loginfo if decision.action == Action.FORWARD else rospy.logwarn
+            log("flight_guard: %s%s", decision.mode.value, f": {decision.reason}" if decision.reason else "")
+            self.status_at = -np.inf  # published on the next tick
+        self.last = decision
+        return decision
+
+    def tick(self):
+        with self.lock:
+            now = rospy.get_time()
+            self._estimate(now)
+            decision = self._decide(now)
+        if decision.action == Action.HOVER:
+            self.cmd_pub.publish(Twist())
+        elif decision.action == Action.COMMAND:
+            command = Twist()
+            command.linear.x, command.linear.y, command.linear.z, command.angular.z = decision.command
+            self.cmd_pub.publish(command)
+        elif decision.action == Action.LAND and now - self.land_at > LAND_REPEAT \
+                and self.navdata.state not in (DroneState.LANDING, DroneState.LANDED):
+            self.land_pub.publish(Empty())
+            self.land_at = now
+        if now - self.status_at >= 1.0 or now < self.status_at:
+            self.status_pub.publish(self._status(decision))
+            self.status_at = now
+
+    def _status(self, decision):
+        level = DiagnosticStatus.ERROR if decision.mode.final else LEVEL.get(decision.action, DiagnosticStatus.WARN)
+        return DiagnosticStatus(level=level, name="flight_guard", hardware_id="ardrone",
+                                message=decision.reason or decision.mode.value,
+                                values=[KeyValue("mode", decision.mode.value),
+                                        KeyValue("final", str(decision.mode.final).lower())])
+
+
+def main():
+    rospy.init_node("flight_guard")
+    try:
+        FlightGuardNode()
+    except (MapFileError, ValueError) as error:  # settings.ConfigError too
+        rospy.logfatal("flight_guard: %s", error)
+        raise SystemExit(1)
+    rospy.spin()

@@ -1,0 +1,198 @@
+"""The flight guard's failsafes (dron_path.control.flight_guard), fed by hand: no ROS, no simulator."""
+import numpy as np
+import pytest
+
+from dron_path import settings
+from dron_path.ardrone import DroneState
+from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig, Mode
+
+BOUNDS = [[0.0, 5.0], [0.0, 4.0], [0.5, 2.5]]
+CONFIG = GuardConfig(command_timeout=1.0, navdata_timeout=0.5, recovery_hover=1.0, navdata_end_after=10.0,
+                     min_battery=15.0, landmark_timeout=5.0, max_position_std=0.5, reacquire_altitude=1.0,
+                     descent_speed=0.35, lost_land_after=10.0, geofence_margin=0.3)
+FLYING = int(DroneState.FLYING)
+
+
+class Flight:
+    """A guard and a clock; ``run(seconds)`` feeds 20 Hz of navdata, commands and estimates."""
+
+    def __init__(self, config=CONFIG, position=(2.5, 2.0, 1.5), yaw=0.0, std=0.1):
+        self.guard = FlightGuard(config, BOUNDS, vz_max=0.7)
+        self.now, self.position, self.yaw, self.std = 0.0, np.array(position, float), yaw, std
+        self.state, self.battery = FLYING, 80.0
+        self.navdata = self.commands = self.landmarks = True
+
+    def run(self, seconds):
+        decision = None
+        for _ in range(int(round(seconds * 20))):
+            self.now += 0.05
+            if self.navdata:
+                self.guard.navdata(self.now, self.state, self.battery)
+            if self.commands:
+                self.guard.command(self.now)
+            if self.landmarks:
+                self.guard.landmark(self.now)
+            self.guard.estimate(self.now, self.position, self.yaw, np.zeros(3), self.std)
+            decision = self.guard.decide(self.now)
+        return decision
+
+
+def test_commands_pass_while_nothing_is_wrong():
+    flight = Flight()
+    decision = flight.run(3.0)
+    assert decision.mode == Mode.NOMINAL and decision.action == Action.FORWARD and flight.guard.forwarding
+
+
+def test_a_silent_commander_means_hover_until_it_speaks_again():
+    flight = Flight()
+    flight.run(1.0)
+    flight.commands = False
+    assert flight.run(0.9).action == Action.FORWARD  # within command_timeout (1 s)
+    decision = flight.run(0.3)
+    assert decision.mode == Mode.COMMAND_SILENT and decision.action == Action.HOVER
+    assert "silent for" in decision.reason
+    flight.commands = True
+    assert flight.run(0.1).mode == Mode.NOMINAL
+
+
+def test_a_landed_drone_is_not_hovered():
+    flight = Flight()
+    flight.state, flight.commands = int(DroneState.LANDED), False
+    assert flight.run(5.0).mode == Mode.NOMINAL
+
+
+def test_navdata_silent_stops_commanding_then_hovers_when_it_is_back():
+    flight = Flight()
+    flight.run(1.0)
+    flight.navdata = False
+    decision = flight.run(1.0)
+    assert decision.mode == Mode.NAVDATA_SILENT and decision.action == Action.SILENT
+    flight.navdata = True
+    decision = flight.run(0.5)
+    assert decision.mode == Mode.RECOVERING and decision.action == Action.HOVER
+    assert flight.run(1.0).mode == Mode.NOMINAL
+
+
+def test_navdata_silent_too_long_lands_and_ends_the_mission_until_reset():
+    flight = Flight()
+    flight.run(1.0)
+    flight.navdata = False
+    assert flight.run(9.0).mode == Mode.NAVDATA_SILENT
+    decision = flight.run(2.0)
+    assert decision.mode == Mode.NAVDATA_LOST and decision.action == Action.LAND and decision.mode.final
+    flight.navdata = True
+    assert flight.run(2.0).mode == Mode.NAVDATA_LOST  # final: navdata back does not clear it
+    done, why = flight.guard.reset()
+    assert not done and "land first" in why
+    flight.state = int(DroneState.LANDED)
+    flight.run(0.1)
+    done, why = flight.guard.reset()
+    assert done and "navdata_lost" in why
+    assert flight.run(0.5).mode == Mode.NOMINAL
+
+
+@pytest.mark.parametrize("state", [DroneState.FLYING, DroneState.LANDED])
+def test_low_battery_lands_even_before_take_off(state):
+    flight = Flight()
+    flight.state, flight.battery = int(state), 14.0
+    decision = flight.run(0.1)
+    assert decision.mode == Mode.BATTERY_LOW and decision.action == Action.LAND
+    assert "battery 14 % below min_battery 15 %" in decision.reason
+
+
+def test_the_battery_threshold_is_a_strict_below():
+    flight = Flight()
+    flight.battery = 15.5
+    assert flight.run(0.5).mode == Mode.NOMINAL
+
+
+@pytest.mark.parametrize("policy, action", [("land", Action.LAND), ("yield", Action.SILENT)])
+def test_a_second_commander_lands_or_is_yielded_to(policy, action):
+    flight = Flight(GuardConfig(**{**CONFIG.__dict__, "foreign_commands": policy}))
+    flight.run(0.5)
+    flight.guard.foreign_command(flight.now, "/intruder")
+    decision = flight.run(0.1)
+    assert decision.mode == Mode.FOREIGN_COMMANDS and decision.action == action and decision.mode.final
+    assert "/intruder" in decision.reason
+
+
+def test_position_lost_descends_holds_then_lands():
+    flight = Flight(position=(2.5, 2.0, 2.0), std=0.8)
+    flight.run(1.0)
+    flight.landmarks = False
+    assert flight.run(4.5).mode == Mode.NOMINAL  # 5 s without a landmark is allowed
+    decision = flight.run(1.0)
+    assert decision.mode == Mode.POSITION_LOST and decision.action == Action.COMMAND
+    assert decision.command[:2] == (0.0, 0.0) and decision.command[2] == pytest.approx(-0.5)
+    flight.position[2] = 0.9  # down at the reacquiring height: hold there
+    assert flight.run(1.0).action == Action.HOVER
+    decision = flight.run(9.0)
+    assert decision.mode == Mode.POSITION_LOST_LANDING and decision.action == Action.LAND
+
+
+def test_position_comes_back_with_a_landmark_or_a_small_std():
+    flight = Flight(std=0.8)
+    flight.landmarks = False
+    assert flight.run(6.0).mode == Mode.POSITION_LOST
+    flight.landmarks = True
+    assert flight.run(0.1).mode == Mode.NOMINAL
+    flight.landmarks = False
+    flight.run(6.0)
+    flight.std = 0.4  # the estimate is good without codes (below max_position_std): not lost
+    assert flight.run(0.1).mode == Mode.NOMINAL
+
+
+def test_time_without_codes_counts_from_take_off():
+    flight = Flight(std=0.8)
+    flight.state, flight.landmarks = int(DroneState.LANDED), False
+    flight.run(30.0)
+    flight.state = FLYING
+    assert flight.run(4.5).mode == Mode.NOMINAL
+
+
+@pytest.mark.parametrize("yaw", [0.0, np.pi / 2, -2.5])
+def test_geofence_flies_back_inside_whatever_the_heading(yaw):
+    flight = Flight(position=(5.4, 2.0, 1.5), yaw=yaw)  # 0.4 m beyond x max, over the 0.3 m margin
+    decision = flight.run(0.1)
+    assert decision.mode == Mode.GEOFENCE and decision.action == Action.COMMAND
+    forward, left, up, turn = decision.command
+    # the command in the world frame points to -x (back inside), within the limit
+    world = np.array([np.cos(yaw) * forward - np.sin(yaw) * left, np.sin(yaw) * forward + np.cos(yaw) * left])
+    assert world[0] < -0.1 and abs(world[1]) < 1e-9 and up == 0.0 and turn == 0.0
+    assert max(abs(forward), abs(left)) <= CONFIG.return_limit + 1e-12
+    flight.position[0] = 5.1  # inside the margin, not yet inside the bounds: still returning
+    assert flight.run(0.1).mode == Mode.GEOFENCE
+    flight.position[0] = 4.9
+    assert flight.run(0.1).mode == Mode.NOMINAL
+
+
+def test_within_the_margin_is_not_a_breach():
+    flight = Flight(position=(5.2, -0.2, 2.7))
+    assert flight.run(0.5).mode == Mode.NOMINAL
+
+
+def test_geofence_brings_a_low_drone_up():
+    flight = Flight(position=(2.5, 2.0, 0.1))
+    decision = flight.run(0.1)
+    assert decision.mode == Mode.GEOFENCE and decision.command[2] > 0
+
+
+def test_config_is_read_strictly():
+    assert GuardConfig.from_dict({"min_battery": 20}).min_battery == 20.0
+    with pytest.raises(settings.ConfigError, match="min_batery"):
+        GuardConfig.from_dict({"min_batery": 20})
+    with pytest.raises(settings.ConfigError, match="foreign_commands"):
+        GuardConfig(foreign_commands="shoot")
+    with pytest.raises(settings.ConfigError, match="command_timeout"):
+        GuardConfig(command_timeout=float("nan"))
+    with pytest.raises(settings.ConfigError, match="return_limit"):
+        GuardConfig(return_limit=1.5)
+
+
+def test_silence_counts_from_take_off():
+    flight = Flight()
+    flight.state, flight.commands = int(DroneState.LANDED), False
+    flight.run(5.0)
+    flight.state = FLYING  # the commander's first command comes a moment after the drone hovers
+    assert flight.run(0.5).mode == Mode.NOMINAL
+    assert flight.run(1.0).mode == Mode.COMMAND_SILENT
