@@ -3,6 +3,9 @@ sonar:
   half_angle: 0.2617993877991494    # cone half-angle [rad] (15 deg, §4.4.1 theta)
   range: 3.0                        # cone height along the heading [m] (§4.4.1 h)
   max_incidence: 0.7853981633974483 # a point counts only if its normal is within this of head-on [rad] (45 deg, §4.4.3.2)
+  occlusion: true                   # a point is seen only when the line from the drone to it meets no wall or
+                                    # obstacle first; false: the thesis's model, which sees through walls (its
+                                    # Tables 5.1-5.3 are compared with that; the L's and H's inner corners hide)
 optimizer:
   maxiter: 4000        # iteration cap handed to scipy.optimize.minimize each cycle (§4.3)
   max_cycles: 500      # cycles before giving up (§4.3)

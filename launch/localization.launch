@@ -19,6 +19,7 @@
   </node>
   <node pkg="dron_path" type="simulador_odometry" name="simulador_odometry" output="screen" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg odometry_config)" />
+    <param name="map" value="$(arg map)" />
   </node>
   <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen" respawn="true" respawn_delay="1">
     <param name="model_path" value="$(find dron_path)/config/tracker" />

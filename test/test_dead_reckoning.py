@@ -50,3 +50,9 @@ def test_absurd_navdata_and_stamps_from_the_future_change_nothing(bad, fault):
                         now=1.1)
     after = odometry.update(1.2, 100, 0, 0, (0, 0, 0), 500, now=1.2)  # the next good message goes on as if
     assert after.position[0] == pytest.approx(0.02) and after.position[2] == pytest.approx(0.5)
+
+
+def test_over_a_table_z_is_the_sonar_plus_the_tables_height():
+    reckoning = DeadReckoning()
+    estimate = reckoning.update(1.0, 0.0, 0.0, 0.0, (0.0, 0.0, 0.0), 750.0, ground=0.75)
+    assert estimate.position[2] == pytest.approx(1.5)

@@ -88,7 +88,7 @@ def test_bad_map_files_are_refused_naming_file_and_fault(tmp_path, text, complai
 
 
 def test_missing_map_file_is_refused(tmp_path):
-    with pytest.raises(MapFileError, match="no such map file.*shipped maps: H, L, square"):
+    with pytest.raises(MapFileError, match="no such map file.*shipped maps: H, L, office, square"):
         load_map("nowhere")
     with pytest.raises(MapFileError, match="no such map file"):
         load_map(tmp_path / "gone.yaml")

@@ -43,6 +43,7 @@ def master():
 
 
 MAP_NODES = ["pybullet_bridge", "points_acomulador", "optimizer", "server_waypoint", "world_to_odom", "qr_marker",
+             "simulador_odometry",
              "flight_guard"]
 
 

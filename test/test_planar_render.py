@@ -9,7 +9,7 @@ from pyzbar import pyzbar
 from scipy.spatial.transform import Rotation
 
 from dron_path.resources import config_path
-from dron_path.sim.planar_render import PlanarScene
+from dron_path.sim.planar_render import TOP_GREY, PlanarScene
 from dron_path.sim.simulator import _camera, simulator_config
 from dron_path.world.maps import load_map
 from dron_path.world.room import inside_room
@@ -98,15 +98,17 @@ def camera(name):
     return _camera(name, spec, config_path("cameras"))
 
 
-def room_views(walls, height, count, seed):
-    """Body poses anywhere in the room at least 0.3 m from its walls, at any heading, a few degrees
-    of tilt, 0.3 m above the floor to 0.2 m under the wall tops."""
+def room_views(room, count, seed):
+    """Body poses anywhere in the room at least 0.3 m from its walls and obstacles (over a low one
+    too), at any heading, a few degrees of tilt, 0.3 m above the floor to 0.2 m under the wall tops."""
+    walls, height = room.walls, room.height
     xy = np.array([wall.start for wall in walls])
     rng = np.random.default_rng(seed)
     while count:
         position = np.array([rng.uniform(xy[:, 0].min(), xy[:, 0].max()), rng.uniform(xy[:, 1].min(), xy[:, 1].max()),
                              rng.uniform(0.3, height - 0.2)])
-        if not inside_room(position[None, :2], walls, clearance=0.3)[0]:
+        if not inside_room(position[None, :2], walls, clearance=0.3)[0] \
+                or not room.surfaces.is_free(position[None], 0.3)[0]:
             continue
         count -= 1
         yield position, Rotation.from_euler("xyz", [rng.normal(0, 0.1), rng.normal(0, 0.1),
@@ -132,14 +134,14 @@ def only_along_edges(drawn, cast):
     return off_edges(drawn, cast, 1) < 5e-4 and off_edges(drawn, cast, 3) == 0
 
 
-@pytest.mark.parametrize("map_name", ["square", "L", "H"])
+@pytest.mark.parametrize("map_name", ["square", "L", "H", "office"])
 @pytest.mark.parametrize("camera_name", ["bottom", "front"])
 def test_faces_draw_the_ray_casters_pixels(map_name, camera_name):
     room = load_map(map_name)
-    scene = PlanarScene(room.walls, room.height, room.qr_markers)
+    scene = PlanarScene(room.walls, room.height, room.qr_markers, room.obstacles)
     mounted = camera(camera_name)
     with_walls = 0
-    for position, rotation in room_views(room.walls, room.height, 30, seed=len(map_name)):
+    for position, rotation in room_views(room, 30, seed=len(map_name)):
         eye, optical = mounted.pose_in_world(position, rotation)
         drawn = scene.rasterize(mounted, eye, optical)
         cast = scene.ray_cast(mounted, eye, optical)[:, :, 0]
@@ -149,6 +151,22 @@ def test_faces_draw_the_ray_casters_pixels(map_name, camera_name):
         assert only_along_edges(drawn, cast), position
         with_walls += bool(np.isin(cast, scene.wall_grey).any())
     assert with_walls >= 10  # the walls themselves were compared, not only floor
+
+
+@pytest.mark.parametrize("camera_name, position, yaw", [
+    ("bottom", [6.1, 1.3, 1.5], 0.3),   # over the table: its top fills much of the view
+    ("front", [4.4, 1.3, 1.0], 0.0),    # towards the table from above its top, the wall behind it
+    ("front", [1.0, 2.3, 1.0], 0.0),    # towards pillar A: what is behind it hidden
+    ("front", [3.5, 2.5, 1.2], 0.0),    # facing the partition at 0.5 m
+])
+def test_obstacles_faces_and_tops_draw_the_ray_casters_pixels(camera_name, position, yaw):
+    office = load_map("office")
+    scene = PlanarScene(office.walls, office.height, office.qr_markers, office.obstacles)
+    mounted = camera(camera_name)
+    eye, optical = mounted.pose_in_world(np.array(position), Rotation.from_euler("z", yaw).as_matrix())
+    drawn, cast = scene.rasterize(mounted, eye, optical), scene.ray_cast(mounted, eye, optical)[:, :, 0]
+    assert np.count_nonzero(drawn != cast) / drawn.size < 0.01 and only_along_edges(drawn, cast), position
+    assert np.isin(cast, scene.wall_grey[scene.wall_owner >= 0]).any() or (cast == TOP_GREY).any()
 
 
 @pytest.mark.parametrize("map_name, position, yaw", [

@@ -237,3 +237,30 @@ def test_hidden_codes_leave_a_bare_floor(sim, square):
     assert not pyzbar.decode(sim.render("bottom"))
     sim.codes_hidden = False
     assert pyzbar.decode(sim.render("bottom"))
+
+
+@pytest.fixture
+def office_sim():
+    office = load_map("office")
+    simulator = Simulator(office, config())
+    yield simulator
+    simulator.close()
+
+
+def test_a_pillar_stops_the_drone_and_a_table_lifts_its_sonar(office_sim):
+    """The office's pillar A (x 2.0-2.6, y 2.0-2.6) is a body the drone stops at; over the table
+    (top at 0.75 m) altd reads the distance to its top and the firmware, holding its sonar height,
+    climbs as a real AR.Drone does."""
+    sim = hovering(office_sim)
+    sim.place([1.0, 2.3, 1.0], 0.0)  # facing +x, the pillar 1 m ahead
+    fly(sim, 6.0, Command(forward=1.0))
+    x = sim.truth().position[0]
+    assert 1.5 < x < 2.0 - 0.2, x
+    sim.place([6.1, 2.4, 1.5], 0.0)  # north of the table, then over it
+    fly(sim, 2.0)
+    altitude = sim.navdata_fields(sim.sensors())["altd"]
+    assert altitude == pytest.approx(1500, abs=60)
+    sim.place([6.1, 1.3, 1.5], 0.0)
+    assert sim.navdata_fields(sim.sensors())["altd"] == pytest.approx(750, abs=60)
+    fly(sim, 6.0)  # hovering on the sonar: up to 0.75 m over the top again
+    assert sim.truth().position[2] == pytest.approx(1.5 + 0.75, abs=0.1)

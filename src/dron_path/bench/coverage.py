@@ -1,6 +1,10 @@
 """The thesis's chapter 5 experiment: methods x maps, cycles to 25/50/75/100 % (Tables 5.1-5.3).
 
     python -m dron_path.bench.coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
+                                       [--occlusion off|on]
+
+The sonar sees through walls here by default (``--occlusion off``: the thesis's model, so its
+tables compare); ``on`` is what the package flies (walls and obstacles hide what is behind them).
 
 Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
 ``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
@@ -29,10 +33,12 @@ CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "s
                 "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
 
 
-def _run(map_name, method, config_path):
+def _run(map_name, method, config_path, occlusion=False):
     """Worker: one run, returned as plain rows (picklable) with its wall time."""
     began = time.perf_counter()
-    optimization, cycles = run_experiment(map_name, method, load_config(config_path))
+    config = load_config(config_path)
+    config["sonar"]["occlusion"] = occlusion
+    optimization, cycles = run_experiment(map_name, method, config)
     rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.index, c.start_kind, *c.start.round(4), *c.pose.round(4),
                                     c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4))))
             for c in cycles]
@@ -117,6 +123,8 @@ def main(argv=None):
     parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="experiment parameters (YAML)")
     parser.add_argument("--out", default="results/bench", help="folder for the CSVs and PNGs")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
+    parser.add_argument("--occlusion", choices=("off", "on"), default="off",
+                        help="off: the thesis's sonar, which sees through walls (its tables compare); on: as flown")
     args = parser.parse_args(argv)
     methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
     unknown = [m for m in methods if m not in METHODS]
@@ -132,7 +140,7 @@ def main(argv=None):
     runs = [(m, meth) for m in args.maps for meth in methods]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, \
             tqdm(total=len(runs), desc="coverage runs", unit="run") as bar:
-        futures = [pool.submit(_run, m, meth, args.config) for m, meth in runs]
+        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on") for m, meth in runs]
         for future in as_completed(futures):
             map_name, method, rows, points, seconds = future.result()
             results[(map_name, method)] = {"map": map_name, "rows": rows, "points": points, "seconds": seconds,
@@ -140,6 +148,7 @@ def main(argv=None):
             bar.set_postfix_str(f"{map_name}/{method}: {len(rows)} cycles")
             bar.update()
     wall = time.perf_counter() - began
+    print(f"\nsonar occlusion {args.occlusion}" + (" (the thesis's model)" if args.occlusion == "off" else ""))
     print_tables(results, args.maps, methods, max_cycles)
     out = Path(args.out)
     write_outputs(results, out, args.maps, methods)

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from dron_path.coverage.candidates import CandidateSet
 from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.neighbours import neighbour_graph
 from dron_path.coverage.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_loop
@@ -36,6 +37,30 @@ def random_poses(bounds, count, rng):
 
 def _row(case, points, poses, vector_s, loop_s, note=""):
     print(f"{case:<34}{points:>10,}{poses:>7}{vector_s * 1e3:>13.3f}{loop_s * 1e3:>13.1f}{loop_s / vector_s:>10.0f}x  {note}")
+
+
+def occlusion_rows(rng):
+    """Occlusion's cost and effect per map: 1,000 random free poses occluded and not, and the
+    candidate set's precompute both ways."""
+    print("\nocclusion (walls and obstacles hide what is behind them), 1,000 free poses; times in ms")
+    print(f"{'map':<8}{'points':>8}{'seen, thesis':>14}{'seen, occluded':>16}{'hidden':>8}"
+          f"{'thesis ms':>11}{'occluded ms':>13}{'ratio':>7}{'candidates s, thesis / occluded':>34}")
+    for name in ("square", "L", "H", "office"):
+        room = load_map(name)
+        poses = random_poses(room.bounds, 4000, rng)
+        poses = poses[room.surfaces.is_free(poses[:, :3], 0.3)][:1000]
+        thesis, occluding = SonarCone(occlusion=False), SonarCone(occlusion=True)
+        plain_s, plain = _best_time(lambda: sonar_cone_visible(room.points, room.normals, poses, thesis, room.surfaces), 2)
+        hidden_s, hidden = _best_time(lambda: sonar_cone_visible(room.points, room.normals, poses, occluding,
+                                                                 room.surfaces), 2)
+        times = []
+        for cone in (thesis, occluding):
+            began = time.perf_counter()
+            CandidateSet(Coverage(room, cone))
+            times.append(time.perf_counter() - began)
+        seen, kept = np.count_nonzero(plain), np.count_nonzero(hidden)
+        print(f"{name:<8}{len(room):>8}{seen:>14}{kept:>16}{1 - kept / max(seen, 1):>8.1%}{plain_s * 1e3:>11.0f}"
+              f"{hidden_s * 1e3:>13.0f}{hidden_s / plain_s:>7.2f}{times[0]:>20.1f} / {times[1]:.1f}")
 
 
 def main(argv=None):
@@ -69,6 +94,8 @@ def main(argv=None):
     loop_s, slow = _best_time(lambda: sonar_cone_visible_loop(fine_points, fine_normals, one, cone), 1)
     assert np.array_equal(fast, slow), "vectorised and loop disagree"
     _row("one pose, 1,000,000-point room", len(fine_points), 1, vector_s, loop_s)
+
+    occlusion_rows(rng)
 
     print("\nneighbour graph and recommend_pose (§4.4.4), square map; times in ms")
     graph_s, graph = _best_time(lambda: neighbour_graph(points), 3)

@@ -12,7 +12,7 @@ class GoalOutcome(Enum):
     """The end of one server_waypoint goal; the value is the code written in the status text."""
 
     SUCCEEDED = "succeeded"              # every pose reached
-    INVALID_GOAL = "invalid_goal"        # empty, NaN, non-unit quaternion, unknown frame, outside the map
+    INVALID_GOAL = "invalid_goal"        # empty, NaN, non-unit quaternion, unknown frame, outside the map, in an obstacle
     TIME_LIMIT = "time_limit"            # a pose not reached within the goal's time limit
     ODOMETRY_SILENT = "odometry_silent"  # no odometry for the server's odometry_timeout
     TAKEOFF_FAILED = "takeoff_failed"    # a landed drone did not take off

@@ -1,8 +1,10 @@
 """A candidate set of poses for a map and what each one sees, held as a sparse matrix.
 
 The candidates are a grid over the room's free space (x, y every ``spacing`` metres at least
-``clearance`` from the walls, at each of ``z_levels``, with ``yaw_steps`` headings), plus, for the
-points no grid pose sees, the poses facing them as recommend_pose builds them (§4.4.4).  Every
+``clearance`` from the walls and the obstacles, at each of ``z_levels``, with ``yaw_steps``
+headings), plus, for the points no grid pose sees, the poses facing them as recommend_pose builds
+them (§4.4.4) where the drone fits, and for any point still missed the pose that found it coverable
+(dron_path.coverage.coverable), so the set sees every coverable point.  Every
 candidate's sonar view is computed in vectorised batches and stored as a CSR matrix
 (candidates x points), so a planner's gain is a sparse product.
 """
@@ -13,9 +15,9 @@ import numpy as np
 from scipy import sparse
 
 from dron_path import settings
+from dron_path.coverage.coverable import coverable_points
 from dron_path.coverage.recommend import facing_poses
 from dron_path.coverage.sonar import sonar_cone_visible
-from dron_path.world.room import inside_room
 
 _BATCH = 500  # poses per visibility batch: 500 x 10,000 booleans, 5 MB at a time
 
@@ -44,21 +46,22 @@ class CandidateGrid:
 
 
 def grid_poses(coverage_map, grid):
-    """(P, 4) grid poses inside the room, clear of the walls, within the map's bounds."""
+    """(P, 4) grid poses inside the room, clear of the walls and obstacles, within the map's bounds."""
     bounds = coverage_map.bounds
     xs = np.arange(bounds[0, 0], bounds[0, 1] + 1e-9, grid.spacing)
     ys = np.arange(bounds[1, 0], bounds[1, 1] + 1e-9, grid.spacing)
     xy = np.array(np.meshgrid(xs, ys, indexing="ij")).reshape(2, -1).T
-    xy = xy[inside_room(xy, coverage_map.walls, grid.clearance)]
     zs = np.array([z for z in grid.z_levels if bounds[2, 0] <= z <= bounds[2, 1]])
+    xyz = np.column_stack([np.repeat(xy, len(zs), axis=0), np.tile(zs, len(xy))])
+    xyz = xyz[coverage_map.surfaces.is_free(xyz, grid.clearance)]
     yaws = bounds[3, 0] + np.arange(grid.yaw_steps) * (2 * np.pi / grid.yaw_steps)
-    x, z, yaw = np.meshgrid(np.arange(len(xy)), zs, yaws, indexing="ij")
-    return np.column_stack([xy[x.ravel()], z.ravel(), yaw.ravel()])
+    return np.column_stack([np.repeat(xyz, len(yaws), axis=0), np.tile(yaws, len(xyz))])
 
 
-def visibility_matrix(points, normals, poses, cone):
-    """CSR (P, N) bool: which points each pose's sonar cone sees, built batch by batch."""
-    blocks = [sparse.csr_matrix(sonar_cone_visible(points, normals, poses[first:first + _BATCH], cone))
+def visibility_matrix(points, normals, poses, cone, surfaces=None):
+    """CSR (P, N) bool: which points each pose's sonar cone sees (hidden by ``surfaces`` when the
+    cone occludes), built batch by batch."""
+    blocks = [sparse.csr_matrix(sonar_cone_visible(points, normals, poses[first:first + _BATCH], cone, surfaces))
               for first in range(0, len(poses), _BATCH)]
     if not blocks:
         return sparse.csr_matrix((0, len(points)), dtype=bool)
@@ -72,16 +75,24 @@ class CandidateSet:
         grid = CandidateGrid.from_dict() if grid is None else grid
         cmap = coverage.map
         poses = grid_poses(cmap, grid)
-        visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone)
+        visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone, coverage.surfaces)
+        self.grid_count = len(poses)
         missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
-        if len(missed):  # the points the grid misses get their own facing poses (§4.4.4)
+        if len(missed):  # the points the grid misses get their own facing poses (§4.4.4), where they fit
             facing = facing_poses(cmap.points[missed], cmap.normals[missed], cmap.bounds, grid.standoff)
+            facing = facing[cmap.surfaces.is_free(facing[:, :3], grid.clearance)]
             poses = np.vstack([poses, facing])
             visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, facing,
-                                                                      coverage.cone)], format="csr")
+                                                                      coverage.cone, coverage.surfaces)], format="csr")
+            missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
+        if len(missed) and cmap.obstacles:  # a facing pose in or near an obstacle: the coverable's witness
+            _, witnesses = coverable_points(cmap, coverage.cone, grid.clearance, witnesses=True)
+            extra = np.unique(witnesses[missed][np.all(np.isfinite(witnesses[missed]), axis=1)], axis=0)
+            poses = np.vstack([poses, extra])
+            visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, extra,
+                                                                      coverage.cone, coverage.surfaces)], format="csr")
         self.poses = poses
         self.visibility = visibility
-        self.grid_count = len(poses) - len(missed)
         self.coverable = np.asarray(visibility.sum(axis=0)).ravel() > 0
 
     def __len__(self):

@@ -2,9 +2,27 @@
 
 import numpy as np
 
+from dron_path import settings
+from dron_path.coverage.coverable import coverable_points
 from dron_path.coverage.neighbours import neighbour_graph
 from dron_path.coverage.recommend import clip_pose, facing_poses, fan_poses, recommended_point
 from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
+
+_COVERABLE = {}  # per map file, cone and clearance: the fan search costs a second or two per map
+
+
+def _coverable(coverage_map, cone, clearance):
+    key = (coverage_map.source, len(coverage_map), coverage_map.bounds.tobytes(), cone, clearance)
+    if key not in _COVERABLE:
+        _COVERABLE[key] = coverable_points(coverage_map, cone, clearance)
+    return _COVERABLE[key]
+
+
+class PoseInObstacle(ValueError):
+    """A pose inside an obstacle: nothing is seen from there, nothing is marked."""
+
+
+_CLEARANCE = settings.defaults("coverage.yaml")["candidates"]["clearance"]
 
 
 class Coverage:
@@ -12,12 +30,18 @@ class Coverage:
 
     Poses are (x, y, z [m], yaw [rad]) in the map's frame.  The neighbour graph for
     ``recommend`` is built on first use (about half a second for 10,000 points) unless ``graph``
-    hands one in.
+    hands one in.  The map's walls and obstacles hide what is behind them when ``cone.occlusion``;
+    ``fraction`` counts the coverable points (dron_path.coverage.coverable, found on first use:
+    seen from some pose at least ``clearance`` [m] from every surface).
     """
 
-    def __init__(self, coverage_map, cone=SonarCone(), recommend_depth=10, recommend_standoff=1.0, graph=None):
+    def __init__(self, coverage_map, cone=SonarCone(), recommend_depth=10, recommend_standoff=1.0, graph=None,
+                 clearance=_CLEARANCE):
         self.map = coverage_map
         self.cone = cone
+        self.surfaces = coverage_map.surfaces
+        self.clearance = float(clearance)
+        self._coverable = None
         self.recommend_depth = recommend_depth
         self.recommend_standoff = recommend_standoff
         self.seen = np.zeros(len(coverage_map), dtype=bool)
@@ -30,7 +54,8 @@ class Coverage:
         (complete: read through dron_path.settings)."""
         recommend = config["recommend"]
         return cls(coverage_map, SonarCone.from_params(config["sonar"]), recommend_depth=int(recommend["depth"]),
-                   recommend_standoff=float(recommend["standoff"]))
+                   recommend_standoff=float(recommend["standoff"]),
+                   clearance=float(config.get("candidates", {}).get("clearance", _CLEARANCE)))
 
     def _refresh_unseen(self):
         # the optimizer's objective only ever needs the unseen points: keep them contiguous
@@ -39,10 +64,32 @@ class Coverage:
         self._unseen_normals = self.map.normals[index]
         self._unseen_index = index
 
+    def fits(self, pose):
+        """Whether the drone fits at ``pose``: ``clearance`` from every obstacle (the bounds keep it
+        in the room)."""
+        return bool(self.surfaces.clear_of_obstacles(np.asarray(pose, float)[None, :3], self.clearance)[0])
+
+    def visible(self, points, normals, poses):
+        """sonar_cone_visible with this coverage's cone and the map's surfaces."""
+        return sonar_cone_visible(points, normals, poses, self.cone, self.surfaces)
+
+    @property
+    def coverable(self):
+        """(N,) the points some pose can see (a seen point counts as coverable whatever the fan found).
+
+        A room without obstacles counts every point, as the thesis does (its rooms' walls all face
+        free space: measured, every point of square, L and H is coverable, occluded or not)."""
+        if self._coverable is None:
+            self._coverable = _coverable(self.map, self.cone, self.clearance) if self.map.obstacles \
+                else np.ones(len(self.map), dtype=bool)
+        return self._coverable | self.seen
+
     @property
     def fraction(self):
-        """Fraction of the map's points seen so far, in [0, 1]."""
-        return np.count_nonzero(self.seen) / len(self.seen)
+        """Fraction of the coverable points seen so far, in [0, 1] (all the points of a room where
+        every point is coverable, as the thesis's)."""
+        coverable = np.count_nonzero(self.coverable)
+        return np.count_nonzero(self.seen) / coverable if coverable else 1.0
 
     @property
     def unseen_count(self):
@@ -54,12 +101,16 @@ class Coverage:
 
     def new_points(self, poses):
         """How many still-unseen points each pose would see: int for one pose, (P,) for a batch."""
-        visible = sonar_cone_visible(self._unseen_points, self._unseen_normals, poses, self.cone)
+        visible = self.visible(self._unseen_points, self._unseen_normals, poses)
         return np.count_nonzero(visible, axis=-1)
 
     def mark(self, pose):
-        """Mark what the sonar sees from ``pose``; returns the indices of the newly seen points."""
-        visible = sonar_cone_visible(self._unseen_points, self._unseen_normals, pose, self.cone)
+        """Mark what the sonar sees from ``pose``; returns the indices of the newly seen points.
+        PoseInObstacle (nothing marked) when the pose lies inside an obstacle."""
+        if not self.surfaces.clear_of_obstacles(np.asarray(pose, float)[None, :3])[0]:
+            raise PoseInObstacle(f"pose {np.round(pose, 2).tolist()} lies inside an obstacle of map {self.map.name}: "
+                                 "nothing marked")
+        visible = self.visible(self._unseen_points, self._unseen_normals, pose)
         newly = self._unseen_index[visible]
         if newly.size:
             self.seen[newly] = True
@@ -108,11 +159,12 @@ class Coverage:
         point, normal = self.map.points[best], self.map.normals[best]
         pose = facing_poses(point[None], normal[None], self.map.bounds, self.recommend_standoff)[0]
         attempt = 0 if failures is None else int(failures[best])
-        sees_point = sonar_cone_visible(point[None], normal[None], pose, self.cone)[0]
+        sees_point = self.visible(point[None], normal[None], pose)[0] and self.fits(pose)
         if sees_point and attempt == 0:
             return best, pose
         fan = fan_poses(point, normal, self.map.bounds, 0.95 * self.cone.range, 0.9 * self.cone.max_incidence)
-        fan = fan[sonar_cone_visible(point[None], normal[None], fan, self.cone)[:, 0]]
+        fan = fan[self.surfaces.clear_of_obstacles(fan[:, :3], self.clearance)]
+        fan = fan[self.visible(point[None], normal[None], fan)[:, 0]]
         views = fan[np.argsort(-self.new_points(fan), kind="stable")]
         if sees_point:
             views = np.vstack([pose, views])

@@ -18,3 +18,14 @@ def wall_outline(walls, height):
         segments += [(x0, y0, 0.0), (x1, y1, 0.0), (x0, y0, height), (x1, y1, height),
                      (x0, y0, 0.0), (x0, y0, height)]
     return np.array(segments, dtype=float).reshape(-1, 3)
+
+
+def wall_faces(walls, height):
+    """Triangles (6 M, 3) filling each wall's rectangle from the floor to ``height`` (an obstacle's
+    faces in rviz)."""
+    triangles = []
+    for wall in walls:
+        (x0, y0), (x1, y1) = wall.start, wall.end
+        a, b, c, d = (x0, y0, 0.0), (x1, y1, 0.0), (x1, y1, height), (x0, y0, height)
+        triangles += [a, b, c, a, c, d]
+    return np.array(triangles, dtype=float).reshape(-1, 3)

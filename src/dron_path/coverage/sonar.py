@@ -5,6 +5,11 @@ axis is the heading and whose half-angle and range are the sonar's, and when the
 surface nearly head-on: the angle between the point's normal and the heading is within
 ``max_incidence`` of 180° (echoes from glancing surfaces do not return, §4.4.3.2).
 
+With ``occlusion`` (the default) a point is seen only when the straight line from the drone to it
+meets no wall or obstacle face first (dron_path.world.geometry.Surfaces.blocked, in 3-D: a low
+obstacle does not hide what the sonar looks at over it); without it, the thesis's model, which sees
+through walls (its rooms are hollow, and its Tables 5.1-5.3 are compared with that model).
+
 Boundaries are inclusive, within ``BOUNDARY_TOLERANCE``: a point on the cone's surface, at its
 range or at the incidence limit counts as seen.  The thesis's grids put many points exactly there
 (a heading at 45° to a wall, a pose 3 m from a column), where the last bit of cos and sin, which
@@ -35,11 +40,12 @@ _SONAR = settings.defaults("coverage.yaml")["sonar"]
 @dataclass(frozen=True)
 class SonarCone:
     """Sonar model. Angles in radians, range in metres (defaults: config/coverage.yaml's sonar, the
-    thesis's 15°, 3 m, 45°)."""
+    thesis's 15°, 3 m, 45°); ``occlusion``: walls and obstacles hide what is behind them."""
 
     half_angle: float = _SONAR["half_angle"]
     range: float = _SONAR["range"]
     max_incidence: float = _SONAR["max_incidence"]
+    occlusion: bool = _SONAR["occlusion"]
 
     def __post_init__(self):
         if not 0 < self.half_angle < np.pi / 2:
@@ -54,23 +60,26 @@ class SonarCone:
         """Build from a mapping with ``half_angle``, ``range``, ``max_incidence`` (any subset).
 
         Raises ValueError naming an unknown key (a misspelt key would silently keep a default)."""
-        fields = ("half_angle", "range", "max_incidence")
+        fields = ("half_angle", "range", "max_incidence", "occlusion")
         unknown = sorted(set(params) - set(fields))
         if unknown:
             raise ValueError(f"unknown sonar parameter(s) {unknown}; expected any of {list(fields)}")
-        return cls(**{k: float(params[k]) for k in fields if k in params})
+        if "occlusion" in params and not isinstance(params["occlusion"], bool):
+            raise ValueError(f"sonar occlusion must be true or false, got {params['occlusion']!r}")
+        return cls(**{k: (params[k] if k == "occlusion" else float(params[k])) for k in fields if k in params})
 
     def shrunk(self, distance=0.0, angle=0.0):
         """A cone ``distance`` [m] shorter and ``angle`` [rad] narrower (half-angle and incidence):
         what a pose still sees when the drone stops up to that far off it (plan with this one)."""
-        return SonarCone(self.half_angle - angle, self.range - distance, self.max_incidence - angle)
+        return SonarCone(self.half_angle - angle, self.range - distance, self.max_incidence - angle, self.occlusion)
 
 
-def sonar_cone_visible(points, normals, poses, cone=SonarCone()):
+def sonar_cone_visible(points, normals, poses, cone=SonarCone(), surfaces=None):
     """Boolean visibility of every point from every pose.
 
     points, normals: (N, 3) arrays, normals of unit length; poses: (4,) or (P, 4) of x, y, z [m],
-    yaw [rad].  Returns (N,) for one pose, (P, N) for a batch.
+    yaw [rad]; surfaces: the map's (dron_path.world.geometry.Surfaces), which hide what is behind
+    them when ``cone.occlusion`` (None: nothing hides).  Returns (N,) for one pose, (P, N) for a batch.
     """
     points = np.asarray(points, dtype=float)
     normals = np.asarray(normals, dtype=float)
@@ -79,8 +88,14 @@ def sonar_cone_visible(points, normals, poses, cone=SonarCone()):
     poses = np.atleast_2d(poses)
     out = np.empty((len(poses), len(points)), dtype=bool)
     block = max(1, _BLOCK_ELEMENTS // max(1, len(points)))
+    occluding = surfaces is not None and cone.occlusion and len(surfaces) > 0
     for first in range(0, len(poses), block):
-        out[first:first + block] = _visible_block(points, normals, poses[first:first + block], cone)
+        visible = _visible_block(points, normals, poses[first:first + block], cone)
+        if occluding:  # only the pairs inside the cone are traced
+            pose_index, point_index = np.nonzero(visible)
+            hidden = surfaces.blocked(poses[first + pose_index, :3], points[point_index])
+            visible[pose_index[hidden], point_index[hidden]] = False
+        out[first:first + block] = visible
     return out[0] if single else out
 
 
@@ -110,6 +125,23 @@ def _visible_block(points, normals, poses, cone):
     along += BOUNDARY_TOLERANCE
     visible &= across <= along
     return visible
+
+
+def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=None):
+    """(K,) whether pose k sees point k (aligned (K, 3), (K, 3), (K, 4) arrays): the same test as
+    ``sonar_cone_visible`` pair by pair, without the (P, N) matrix."""
+    c, s = np.cos(poses[:, 3]), np.sin(poses[:, 3])
+    d = points - poses[:, :3]
+    along = d[:, 0] * c + d[:, 1] * s
+    across = d[:, 1] * c - d[:, 0] * s
+    seen = normals[:, 0] * c + normals[:, 1] * s <= BOUNDARY_TOLERANCE - cos(cone.max_incidence)
+    seen &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + BOUNDARY_TOLERANCE)
+    seen &= (across ** 2 + d[:, 2] ** 2) * cos(cone.half_angle) ** 2 <= along ** 2 * sin(cone.half_angle) ** 2 \
+        + BOUNDARY_TOLERANCE
+    if surfaces is not None and cone.occlusion and len(surfaces) > 0:
+        inside = np.flatnonzero(seen)
+        seen[inside[surfaces.blocked(poses[inside, :3], points[inside])]] = False
+    return seen
 
 
 def sonar_cone_mesh(pose, cone=SonarCone(), segments=24):

@@ -55,10 +55,11 @@ class DeadReckoning:
         self.xy_variance = 0.0
         self.last_stamp = None
 
-    def update(self, stamp, vx_mm, vy_mm, vz_mm, rot_deg, altd_mm, now=None):
+    def update(self, stamp, vx_mm, vy_mm, vz_mm, rot_deg, altd_mm, now=None, ground=0.0):
         """Advance with one navdata message; ValueError on non-finite or implausible input (the
         MAX_* bounds), a stamp that is not after the previous one or (given the clock ``now`` [s])
-        more than MAX_FUTURE ahead of it: the message is then ignored."""
+        more than MAX_FUTURE ahead of it: the message is then ignored.  ``ground`` [m]: the height of
+        what the sonar sees below (a table's top; 0 over the floor), added to altd for z."""
         values = np.array([stamp, vx_mm, vy_mm, vz_mm, *rot_deg, altd_mm], dtype=float)
         if not np.all(np.isfinite(values)):
             raise ValueError(f"navdata has non-finite values {values.tolist()}")
@@ -77,7 +78,7 @@ class DeadReckoning:
             self.position[0] += (cos(yaw) * vx - sin(yaw) * vy) * dt
             self.position[1] += (sin(yaw) * vx + cos(yaw) * vy) * dt
             self.xy_variance += (self.noise.velocity * dt) ** 2
-        self.position[2] = altd_mm / 1000.0
+        self.position[2] = altd_mm / 1000.0 + float(ground)
         self.last_stamp = stamp
         n = self.noise
         pose_covariance = np.diag([self.xy_variance, self.xy_variance, n.altitude ** 2,

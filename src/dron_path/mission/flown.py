@@ -15,7 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from dron_path.control.outcome import GoalOutcome
-from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.coverage import Coverage, PoseInObstacle
 from dron_path.coverage.recommend import clip_pose
 from dron_path.mission.log import MissionCycle, MissionLog
 from dron_path.planning.experiment import make_method
@@ -46,7 +46,8 @@ class FlownMission:
         margin = config["flight_margin"]
         self.coverage = coverage
         self.flight_bounds = inset_bounds(coverage.map.bounds, margin["wall_clearance"], margin["min_height"])
-        self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"])
+        self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"],
+                                    obstacles=coverage.map.obstacles)
         self.planning = Coverage(replace(coverage.map, bounds=self.flight_bounds),
                                  coverage.cone.shrunk(margin["range"], margin["angle"]),
                                  coverage.recommend_depth, coverage.recommend_standoff)
@@ -54,7 +55,8 @@ class FlownMission:
         self.config = config
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
-        self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose)
+        self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose, points=len(coverage.map),
+                              coverable_points=int(np.count_nonzero(coverage.coverable)))
 
     def route(self, goal):
         """Poses (K, 4) from the estimated pose to ``goal`` around the walls, inside the flight
@@ -84,9 +86,12 @@ class FlownMission:
             reached = NO_POSE
         else:
             reached = self.coverage.clip(reached)
-            new = len(self.coverage.mark(reached))
-            self.planning.assign_seen(self.coverage.seen)
-            self.mirror(reached)
+            try:
+                new = len(self.coverage.mark(reached))
+                self.planning.assign_seen(self.coverage.seen)
+                self.mirror(reached)
+            except PoseInObstacle:  # an estimate inside an obstacle: neither copy marks anything
+                new = 0
         self.method.observe(new)
         truth = self.truth()
         cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,

@@ -48,6 +48,8 @@ class MissionLog:
     wall_end: Optional[float] = None  # monotonic time of the last cycle's end
     ended: str = "interrupted"        # done, or stopped and why; interrupted while the mission runs
     wall_before: float = 0.0          # [s] wall time of the cycles resumed from an earlier record
+    points: Optional[int] = None      # the map's points, and those some pose can see (coverage counts
+    coverable_points: Optional[int] = None  # these: the rest are behind obstacles or too close to them)
 
     def add(self, cycle):
         self.cycles.append(cycle)
@@ -63,6 +65,7 @@ class MissionLog:
         wall_seconds = self.wall_before + ((self.wall_end - self.wall_start) if self.wall_end is not None else 0.0)
         figures = {"map": self.map_name, "method": self.method, "ended": self.ended, "cycles": len(self.cycles),
                    "coverage": coverages[-1] if coverages else 0.0,
+                   "points": self.points, "coverable_points": self.coverable_points,
                    "sim_seconds": round(sim_seconds, 1), "wall_seconds": round(wall_seconds, 1),
                    "real_time_factor": round(sim_seconds / wall_seconds, 2) if wall_seconds > 0 else 0.0,
                    "path_m": round(path_length(np.vstack([self.start_pose] + reached)), 2) if reached else 0.0,

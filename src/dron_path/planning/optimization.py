@@ -18,6 +18,7 @@ import scipy
 from scipy.optimize import OptimizeWarning, approx_fprime, minimize
 
 from dron_path import settings
+from dron_path.coverage.coverage import PoseInObstacle
 
 THESIS_METHODS = ("Powell", "COBYLA", "Nelder-Mead")
 ALL_METHODS = THESIS_METHODS + ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr",
@@ -99,7 +100,10 @@ class CycleLoop:
         proposal = self.propose()
         if proposal is None:
             return None
-        new = len(self.coverage.mark(proposal.pose))
+        try:
+            new = len(self.coverage.mark(proposal.pose))
+        except PoseInObstacle:
+            new = 0  # no pose the method evaluated fits: this cycle sees nothing
         self.observe(new)
         cycle = Cycle(len(self.cycles) + 1, proposal.start, proposal.kind, proposal.pose, new, self.coverage.fraction,
                       proposal.evaluations, time.perf_counter() - began)
@@ -147,11 +151,13 @@ class PoseOptimization(CycleLoop):
         self._best = (np.inf, None)
 
     def objective(self, pose):
-        """Points that would remain unseen after looking from ``pose`` (clipped into the bounds)."""
+        """Points that would remain unseen after looking from ``pose`` (clipped into the bounds); a
+        pose where the drone does not fit (in or too near an obstacle) sees nothing."""
         self._evaluations += 1
         pose = self.coverage.clip(pose)
-        value = float(self.coverage.unseen_count - self.coverage.new_points(pose))
-        if value < self._best[0]:
+        fits = self.coverage.fits(pose)
+        value = float(self.coverage.unseen_count - (self.coverage.new_points(pose) if fits else 0))
+        if value < self._best[0] and fits:
             self._best = (value, pose)
         return value
 

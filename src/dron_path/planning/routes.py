@@ -3,7 +3,8 @@
 The thesis flies every goal in a straight line, which only works in a convex room (its square):
 in the L and H maps a straight line between two poses can run through a wall, where the drone
 stops against it until the goal times out.  ``FreeSpace`` rasterises where the hull may be (inside
-the walls, ``clearance`` from them) and routes through it: Dijkstra over the 8-connected grid
+the walls, ``clearance`` from them and from every obstacle, however low: a route goes around a
+table rather than over it) and routes through it: Dijkstra over the 8-connected grid
 (scipy.sparse.csgraph), then line-of-sight shortcuts, so a route is the straight line when that is
 free and a few corner points otherwise.
 """
@@ -12,7 +13,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from dron_path.world.room import inside_room
+from dron_path.world.geometry import Surfaces
 
 NEIGHBOURS = [(1, 0), (0, 1), (1, 1), (1, -1)]  # each undirected 8-connected edge once
 
@@ -25,10 +26,10 @@ class FreeSpace:
     """Where the drone may fly in plan view, on a grid of ``resolution`` [m] over ``bounds``.
 
     walls: the map's Wall list; bounds: ((x_min, x_max), (y_min, y_max)) [m]; clearance [m]: the
-    distance the hull's centre keeps from every wall.
+    distance the hull's centre keeps from every wall and obstacle (dron_path.world.maps.Obstacle).
     """
 
-    def __init__(self, walls, bounds, clearance, resolution=0.1):
+    def __init__(self, walls, bounds, clearance, resolution=0.1, obstacles=()):
         if not resolution > 0:
             raise ValueError(f"resolution must be positive, got {resolution}")
         (x0, x1), (y0, y1) = bounds
@@ -38,7 +39,8 @@ class FreeSpace:
         ix, iy = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         self.centres = self.origin + (np.stack([ix.ravel(), iy.ravel()], axis=1) + 0.5) * self.resolution
         self.walls, self.clearance = list(walls), float(clearance)
-        self.free = inside_room(self.centres, self.walls, clearance).reshape(self.shape)
+        self.surfaces = Surfaces(self.walls, 1.0, obstacles)
+        self.free = self._free(self.centres, clearance).reshape(self.shape)
         if not self.free.any():
             raise ValueError(f"no free space {clearance} m from the walls at {resolution} m resolution")
         self.graph = self._grid_graph()
@@ -59,6 +61,10 @@ class FreeSpace:
         n = self.free.size
         return coo_matrix((np.r_[weights, weights], (np.r_[rows, cols], np.r_[cols, rows])), shape=(n, n)).tocsr()
 
+    def _free(self, xy, clearance):
+        """Plan-view free space: on the floor every obstacle stands in the way."""
+        return self.surfaces.is_free(np.column_stack([xy, np.zeros(len(xy))]), clearance)
+
     def _cells(self, xy):
         """Grid indices (N, 2) of points (N, 2), and which of them fall on the grid."""
         cells = np.floor((np.atleast_2d(xy) - self.origin) / self.resolution).astype(int)
@@ -66,14 +72,14 @@ class FreeSpace:
         return cells, on_grid
 
     def is_free(self, xy):
-        """Which points (N, 2) lie on the grid, inside the walls and ``clearance`` from them.
+        """Which points (N, 2) lie on the grid, inside the walls and ``clearance`` from them and the obstacles.
 
         Tested on the points themselves, not their cells: a goal exactly ``clearance`` from a wall
         (the flight bounds' edge) is free, though its cell's centre may not be."""
         xy = np.atleast_2d(np.asarray(xy, dtype=float))
         _, on_grid = self._cells(xy)
         free = np.zeros(len(xy), dtype=bool)
-        free[on_grid] = inside_room(xy[on_grid], self.walls, self.clearance - 1e-9)
+        free[on_grid] = self._free(xy[on_grid], self.clearance - 1e-9)
         return free
 
     def nearest_free(self, xy):

@@ -3,7 +3,7 @@
 Parameters: ~map (a shipped map's name or a file), ~frame_id (the map's frame, default world),
 ~sonar/{half_angle,range,max_incidence} [rad, m], ~recommend/{depth,standoff} [hops, m].
 Publishes (latched): ~cloud (PointCloud2, rgb green = seen, red = unseen), ~coverage (Float32,
-fraction seen), ~markers (MarkerArray: walls, checked poses, the sonar cone at the last one).
+fraction seen), ~markers (MarkerArray: walls, obstacles, checked poses, the sonar cone at the last one).
 Services: ~check_pose (dron_path/CheckPose), ~recommend_pose (dron_path/RecommendPose),
 ~reset (std_srvs/Trigger).  With odometry/filtered arriving, ~drone_cone (Marker) shows the sonar
 cone at the drone's estimated pose, ~cone_rate [Hz] times a second.
@@ -18,8 +18,8 @@ from std_srvs.srv import Trigger, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from dron_path import settings
-from dron_path.coverage.coverage import Coverage
-from dron_path.coverage.display import seen_colours, wall_outline
+from dron_path.coverage.coverage import Coverage, PoseInObstacle
+from dron_path.coverage.display import seen_colours, wall_faces, wall_outline
 from dron_path.coverage.sonar import sonar_cone_mesh
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_of, pose_stamped
@@ -87,7 +87,10 @@ class PointsAcomulador:
 
     def check_pose(self, request):
         pose = self._pose_in_map(request.pose)
-        new = len(self.coverage.mark(pose))
+        try:
+            new = len(self.coverage.mark(pose))
+        except PoseInObstacle as error:  # refused, as the mission's own mark refuses it
+            raise rospy.ServiceException(str(error)) from None
         self.checked.append(pose)
         self.publish()
         seen = int(np.count_nonzero(self.coverage.seen))
@@ -145,6 +148,11 @@ class PointsAcomulador:
         walls = self._marker(stamp, "walls", Marker.LINE_LIST, (0.6, 0.6, 0.6, 1.0), (0.03, 0, 0))
         walls.points = [Point(*v) for v in wall_outline(self.coverage.map.walls, self.coverage.map.height)]
         markers = [walls]
+        for index, obstacle in enumerate(self.coverage.map.obstacles):  # pillars, partitions, tables
+            faces = self._marker(stamp, "obstacles", Marker.TRIANGLE_LIST, (0.8, 0.45, 0.25, 0.8), (1, 1, 1))
+            faces.id = index
+            faces.points = [Point(*v) for v in wall_faces(obstacle.walls, obstacle.height)]
+            markers.append(faces)
         for index, pose in enumerate(self.checked):
             arrow = self._marker(stamp, "checked_poses", Marker.ARROW, (0.1, 0.3, 0.9, 1.0), (0.4, 0.05, 0.05))
             arrow.id = index

@@ -11,7 +11,7 @@ goals), ~frame_id (default world).
 Outcomes (dron_path.control.outcome.GoalOutcome; the status text starts with the code, then the
 reason; dron_path.ros.waypoint maps them to actionlib's state and the result's error_code):
 succeeded (SUCCESSFUL); invalid_goal (INVALID_GOAL: empty, NaN, non-unit quaternion, unknown frame,
-outside the map; the drone does not move); time_limit (GOAL_TOLERANCE_VIOLATED: not reached within
+outside the map or inside an obstacle; the drone does not move); time_limit (GOAL_TOLERANCE_VIOLATED: not reached within
 the time limit); odometry_silent and takeoff_failed (both PATH_TOLERANCE_VIOLATED); preempted.
 Preempt and cancel hover the drone where it is.
 """
@@ -102,7 +102,8 @@ class ServerWaypoint:
         # ~ardrone over config/ardrone.yaml (the drone's limits and drag, shared with the bridge)
         params, config = private_params(OWN, "pid.yaml", tuple(settings.defaults("pid.yaml")))
         self.frame_id = params.get("frame_id", "world")
-        self.bounds = load_map(params.get("map", "square")).bounds
+        room = load_map(params.get("map", "square"))
+        self.bounds, self.surfaces = room.bounds, room.surfaces
         self.gains = gains_from_config(config["pid"])
         self.tolerances = FlightTolerances.from_dict(config["tolerances"])
         self.stage = VelocityStage.from_dict(config["velocity_stage"], params.get("ardrone"))
@@ -141,6 +142,8 @@ class ServerWaypoint:
                 pose_of(transform)  # NaN, |q| != 1, before any look-up
                 pose = self.in_frame.stamped(stamped)
                 require_inside(pose, self.bounds)
+                if not self.surfaces.clear_of_obstacles(pose[None, :3])[0]:
+                    raise ValueError(f"position {np.round(pose[:3], 3).tolist()} is inside an obstacle")
             except ValueError as error:  # FrameError too
                 raise InvalidGoal(f"point {index}: {error}") from None
             poses.append(pose)

@@ -1,11 +1,16 @@
 """simulador_odometry (§4.1.1): dead-reckoning from /ardrone/navdata into /ardrone/odometry.
 
 Parameters: ~frame_id (odom), ~child_frame_id (ardrone_base_link), ~noise/{velocity, altitude,
-attitude, yaw} (standard deviations behind the published covariances; config/odometry.yaml).
+attitude, yaw} (standard deviations behind the published covariances; config/odometry.yaml), ~map
+(default square), ~world_frame (world).  On a map with obstacles z is altd plus the height of what
+is under the estimate (odometry/filtered, brought into ~world_frame): over a table the sonar reads
+its top, and the drone has not come down.
 A navdata message with NaN, values no AR.Drone reports, an old stamp or one from the future is
 dropped with a throttled warning and changes nothing.
 """
+import numpy as np
 import rospy
+import tf2_ros
 from nav_msgs.msg import Odometry
 from scipy.spatial.transform import Rotation
 
@@ -14,22 +19,55 @@ from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNo
 from dron_path.msg import Navdata
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
+from dron_path.world.maps import MapFileError, load_map
+
+TF_PERIOD = 1.0  # [s] how often world -> odom is looked up again (it is static but for a set_pose)
 
 
 class SimuladorOdometry:
     def __init__(self):
         # config/odometry.yaml read strictly over the package's file (plain rosrun runs on it)
-        _, config = private_params((), "odometry.yaml", tuple(settings.defaults("odometry.yaml")))
+        params, config = private_params(("map", "world_frame"), "odometry.yaml", tuple(settings.defaults("odometry.yaml")))
         self.frame_id, self.child_frame_id = config["frame_id"], config["child_frame_id"]
         self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**config["noise"]))
         self.publisher = Publisher("ardrone/odometry", Odometry, synchronous=True)
+        room = load_map(params.get("map", "square"))
+        self.surfaces = room.surfaces if room.obstacles else None
+        self.estimate_xy = self.world_from_odom = None
+        if self.surfaces is not None:  # only then is the estimate needed
+            self.world_frame = params.get("world_frame", "world")
+            self.tf_buffer = tf2_ros.Buffer()
+            self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+            rospy.Subscriber("odometry/filtered", Odometry, self._on_estimate, queue_size=1)
+            rospy.Timer(rospy.Duration(TF_PERIOD), self._look_up_odom)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
+
+    def _on_estimate(self, odometry):
+        p = odometry.pose.pose.position
+        self.estimate_xy = np.array([p.x, p.y])
+
+    def _look_up_odom(self, _event):
+        try:
+            transform = self.tf_buffer.lookup_transform(self.world_frame, self.frame_id, rospy.Time(0)).transform
+        except tf2_ros.TransformException as error:
+            rospy.logwarn_throttle(10.0, f"simulador_odometry: no {self.world_frame} -> {self.frame_id}: {error}")
+            return
+        q, t = transform.rotation, transform.translation
+        rotation = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()[:2, :2]
+        self.world_from_odom = (rotation, np.array([t.x, t.y]))
+
+    def ground(self):
+        """The height [m] of what is under the estimate (0 without obstacles or an estimate)."""
+        if self.surfaces is None or self.estimate_xy is None or self.world_from_odom is None:
+            return 0.0
+        rotation, translation = self.world_from_odom
+        return float(self.surfaces.height_below((rotation @ self.estimate_xy + translation)[None])[0])
 
     def on_navdata(self, navdata):
         try:
             estimate = self.dead_reckoning.update(navdata.header.stamp.to_sec(), navdata.vx, navdata.vy, navdata.vz,
                                                   (navdata.rotX, navdata.rotY, navdata.rotZ), navdata.altd,
-                                                  now=rospy.get_time())
+                                                  now=rospy.get_time(), ground=self.ground())
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"simulador_odometry: dropped: {error}")
             return
@@ -50,7 +88,7 @@ def main():
     rospy.init_node("simulador_odometry")
     try:
         SimuladorOdometry()
-    except (TypeError, ValueError) as error:
+    except (TypeError, ValueError, MapFileError) as error:
         rospy.logfatal("simulador_odometry: %s", error)
         raise SystemExit(1)
     rospy.spin()

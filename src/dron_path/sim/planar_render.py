@@ -1,4 +1,5 @@
-"""A renderer for the simulator's world, which is planar: a floor with QR codes and vertical walls.
+"""A renderer for the simulator's world, which is planar: a floor with QR codes, vertical walls and
+the obstacles' vertical faces and flat tops.
 
 pybullet's CPU renderer costs 15-80 ms a frame here.  Each face of this world is a plane, so a
 frame is drawn face by face with OpenCV (the floor one perspective warp of its texture, each wall
@@ -11,12 +12,15 @@ about a millimetre.  Colours match the pybullet scene of ``dron_path.sim.simulat
 
 import cv2
 import numpy as np
+from matplotlib.path import Path as Polygon
 from scipy.spatial import ConvexHull  # 2-D vertices come counter-clockwise
 
 from dron_path.world.qr_images import qr_modules
 
 FLOOR_GREY = 128
 WALL_GREY = 205
+OBSTACLE_GREY = 170  # an obstacle's faces, darker than the room's walls
+TOP_GREY = 95        # a low obstacle's top, darker than the floor
 SKY_GREY = 40
 TEXELS_PER_MODULE = 4
 MAX_TEXELS = 64_000_000  # beyond this the floor texture gets coarser rather than larger
@@ -117,10 +121,14 @@ def _frustum_planes(calibration):
             ((height + 0.5) * z - K[1], 0.0)]      # v <= height + 0.5
 
 
-def _fill(image, pixels, grey):
-    """Fill the convex polygon with vertices at ``pixels`` (N, 2; pixel centres at integers)."""
+def _fill(image, pixels, grey, convex=True):
+    """Fill the polygon with vertices at ``pixels`` (N, 2; pixel centres at integers); a concave one
+    (an obstacle's top) through fillPoly."""
     points = np.round(pixels * (1 << SUBPIXEL_BITS)).astype(np.int32)
-    cv2.fillConvexPoly(image, points, grey, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
+    if convex:
+        cv2.fillConvexPoly(image, points, grey, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
+    else:
+        cv2.fillPoly(image, [points], grey, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
 
 
 def floor_texture(markers):
@@ -156,15 +164,29 @@ def floor_texture(markers):
 
 
 class PlanarScene:
-    """Floor (z = 0) with flat codes, walls (Wall list) of ``wall_height`` [m]."""
+    """Floor (z = 0) with flat codes, walls (Wall list) of ``wall_height`` [m], and obstacles
+    (dron_path.world.maps.Obstacle): their faces, and the tops of those lower than the walls.
 
-    def __init__(self, walls, wall_height, markers):
-        self.wall_start = np.array([wall.start for wall in walls], dtype=float).reshape(-1, 2)
-        self.wall_dir = np.array([wall.end - wall.start for wall in walls], dtype=float).reshape(-1, 2)
-        normals = np.array([wall.normal[:2] for wall in walls]).reshape(-1, 2)
-        # shade each wall by its orientation so corners stay visible in the front camera
-        self.wall_grey = (WALL_GREY - 25 * np.abs(normals[:, 0])).astype(np.uint8)
+    The room's walls and the obstacles' faces are one list of faces, each with its own top; a low
+    obstacle's top is drawn with its obstacle's faces, after those facing away from the eye."""
+
+    def __init__(self, walls, wall_height, markers, obstacles=()):
+        faces = [(w, float(wall_height), -1) for w in walls]
+        faces += [(w, float(o.height), k) for k, o in enumerate(obstacles) for w in o.walls]
+        self.wall_start = np.array([w.start for w, _, _ in faces], dtype=float).reshape(-1, 2)
+        self.wall_dir = np.array([w.end - w.start for w, _, _ in faces], dtype=float).reshape(-1, 2)
+        self.wall_top = np.array([top for _, top, _ in faces], dtype=float)
+        self.wall_owner = np.array([owner for _, _, owner in faces], dtype=int)
+        normals = np.array([w.normal[:2] for w, _, _ in faces]).reshape(-1, 2)
+        self.wall_normal = normals
+        # shade each face by its orientation so corners stay visible in the front camera
+        base = np.where(self.wall_owner < 0, WALL_GREY, OBSTACLE_GREY)
+        self.wall_grey = (base - 25 * np.abs(normals[:, 0])).astype(np.uint8)
         self.wall_height = float(wall_height)
+        # the tops below the walls' (a full-height obstacle's top is never seen from inside the room)
+        self.tops = [(k, np.array([w.start for w in o.walls], dtype=float), float(o.height))
+                     for k, o in enumerate(obstacles) if o.height < wall_height]
+        self.top_paths = [Polygon(footprint) for _, footprint, _ in self.tops]
         self.texture, self.texture_origin, self.texel = floor_texture(list(markers))
 
     def _wall_distance(self, point):
@@ -186,18 +208,37 @@ class PlanarScene:
         t_end[dz == 0] = np.inf
         down = dz < 0
         t_wall, wall_index = self._walls(origin, d, t_end)
-        on_floor = down & ~np.isfinite(t_wall)
+        t_top, top_index = self._tops(origin, d, np.where(np.isfinite(t_wall), t_wall, t_end))
+        on_top = np.isfinite(t_top)
+        wall = np.isfinite(t_wall) & ~on_top
+        on_floor = down & ~np.isfinite(t_wall) & ~on_top
         grey = np.full(len(d), SKY_GREY, dtype=np.uint8)
         grey[on_floor] = self._floor(origin[:2] + t_end[on_floor, None] * d[on_floor, :2])
-        wall = np.isfinite(t_wall)
         grey[wall] = self.wall_grey[wall_index[wall]]
+        grey[on_top] = TOP_GREY
         return grey
 
+    def _tops(self, origin, d, before):
+        """The low obstacles' tops each ray meets (from above) before ``before``: t (inf when none)
+        and the top's index."""
+        nearest = np.full(len(d), np.inf, dtype=np.float32)
+        index = np.full(len(d), -1, dtype=np.intp)
+        for k, (_, _, height) in enumerate(self.tops):
+            if origin[2] <= height:
+                continue  # seen from below a top is hidden by its own faces
+            down = np.flatnonzero(d[:, 2] < 0)
+            t = np.float32(height - origin[2]) / d[down, 2]
+            ahead = (t > 0) & (t < before[down]) & (t < nearest[down])
+            rays, t = down[ahead], t[ahead]
+            inside = self.top_paths[k].contains_points(origin[:2] + t[:, None] * d[rays, :2])
+            nearest[rays[inside]], index[rays[inside]] = t[inside], k
+        return nearest, index
+
     def _walls(self, origin, d, t_end):
-        """The nearest wall each ray meets before it ends: t (inf when none) and the wall's index.
+        """The nearest face each ray meets before it ends: t (inf when none) and the face's index.
 
         Below the wall tops and before the floor, a ray meets a wall plane inside the wall exactly
-        when 0 <= s <= 1 along it, so no height test is needed once t < t_end.
+        when 0 <= s <= 1 along it; a lower face (an obstacle's) also needs the hit below its top.
         """
         nearest = t_end.copy()
         index = np.full(len(d), -1, dtype=np.intp)
@@ -215,6 +256,8 @@ class PlanarScene:
                 t = (ax * ey - ay * ex) / denom
                 s = (ax * dy - ay * dx) / denom
             hit = (t > 0) & (t < nearest[rays]) & (s >= 0) & (s <= 1)
+            if self.wall_top[wall] < self.wall_height:
+                hit &= origin[2] + t * d[rays, 2] <= self.wall_top[wall]
             if isinstance(rays, slice):
                 nearest[hit], index[hit] = t[hit], wall
             else:
@@ -254,7 +297,7 @@ class PlanarScene:
         such an order from a point; ``_painter_order`` finds it.
         """
         if camera.pixel_step != 1 or not 0 < eye[2] < self.wall_height \
-                or np.any(self._wall_distance(eye[:2]) < WALL_NEAREST):
+                or np.any(self._wall_distance(eye[:2]) < WALL_NEAREST) or self._near_a_top(eye):
             return None
         calibration = camera.calibration
         to_world = rotation @ camera.inverse_intrinsics  # pixel (u, v, 1) -> ray in world
@@ -269,17 +312,47 @@ class PlanarScene:
         if len(sky) >= 3:
             _fill(grey, sky[:, :2], SKY_GREY)
         planes = _frustum_planes(calibration)
-        for wall in order:
-            corners = self._wall_corners(wall) - eye
-            optical = corners @ rotation  # world -> optical frame
-            for normal, offset in planes:
-                optical = _clip(optical, normal, offset)
-                if len(optical) < 3:
-                    break
+        for face in self._with_tops(order, eye):
+            if face >= 0:
+                self._draw(grey, self._wall_corners(face) - eye, rotation, calibration, planes, int(self.wall_grey[face]))
             else:
-                pixels = optical @ calibration.K.T
-                _fill(grey, pixels[:, :2] / pixels[:, 2:], int(self.wall_grey[wall]))
+                _, footprint, height = self.tops[-face - 1]
+                corners = np.column_stack([footprint, np.full(len(footprint), height)])
+                self._draw(grey, corners - eye, rotation, calibration, planes, TOP_GREY, convex=False)
         return grey
+
+    def _draw(self, grey, corners, rotation, calibration, planes, shade, convex=True):
+        """Fill a planar polygon (K, 3, relative to the eye) clipped to the frustum (a clipped
+        concave top keeps its shape, its cuts along the frustum's planes)."""
+        optical = corners @ rotation  # world -> optical frame
+        for normal, offset in planes:
+            optical = _clip(optical, normal, offset)
+            if len(optical) < 3:
+                return
+        pixels = optical @ calibration.K.T
+        _fill(grey, pixels[:, :2] / pixels[:, 2:], shade, convex)
+
+    def _with_tops(self, order, eye):
+        """The faces' drawing order without the faces turned away from the eye (the walls and the
+        obstacles are closed solids: a ray reaches such a face only through another one, and an
+        edge-on face would leave a pixel-wide line), each visible top (as -1 - its index) placed
+        before the first face of its obstacle: after what it hides, before its faces."""
+        facing = np.einsum("fk,fk->f", eye[:2] - self.wall_start, self.wall_normal) > 1e-9
+        pending = {k: -1 - i for i, (k, _, height) in enumerate(self.tops) if eye[2] > height}
+        out = []
+        for face in order:
+            if not facing[face]:
+                continue
+            owner = self.wall_owner[face]
+            if owner in pending:
+                out.append(pending.pop(owner))
+            out.append(face)
+        return out + list(pending.values())
+
+    def _near_a_top(self, eye):
+        """Whether the eye is within WALL_NEAREST of a low obstacle's top (over its footprint)."""
+        return any(abs(eye[2] - height) < WALL_NEAREST and path.contains_point(eye[:2])
+                   for (_, _, height), path in zip(self.tops, self.top_paths))
 
     def floor_warp(self, camera, eye, rotation):
         """The (H, W) grey image as a warp of the floor texture, or None when anything but floor may
@@ -323,9 +396,9 @@ class PlanarScene:
                                    borderMode=cv2.BORDER_CONSTANT, borderValue=FLOOR_GREY)
 
     def _wall_corners(self, wall):
-        """Wall ``wall``'s rectangle (4, 3) in world [m]: bottom start, bottom end, top end, top start."""
+        """Face ``wall``'s rectangle (4, 3) in world [m]: bottom start, bottom end, top end, top start."""
         start, end = self.wall_start[wall], self.wall_start[wall] + self.wall_dir[wall]
-        h = self.wall_height
+        h = self.wall_top[wall]
         return np.array([[start[0], start[1], 0.0], [end[0], end[1], 0.0], [end[0], end[1], h],
                          [start[0], start[1], h]])
 

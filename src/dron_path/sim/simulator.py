@@ -22,7 +22,7 @@ from dron_path.angles import wrap_angle
 from dron_path.ardrone import GRAVITY, CommandLimits, DroneState, driver_params
 from dron_path.resources import config_path
 from dron_path.sim.cameras import Calibration, MountedCamera
-from dron_path.sim.planar_render import FLOOR_GREY, WALL_GREY, PlanarScene
+from dron_path.sim.planar_render import FLOOR_GREY, OBSTACLE_GREY, WALL_GREY, PlanarScene
 from dron_path.sim.quadrotor import ArDroneFirmware, FirmwareResponse
 from dron_path.sim.sensor_noise import SensorNoise
 from dron_path.world.qr_images import qr_modules
@@ -125,7 +125,8 @@ class Simulator:
         self.sonar_range = (float(sonar["min_range"]), float(sonar["max_range"]))
         self.cameras = {name: _camera(name, spec, calibration_dir)
                         for name, spec in config["cameras"].items()}
-        self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers)
+        self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers,
+                                 coverage_map.obstacles)
         self._bare_scene = None  # the same room without its codes (hide_codes)
         # The link to the driver (docs/design.md, "Faults"): ardrone_autonomy resends the last
         # /cmd_vel to the firmware at its loop rate, so the firmware's watchdog (command_timeout)
@@ -170,6 +171,8 @@ class Simulator:
                                   rgbaColor=[wall_grey] * 3 + [1]),
                        basePosition=[middle[0], middle[1], self.map.height / 2],
                        baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]))
+        for obstacle in self.map.obstacles:
+            self._build_obstacle(obstacle)
         if textured:
             self._print_markers()
         hull = self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=(self.hull / 2).tolist(),
@@ -177,6 +180,27 @@ class Simulator:
         x, y, z, yaw = self.map.start_pose
         self.body = self._call(p.createMultiBody, self.mass, hull, -1, basePosition=[x, y, z],
                                baseOrientation=p.getQuaternionFromEuler([0, 0, yaw]))
+
+    def _build_obstacle(self, obstacle):
+        """An obstacle as static bodies: a box behind each face (inside the obstacle) and, for a
+        low one, its top as a slab (the footprint's convex hull) the drone can land on."""
+        p = pybullet
+        grey = [OBSTACLE_GREY / 255.0] * 3 + [1]
+        thickness = min(WALL_THICKNESS, 0.05)
+        for wall in obstacle.walls:
+            direction = wall.end - wall.start
+            length = float(np.linalg.norm(direction))
+            middle = (wall.start + wall.end) / 2 - wall.normal[:2] * thickness / 2
+            extents = [length / 2, thickness / 2, obstacle.height / 2]
+            self._call(p.createMultiBody, 0, self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=extents),
+                       self._call(p.createVisualShape, p.GEOM_BOX, halfExtents=extents, rgbaColor=grey),
+                       basePosition=[middle[0], middle[1], obstacle.height / 2],
+                       baseOrientation=p.getQuaternionFromEuler([0, 0, float(np.arctan2(direction[1], direction[0]))]))
+        if obstacle.height < self.map.height:
+            footprint = obstacle.footprint
+            slab = np.vstack([np.column_stack([footprint, np.full(len(footprint), z)]) for z in (-0.02, 0.0)])
+            shape = self._call(p.createCollisionShape, p.GEOM_MESH, vertices=slab.tolist())
+            self._call(p.createMultiBody, 0, shape, -1, basePosition=[0, 0, obstacle.height])
 
     def _print_markers(self):
         """The codes as textured quads on the floor (a textured box shows only part of its image)."""
@@ -214,7 +238,9 @@ class Simulator:
         touching = len(self._call(p.getContactPoints, self.body)) > 0
         if self.link_up and self.driver_command is not None:
             self.firmware.command(self.driver_command)
-        actuation = self.firmware.step(self.dt, position[2], velocity, touching)
+        # the firmware holds altitude on its sonar, which reads a table's top under it, not the floor
+        below = float(self.map.surfaces.height_below(np.array([position[:2]]))[0]) if self.map.obstacles else 0.0
+        actuation = self.firmware.step(self.dt, position[2] - below, velocity, touching)
         if actuation.motors_on:
             quaternion = p.getQuaternionFromEuler(actuation.rpy.tolist())
             rotation = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
@@ -270,7 +296,9 @@ class Simulator:
         apply = self.noise.apply
         attitude = apply("attitude", truth.rpy[:2], dt)
         yaw = float(apply("yaw", truth.rpy[2:], dt)[0]) - self.heading_offset
-        altitude = float(apply("altitude", [truth.position[2]], dt)[0])
+        # the downward sonar measures to what is below: an obstacle's top, else the floor
+        below = float(self.map.surfaces.height_below(truth.position[None, :2])[0]) if self.map.obstacles else 0.0
+        altitude = float(apply("altitude", [truth.position[2] - below], dt)[0])
         rpy = np.array([attitude[0], attitude[1], wrap_angle(yaw)])
         return {
             "rpy": rpy,
@@ -312,7 +340,7 @@ class Simulator:
         if not self.codes_hidden:
             return self.scene
         if self._bare_scene is None:
-            self._bare_scene = PlanarScene(self.map.walls, self.map.height, [])
+            self._bare_scene = PlanarScene(self.map.walls, self.map.height, [], self.map.obstacles)
         return self._bare_scene
 
     def render(self, name):

@@ -3,8 +3,17 @@
 A map file (``config/maps/*.yaml``) describes walls as vertical segments; the cloud is sampled on
 them the way §4.4.2 of the thesis builds its square room: columns every ``spacing`` metres along a
 wall, ``rows`` points per column at ``z = k * height / rows``, wall after wall, bottom to top within a
-column.  Normals point to the left of each wall's direction of travel (into the room); a column on a
+column.  Normals point to the left of each wall's direction of travel (into free space); a column on a
 corner shared by two walls gets the bisector of both normals (the thesis's diagonal corner normals).
+
+``walls:`` is the room's outline, one closed loop running counter-clockwise (the room on its left).
+A cloud map's YAML (``cloud:``) may list ``obstacles:`` the same way, or name a YAML file beside it
+that does (``obstacles: room_obstacles.yaml``).
+``obstacles:`` (optional) lists pillars, partitions and furniture, each ``{walls: [...], height: h}``:
+one closed loop running clockwise (free space, outside it, on its left), ``height`` [m] where it is
+lower than the room (a table; default the room's height), inside the outline, apart from every other
+obstacle.  Their faces are sampled like the outline's, with the room's row spacing; a low
+obstacle's top is not sampled (a horizontal sonar never meets it head-on).  See config/maps/office.yaml.
 """
 
 from dataclasses import dataclass, field
@@ -15,8 +24,9 @@ import yaml
 
 from dron_path.resources import config_path
 from dron_path.world import cloud_io
+from dron_path.world.geometry import Surfaces
 from dron_path.world.qr_markers import marker_layout
-from dron_path.world.room import crossing_walls
+from dron_path.world.room import crossing_walls, loop_inside, loops_cross, room_polygon
 
 PACKAGE_MAPS = config_path("maps")
 _CORNER_RULES = {"both": (True, True), "start": (True, False), "end": (False, True), "none": (False, False)}
@@ -42,12 +52,28 @@ class Wall:
 
 
 @dataclass
+class Obstacle:
+    """A pillar, partition or piece of furniture: ``walls`` (a closed clockwise Wall loop, free space
+    on their left) standing ``height`` [m] above the floor."""
+
+    walls: list
+    height: float
+
+    @property
+    def footprint(self):
+        """(K, 2) the loop's corners in order."""
+        return np.array([wall.start for wall in self.walls], dtype=float)
+
+
+@dataclass
 class CoverageMap:
     """A room to cover: N points (N, 3) in ``world`` [m] with unit normals, and the search box.
 
     ``bounds`` is a (4, 2) array of [min, max] for x, y, z [m] and yaw [rad] (§4.3);
     ``start_pose`` is the landed drone's x, y, z [m], yaw [rad]; ``qr_markers`` the floor's
-    QrMarker landmarks (their payload is their position).
+    QrMarker landmarks (their payload is their position); ``walls`` the outline, ``obstacles``
+    the Obstacle list; ``surfaces`` (dron_path.world.geometry.Surfaces) answers free space,
+    distances and blocked lines of sight for both.
     """
 
     name: str
@@ -59,9 +85,19 @@ class CoverageMap:
     height: float = 0.0
     walls: list = field(default_factory=list)
     qr_markers: list = field(default_factory=list)
+    obstacles: list = field(default_factory=list)
 
     def __len__(self):
         return len(self.points)
+
+    @property
+    def surfaces(self):
+        """The room's and the obstacles' faces (dron_path.world.geometry.Surfaces), built once."""
+        cached = self.__dict__.get("_surfaces")
+        if cached is None or cached[0] is not self.walls or cached[1] is not self.obstacles:
+            cached = (self.walls, self.obstacles, Surfaces(self.walls, self.height, self.obstacles))
+            self.__dict__["_surfaces"] = cached
+        return cached[2]
 
 
 def resolve_map_path(name_or_path):
@@ -111,53 +147,93 @@ def _positive(path, spec, key, kind=float):
     return kind(value)
 
 
-def _parse_walls(path, spec):
+def _parse_walls(path, spec, where="walls", outline=True):
+    """The Wall loop of ``spec["walls"]``; ``where`` names it in errors (walls, obstacles[i].walls);
+    the outline runs counter-clockwise, an obstacle clockwise."""
     walls_spec = spec.get("walls")
     if not isinstance(walls_spec, list) or not walls_spec:
-        raise MapFileError(f"{path}: walls must be a non-empty list of {{from, to}} segments")
+        raise MapFileError(f"{path}: {where} must be a non-empty list of {{from, to}} segments")
     walls = []
     for i, item in enumerate(walls_spec):
         if not isinstance(item, dict):
-            raise MapFileError(f"{path}: walls[{i}] must be a mapping with from and to")
+            raise MapFileError(f"{path}: {where}[{i}] must be a mapping with from and to")
         start = _number_list(path, item, "from", 2)
         end = _number_list(path, item, "to", 2)
         corners = item.get("corners", "start")
         if corners not in _CORNER_RULES:
-            raise MapFileError(f"{path}: walls[{i}].corners must be one of {sorted(_CORNER_RULES)}, got {corners!r}")
+            raise MapFileError(f"{path}: {where}[{i}].corners must be one of {sorted(_CORNER_RULES)}, got {corners!r}")
         if np.allclose(start, end):
-            raise MapFileError(f"{path}: walls[{i}] has zero length")
+            raise MapFileError(f"{path}: {where}[{i}] has zero length")
         walls.append(Wall(start, end, corners))
-    _check_loop(path, walls)
+    _check_loop(path, walls, where, outline)
     return walls
 
 
 LOOP_TOLERANCE = 1e-6  # [m] how near a wall's end must be to the next wall's start
 
 
-def _check_loop(path, walls):
-    """The walls, in order, must be one closed loop that does not cross itself, the room on its left."""
+def _check_loop(path, walls, where="walls", outline=True):
+    """The walls, in order, must be one closed loop that does not cross itself, free space on its
+    left: counter-clockwise for the outline, clockwise for an obstacle."""
     starts = np.array([wall.start for wall in walls])
     ends = np.array([wall.end for wall in walls])
     gaps = np.flatnonzero(np.linalg.norm(ends - np.roll(starts, -1, axis=0), axis=1) > LOOP_TOLERANCE)
     if len(gaps) == 1 and gaps[0] == len(walls) - 1:
-        raise MapFileError(f"{path}: the walls do not close: walls[{len(walls) - 1}] ends at {ends[-1].tolist()}, "
-                           f"walls[0] starts at {starts[0].tolist()}")
+        label = "the walls" if where == "walls" else where
+        raise MapFileError(f"{path}: {label} do not close: {where}[{len(walls) - 1}] ends at {ends[-1].tolist()}, "
+                           f"{where}[0] starts at {starts[0].tolist()}")
     if len(gaps):
         i = int(gaps[0])
         following = (i + 1) % len(walls)
-        raise MapFileError(f"{path}: walls[{i}] ends at {ends[i].tolist()} but walls[{following}] starts at "
-                           f"{starts[following].tolist()}: the walls must be one closed loop, each starting where "
-                           "the one before ends (a room with a pillar or a partition is not supported)")
+        raise MapFileError(f"{path}: {where}[{i}] ends at {ends[i].tolist()} but {where}[{following}] starts at "
+                           f"{starts[following].tolist()}: {where} must be one closed loop, each starting where "
+                           "the one before ends (write a pillar, a partition or a table as an entry of obstacles:, "
+                           "see config/maps/office.yaml)")
     if len(walls) < 3:
-        raise MapFileError(f"{path}: {len(walls)} walls cannot close a room (a loop needs at least 3)")
+        raise MapFileError(f"{path}: {len(walls)} walls cannot close a room ({where}: a loop needs at least 3)")
     crossing = crossing_walls(starts, ends)
     if crossing:
-        raise MapFileError(f"{path}: walls[{crossing[0]}] and walls[{crossing[1]}] cross: the loop must not cross itself")
+        raise MapFileError(f"{path}: {where}[{crossing[0]}] and {where}[{crossing[1]}] cross: the loop must not "
+                           "cross itself")
     twice_area = np.sum(starts[:, 0] * ends[:, 1] - ends[:, 0] * starts[:, 1])
-    if twice_area <= 0:
+    if outline and twice_area <= 0:
         raise MapFileError(f"{path}: the walls run clockwise: the room must lie on the left of each from -> to "
                            "(list them in the opposite order, from and to swapped)")
+    if not outline and twice_area >= 0:
+        raise MapFileError(f"{path}: {where} run counter-clockwise: free space (outside the obstacle) must lie on "
+                           "the left of each from -> to (list them in the opposite order, from and to swapped)")
 
+
+
+def _parse_obstacles(path, spec, outline, height):
+    """The Obstacle list of ``spec["obstacles"]``: loops inside the outline, apart from each other."""
+    entries = spec.get("obstacles", [])
+    if isinstance(entries, str):  # a file beside this one holding the list (a cloud's obstacles)
+        listed = path.parent / entries
+        try:
+            entries = (yaml.safe_load(listed.read_text()) or {}).get("obstacles")
+        except (OSError, yaml.YAMLError, AttributeError) as error:
+            raise MapFileError(f"{path}: obstacles file {listed}: {error}") from None
+    if not isinstance(entries, list):
+        raise MapFileError(f"{path}: obstacles must be a list of {{walls: [...], height: h}}")
+    room = room_polygon(outline)
+    obstacles = []
+    for i, entry in enumerate(entries):
+        where = f"obstacles[{i}]"
+        if not isinstance(entry, dict) or set(entry) - {"walls", "height"}:
+            raise MapFileError(f"{path}: {where} must be a mapping with walls (and height), got {entry!r}")
+        walls = _parse_walls(path, entry, f"{where}.walls", outline=False)
+        tall = _positive(path, {f"{where}.height": entry.get("height", height)}, f"{where}.height")
+        if tall > height:
+            raise MapFileError(f"{path}: {where}.height {tall:g} m is above the room's {height:g} m")
+        corners = np.array([wall.start for wall in walls])
+        if room is not None and (not np.all(room.contains_points(corners)) or loops_cross(walls, outline)):
+            raise MapFileError(f"{path}: {where} is not inside the room's walls")
+        for j, other in enumerate(obstacles):
+            if loops_cross(walls, other.walls) or loop_inside(walls, other.walls) or loop_inside(other.walls, walls):
+                raise MapFileError(f"{path}: {where} overlaps obstacles[{j}]")
+        obstacles.append(Obstacle(walls, tall))
+    return obstacles
 
 
 def _corner_normal(walls, vertex, own_normal):
@@ -215,14 +291,14 @@ def _bounds(path, spec, points, height):
     return np.array(rows)
 
 
-def _common(path, spec, points, normals, height, walls):
+def _common(path, spec, points, normals, height, walls, obstacles=()):
     bounds = _bounds(path, spec, points, height)
     if "start_pose" in spec:
         start = _number_list(path, spec, "start_pose", 4)
     else:
         start = np.array([bounds[0].mean(), bounds[1].mean(), 0.0, 0.0])
     try:
-        markers = marker_layout(spec.get("qr_markers"), bounds, walls)
+        markers = marker_layout(spec.get("qr_markers"), bounds, walls, obstacles)
     except ValueError as error:
         raise MapFileError(f"{path}: {error}") from None
     return CoverageMap(
@@ -235,6 +311,7 @@ def _common(path, spec, points, normals, height, walls):
         height=height,
         walls=walls,
         qr_markers=markers,
+        obstacles=list(obstacles),
     )
 
 
@@ -243,8 +320,13 @@ def _map_from_walls(path, spec):
     rows = _positive(path, spec, "rows", int)
     spacing = _positive(path, spec, "spacing")
     walls = _parse_walls(path, spec)
+    obstacles = _parse_obstacles(path, spec, walls, height)
     points, normals, _ = sample_walls(walls, height, rows, spacing)
-    return _common(path, spec, points, normals, height, walls)
+    for obstacle in obstacles:  # the room's row spacing up to the obstacle's top
+        obstacle_rows = max(1, int(round(obstacle.height / (height / rows))))
+        more, more_normals, _ = sample_walls(obstacle.walls, obstacle.height, obstacle_rows, spacing)
+        points, normals = np.vstack([points, more]), np.vstack([normals, more_normals])
+    return _common(path, spec, points, normals, height, walls, obstacles)
 
 
 def _map_from_cloud(path, spec):
@@ -264,4 +346,7 @@ def _map_from_cloud(path, spec):
         viewpoint = None if viewpoint is None else _number_list(path, spec, "normals_viewpoint", 3)
         normals = cloud_io.estimate_normals(points, viewpoint=viewpoint)
     height = float(points[:, 2].max()) if len(points) else 0.0
-    return _common(path, spec, points, normals, height, [])
+    # the cloud holds the obstacles' points already; their loops (beside it in the YAML) make them
+    # solid: free space, occlusion, the simulator's bodies
+    obstacles = _parse_obstacles(path, spec, [], height) if spec else []
+    return _common(path, spec, points, normals, height, [], obstacles)

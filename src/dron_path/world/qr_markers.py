@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dron_path.world.geometry import Surfaces
 from dron_path.world.room import inside_room
 
 
@@ -47,12 +48,13 @@ def parse_payload(text):
     return values
 
 
-def marker_layout(spec, bounds, walls=()):
+def marker_layout(spec, bounds, walls=(), obstacles=()):
     """The codes of a map file's ``qr_markers`` entry.
 
     ``spec`` is either a list of ``{position: [x, y] or [x, y, z], size: s}`` or a grid
     ``{size: s, grid: {spacing: d, margin: m}}`` filling ``bounds`` (4 x [min, max]) inside the
-    room's walls.  Raises ValueError on a malformed entry.
+    room's walls, and clear of the obstacles (nothing lies under a pillar, and a table's top hides
+    what is under it).  Raises ValueError on a malformed entry.
     """
     if spec is None or spec == []:
         return []
@@ -86,4 +88,7 @@ def marker_layout(spec, bounds, walls=()):
         # the whole code must lie in the room: test its four corners
         half = size / 2 * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
         centres = centres[np.all([inside_room(centres + corner, walls) for corner in half], axis=0)]
+    if len(centres) and len(obstacles):  # the code's circumscribed circle clear of every obstacle
+        floor = np.column_stack([centres, np.zeros(len(centres))])
+        centres = centres[Surfaces([], 1.0, obstacles).clear_of_obstacles(floor, size / np.sqrt(2))]
     return [QrMarker((round(float(x), 6), round(float(y), 6), 0.0), size) for x, y in centres]

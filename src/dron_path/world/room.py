@@ -65,3 +65,35 @@ def crossing_walls(starts, ends):
     bad = np.triu((meets & ~neighbours) | overlap, k=1)
     pairs = np.argwhere(bad)
     return tuple(int(k) for k in pairs[0]) if len(pairs) else None
+
+
+def loops_cross(walls, others):
+    """Whether any wall of one loop touches or crosses any wall of another (Wall lists)."""
+    a0 = np.array([w.start for w in walls], dtype=float)
+    a1 = np.array([w.end for w in walls], dtype=float)
+    b0 = np.array([w.start for w in others], dtype=float)
+    b1 = np.array([w.end for w in others], dtype=float)
+    d, e = a1 - a0, b1 - b0
+    r = b0[None, :, :] - a0[:, None, :]
+
+    def cross(p, q):
+        return p[..., 0] * q[..., 1] - p[..., 1] * q[..., 0]
+
+    denominator = cross(d[:, None, :], e[None, :, :])
+    eps = 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(r, e[None, :, :]) / denominator
+        u = cross(r, d[:, None, :]) / denominator
+    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
+    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
+    length2 = np.sum(d * d, axis=1)[:, None]
+    s0 = np.einsum("ijk,ik->ij", r, d) / length2
+    s1 = np.einsum("ijk,ik->ij", r + e[None, :, :], d) / length2
+    overlap = collinear & (np.maximum(s0, s1) >= -eps) & (np.minimum(s0, s1) <= 1 + eps)
+    return bool(np.any(meets | overlap))
+
+
+def loop_inside(walls, others):
+    """Whether a corner of the loop ``walls`` lies inside the loop ``others`` (Wall lists)."""
+    polygon = Polygon(np.array([w.start for w in others], dtype=float))
+    return bool(np.any(polygon.contains_points(np.array([w.start for w in walls], dtype=float))))

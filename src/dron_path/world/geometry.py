@@ -1,0 +1,135 @@
+"""A room's surfaces in 3-D: its outline's walls and its obstacles, for everything that asks where the
+drone may be and what it can see.
+
+Every wall is a vertical face from the floor to its top (the room's height, or its obstacle's).
+``Surfaces`` answers, vectorised over points: is a point free (inside the room, clear of every
+surface by a clearance, over a low obstacle counted from its top), how far is the nearest surface,
+what is under a point (an obstacle's top, else the floor), and is the straight segment between
+two points blocked by a face before it reaches its end.
+
+Boundaries are decided with a tolerance, never by the last bit: a segment that ends on a face (the
+sonar's target on its own wall) or grazes a face's edge (a corner shared with the target's wall, an
+obstacle's corner) is not blocked; it must cross a face's interior ``BLOCK_TOLERANCE`` before its end.
+"""
+
+import numpy as np
+from matplotlib.path import Path as Polygon
+
+from dron_path.world.room import room_polygon
+
+BLOCK_TOLERANCE = 1e-6  # [m] a crossing this close to the segment's end or a face's edge does not block
+_PAIR_FACES = 2_000_000  # segment x face elements per vectorised block
+
+
+class Surfaces:
+    """The vertical faces of ``walls`` (the outline, ``height`` [m] high) and of ``obstacles``
+    (dron_path.world.maps.Obstacle, each its own height), with the obstacles' footprints."""
+
+    def __init__(self, walls, height, obstacles=()):
+        walls, obstacles = list(walls), list(obstacles)
+        faces = [(w.start, w.end, float(height)) for w in walls]
+        faces += [(w.start, w.end, float(o.height)) for o in obstacles for w in o.walls]
+        self.start = np.array([f[0] for f in faces], dtype=float).reshape(-1, 2)
+        self.direction = np.array([f[1] - f[0] for f in faces], dtype=float).reshape(-1, 2)
+        self.top = np.array([f[2] for f in faces], dtype=float)
+        self.height = float(height)
+        self.outline = room_polygon(walls)
+        self.outline_faces = len(walls)
+        self.footprints = [Polygon(o.footprint) for o in obstacles]
+        self.obstacle_tops = np.array([o.height for o in obstacles], dtype=float)
+
+    def __len__(self):
+        return len(self.top)
+
+    # --- where the drone may be ---------------------------------------------------------------------
+    def _horizontal_distance(self, xy, faces=slice(None)):
+        """(N, F) horizontal distance from each point to each face's segment."""
+        start, direction = self.start[faces], self.direction[faces]
+        relative = xy[:, None, :] - start[None]
+        along = np.clip(np.einsum("nfk,fk->nf", relative, direction) / np.sum(direction ** 2, axis=1), 0.0, 1.0)
+        return np.linalg.norm(relative - along[..., None] * direction[None], axis=2)
+
+    def inside_obstacle(self, xy):
+        """(N,) index of the obstacle whose footprint holds each point (x, y), -1 for none."""
+        xy = np.atleast_2d(np.asarray(xy, dtype=float))
+        which = np.full(len(xy), -1)
+        for index, footprint in enumerate(self.footprints):
+            which[(which < 0) & footprint.contains_points(xy)] = index
+        return which
+
+    def height_below(self, xy):
+        """(N,) the height [m] of what is under each point (x, y): an obstacle's top, else 0 (the floor)."""
+        which = self.inside_obstacle(xy)
+        below = np.zeros(len(which))
+        below[which >= 0] = self.obstacle_tops[which[which >= 0]]
+        return below
+
+    def distance(self, points):
+        """(N,) distance [m] from each point (x, y, z) to the nearest wall or obstacle surface (faces
+        and the tops of low obstacles; not the floor)."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        if not len(self):
+            return np.full(len(points), np.inf)
+        horizontal = self._horizontal_distance(points[:, :2])
+        above = np.maximum(points[:, 2:3] - self.top[None], 0.0)
+        nearest = np.sqrt(horizontal ** 2 + above ** 2).min(axis=1)
+        which = self.inside_obstacle(points[:, :2])
+        over = which >= 0  # above a footprint: its top is nearer than its faces' edges
+        nearest[over] = np.minimum(nearest[over], np.abs(points[over, 2] - self.obstacle_tops[which[over]]))
+        return nearest
+
+    def clear_of_obstacles(self, points, clearance=0.0):
+        """(N,) whether each point (x, y, z) is outside every obstacle by ``clearance`` [m] (over a
+        low obstacle: ``clearance`` above its top)."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        clear = np.ones(len(points), dtype=bool)
+        if not self.footprints:
+            return clear
+        faces = slice(self.outline_faces, None)
+        horizontal = self._horizontal_distance(points[:, :2], faces)
+        above = np.maximum(points[:, 2:3] - self.top[None, faces], 0.0)
+        clear &= np.sqrt(horizontal ** 2 + above ** 2).min(axis=1) >= clearance
+        which = self.inside_obstacle(points[:, :2])
+        inside = which >= 0
+        inside[inside] = points[inside, 2] < self.obstacle_tops[which[inside]] + clearance
+        return clear & ~inside
+
+    def is_free(self, points, clearance=0.0):
+        """(N,) whether each point (x, y, z) is inside the room, ``clearance`` [m] from its walls, and
+        clear of every obstacle by ``clearance`` (``clear_of_obstacles``)."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        free = np.ones(len(points), dtype=bool) if self.outline is None else self.outline.contains_points(points[:, :2])
+        if self.outline_faces and clearance > 0:
+            free &= self._horizontal_distance(points[:, :2], slice(0, self.outline_faces)).min(axis=1) >= clearance
+        return free & self.clear_of_obstacles(points, clearance)
+
+    # --- what can be seen ---------------------------------------------------------------------------
+    def blocked(self, origins, targets):
+        """(K,) whether the segment from each origin (x, y, z) to its target crosses a face's interior
+        more than BLOCK_TOLERANCE before the target."""
+        origins = np.atleast_2d(np.asarray(origins, dtype=float))
+        targets = np.atleast_2d(np.asarray(targets, dtype=float))
+        out = np.zeros(len(origins), dtype=bool)
+        if not len(self):
+            return out
+        block = max(1, _PAIR_FACES // len(self))
+        for first in range(0, len(origins), block):
+            out[first:first + block] = self._blocked_block(origins[first:first + block], targets[first:first + block])
+        return out
+
+    def _blocked_block(self, origins, targets):
+        ray = targets[:, :2] - origins[:, :2]                         # (K, 2)
+        length = np.maximum(np.linalg.norm(ray, axis=1), 1e-12)        # horizontal length [m]
+        q = self.start[None] - origins[:, None, :2]                    # (K, F, 2)
+        s = self.direction[None]
+        denominator = ray[:, None, 0] * s[..., 1] - ray[:, None, 1] * s[..., 0]
+        parallel = np.abs(denominator) < 1e-12
+        denominator = np.where(parallel, 1.0, denominator)
+        t = (q[..., 0] * s[..., 1] - q[..., 1] * s[..., 0]) / denominator       # along the segment
+        u = (q[..., 0] * ray[:, None, 1] - q[..., 1] * ray[:, None, 0]) / denominator  # along the face
+        face_length = np.linalg.norm(self.direction, axis=1)[None]
+        crossing = ~parallel & (t * length[:, None] > BLOCK_TOLERANCE) \
+            & ((1.0 - t) * length[:, None] > BLOCK_TOLERANCE) \
+            & (u * face_length > BLOCK_TOLERANCE) & ((1.0 - u) * face_length > BLOCK_TOLERANCE)
+        z = origins[:, None, 2] + t * (targets[:, None, 2] - origins[:, None, 2])
+        return np.any(crossing & (z < self.top[None] - BLOCK_TOLERANCE) & (z > BLOCK_TOLERANCE), axis=1)
