@@ -40,6 +40,7 @@ catkin_install_python(PROGRAMS
   nodes/qr_marker
   nodes/world_to_odom
   nodes/flight_guard
+  nodes/driver_check
   scripts/coverage_bench
   scripts/sonar_bench
   scripts/simulator_bench
@@ -48,6 +49,9 @@ catkin_install_python(PROGRAMS
   scripts/localization_bench
   scripts/mission_bench
   scripts/fault_bench
+  scripts/preflight
+  scripts/map_info
+  scripts/print_markers
   scripts/render_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
@@ -73,4 +77,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/visp_auto_tracker.test)
   add_rostest(test/simulador_odometry.test)
   add_rostest(test/flight_guard.test)
+  add_rostest(test/preflight.test)
+  add_rostest(test/initial_pose.test)
 endif()

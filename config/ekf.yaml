@@ -13,6 +13,9 @@ publish_tf: true               # odom -> ardrone_base_link
 # filter's time forward or correct it with stale data.
 max_future_stamp: 0.05         # [s] ahead of now
 max_stamp_lag: 1.0             # [s] behind the filter's time (a QR fix is ~50 ms late)
+initialpose: false             # not robot_localization's: false leaves rviz's /initialpose to world_to_odom, which
+                               # moves odom (the drone's switch-on pose, where the IMU's heading counts from) to it
+                               # and puts this filter at odom's origin; true: this filter takes it, odom stays
 
 # Each sensor's _config selects what it updates, in this order:
 #   x, y, z, roll, pitch, yaw, vx, vy, vz, vroll, vpitch, vyaw, ax, ay, az

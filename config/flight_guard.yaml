@@ -12,8 +12,9 @@ landmark_timeout: 20.0     # [s] airborne without a floor-code fix this long ...
 max_position_std: 2.0      # [m] ... and the estimate's horizontal position std above this: the position is lost.
                            # A normal Powell mission on the square went up to 68 s without a fix (poses above the
                            # height where codes are read) with the std at most 1.85 m, so neither fires there
-reacquire_altitude: 1.0    # [m] position lost: hold position and descend to this height, where codes are read
-descent_speed: 0.3         # [m/s] ... at this speed
+reacquire_altitude: 1.0    # [m] position lost: hold position and climb or descend to this height, where the
+                           # bottom camera reads the codes (at 0.5 m it sees no whole one, above 2 m it resolves none)
+descent_speed: 0.3         # [m/s] ... at this vertical speed
 lost_land_after: 20.0      # [s] position lost this long: land and end the mission
 geofence_margin: 0.3       # [m] the estimate beyond the flight bounds (the map's, inset by config/coverage.yaml's
                            # flight_margin) by more than this: drop the commands and fly back inside

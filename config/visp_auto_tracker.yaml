@@ -12,3 +12,5 @@ max_frames_without_code: 15  # frames the square is followed with no zbar decode
 max_corner_error: 2.0        # [px] rms reprojection of zbar's corners above which a code's pose is refused
 roi_margin: 0.5              # zbar scans the tracked code's projection grown by this fraction of its size first
 timing_period: 30.0          # [s of wall time] how often the cost per frame is logged; 0 = only at exit
+model_code_size: 0.3         # [m] the printed code size the model files (pattern.cfg, pattern.cao) describe; a
+                             # code_size (localization.launch reads it from the map) scales them to the map's codes

@@ -24,6 +24,8 @@
   <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen" respawn="true" respawn_delay="1">
     <param name="model_path" value="$(find dron_path)/config/tracker" />
     <rosparam command="load" file="$(find dron_path)/config/visp_auto_tracker.yaml" />
+    <!-- the map's code size [m], so a floor printed at another size just works -->
+    <param name="code_size" command="rosrun dron_path map_info code_size $(arg map)" />
     <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>

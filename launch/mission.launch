@@ -12,6 +12,8 @@
   <arg name="record" default="true" doc="record the mission's topics with rosbag into results_dir" />
   <arg name="results_dir" default="" doc="where the bag, cycles.csv, summary.csv and coverage.png go ('' = nowhere)" />
   <arg name="resume" default="" doc="a results folder of a stopped mission: go on from its record, the drone where it last reached" />
+  <arg name="driver" default="/ardrone_driver" doc="sim:=false: the driver's parameter namespace, checked by preflight (the simulated drone's: /pybullet_bridge/ardrone)" />
+  <arg name="require_code" default="true" doc="sim:=false: preflight needs a floor code read before take-off (hold the drone over one)" />
 
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
@@ -29,7 +31,15 @@
   <include file="$(find dron_path)/launch/points_acomulador.launch">
     <arg name="map" value="$(arg map)" />
   </include>
+  <!-- a real drone: the preflight checks first; the optimizer takes off only when they pass -->
+  <node unless="$(arg sim)" pkg="dron_path" type="preflight" name="preflight" output="screen">
+    <rosparam command="load" file="$(find dron_path)/config/preflight.yaml" />
+    <param name="map" value="$(arg map)" />
+    <param name="driver" value="$(arg driver)" />
+    <param name="require_code" value="$(arg require_code)" />
+  </node>
   <include file="$(find dron_path)/launch/optimizer.launch">
+    <arg name="preflight" value="$(eval not sim)" />
     <arg name="map" value="$(arg map)" />
     <arg name="method" value="$(arg method)" />
     <arg name="target" value="$(arg target)" />

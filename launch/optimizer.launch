@@ -8,6 +8,7 @@
   <arg name="results_dir" default="" doc="if set, the mission's CSVs and coverage plot are written there" />
   <arg name="resume" default="" doc="a results folder: go on from that mission's record (its cycles, its seen set)" />
   <arg name="config" default="$(find dron_path)/config/coverage.yaml" doc="sonar, optimizer and planner parameters" />
+  <arg name="preflight" default="false" doc="take off only once /preflight/passed says true (a real drone)" />
 
   <!-- required: the mission is the optimizer's; its end (or death: the record survives it) ends the launch -->
   <node pkg="dron_path" type="optimizer" name="optimizer" output="screen" required="true">
@@ -18,6 +19,7 @@
     <param name="max_cycles" value="$(arg max_cycles)" />
     <param name="results_dir" value="$(arg results_dir)" />
     <param name="resume" value="$(arg resume)" />
+    <param name="preflight" value="$(arg preflight)" />
     <remap from="odometry/filtered" to="$(arg odometry)" />
   </node>
 </launch>

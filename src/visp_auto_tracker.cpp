@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <unistd.h>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -198,7 +199,21 @@ public:
     if (config_path.empty())
       config_path = model_path + "/" + model_name + ".cfg";
     corners_ = readFlashcodeCoordinates(config_path);
-    tracker_.loadModel(model_path + "/" + model_name + ".cao");
+    // The printed size of the map's codes (the launch reads it from the map): the model files
+    // describe model_code_size, so the symbol's corners and the tracked square scale by their ratio
+    const double code_size = sizeParameter("code_size"), model_code_size = sizeParameter("model_code_size");
+    if (code_size > 0 && model_code_size > 0 && std::abs(code_size - model_code_size) > 1e-9)
+    {
+      const double scale = code_size / model_code_size;
+      for (vpPoint &corner : corners_)
+        corner.setWorldCoordinates(corner.get_oX() * scale, corner.get_oY() * scale, corner.get_oZ() * scale);
+      const std::string cao = scaledSquare(code_size);
+      tracker_.loadModel(cao);
+      std::remove(cao.c_str());
+      ROS_INFO("visp_auto_tracker: codes of %.3f m (the model's %.3f m scaled)", code_size, model_code_size);
+    }
+    else
+      tracker_.loadModel(model_path + "/" + model_name + ".cao");
     vpMe me;
     me.setMaskSize(5);
     me.setMaskNumber(180);
@@ -238,7 +253,7 @@ private:
     static const std::vector<std::string> known = {
       "model_path", "model_name", "tracker_config_path", "code_message", "tracker_ref_frame", "debug_display",
       "max_projection_error", "refine_projection_error", "max_refine_shift", "max_refine_turn",
-      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period"
+      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period", "code_size", "model_code_size"
     };
     std::vector<std::string> names;
     ros::param::getParamNames(names);
@@ -251,6 +266,35 @@ private:
       if (std::find(known.begin(), known.end(), key.substr(0, key.find('/'))) == known.end())
         throw std::runtime_error("unknown parameter " + name + " (see config/visp_auto_tracker.yaml)");
     }
+  }
+
+  // A size parameter [m], a number or the text a launch file's command= left (0 when absent)
+  double sizeParameter(const std::string &name) const
+  {
+    double value = 0.0;
+    std::string text;
+    if (private_.getParam(name, value))
+      return value;
+    if (private_.getParam(name, text))
+      return std::stod(text);
+    return 0.0;
+  }
+
+  // The printed square of side ``size`` as a .cao model (pattern.cao's layout), in a file of its own
+  static std::string scaledSquare(double size)
+  {
+    char path[] = "/tmp/dron_path_code_XXXXXX";
+    const int fd = mkstemp(path);
+    if (fd < 0)
+      throw std::runtime_error("cannot write the scaled code model");
+    close(fd);
+    const std::string cao = std::string(path) + ".cao";
+    std::rename(path, cao.c_str());
+    std::ofstream file(cao.c_str());
+    const double h = size / 2;
+    file << "V1\n4\n" << -h << " " << -h << " 0\n" << h << " " << -h << " 0\n" << h << " " << h << " 0\n"
+         << -h << " " << h << " 0\n0\n0\n1\n4 0 3 2 1\n0\n0\n";
+    return cao;
   }
 
   void logTimes() const

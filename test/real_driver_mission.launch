@@ -12,6 +12,8 @@
   </include>
   <include file="$(find dron_path)/launch/mission.launch">
     <arg name="sim" value="false" />
+    <arg name="driver" value="/pybullet_bridge/ardrone" />
+    <arg name="require_code" value="false" />  <!-- the landed drone's camera sees no whole code -->
     <arg name="method" value="greedy" />
     <arg name="target" value="$(arg target)" />
     <arg name="results_dir" value="$(arg results_dir)" />

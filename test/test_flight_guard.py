@@ -126,6 +126,10 @@ def test_position_lost_descends_holds_then_lands():
     assert decision.command[:2] == (0.0, 0.0) and decision.command[2] == pytest.approx(-0.5)
     flight.position[2] = 0.9  # down at the reacquiring height: hold there
     assert flight.run(1.0).action == Action.HOVER
+    flight.position[2] = 0.5  # too low to see a whole code: climb
+    decision = flight.run(0.1)
+    assert decision.action == Action.COMMAND and decision.command[2] == pytest.approx(0.5)
+    flight.position[2] = 1.0
     decision = flight.run(9.0)
     assert decision.mode == Mode.POSITION_LOST_LANDING and decision.action == Action.LAND
 

@@ -1,12 +1,13 @@
 """Next-best-view planners against the thesis's best method, with the LP lower bound beside them.
 
-    python -m dron_path.bench.planners [--maps square L H] [--jobs 2]
+    python -m dron_path.bench.planners [--maps square L H] [--jobs 2] [--occlusion off|on]
 
 For each map: Powell (the thesis's best, §4.3's loop), ``greedy`` and ``setcover`` over one shared
 candidate set (dron_path.coverage.candidates).  Prints cycles to 25/50/75/100 %, the path flown from the
 start pose [m], planning time, the set-cover LP's lower bound on the poses any planner needs over
 those candidates, and each planner's ratio to Powell's cycles and to the bound.  Writes
-``planners.csv`` under ``--out``.
+``planners.csv`` under ``--out``.  As the coverage bench, the thesis's sonar (seeing through walls)
+unless ``--occlusion on``.
 """
 
 import argparse
@@ -41,9 +42,10 @@ def _result(map_name, method, coverage, cycles, precompute, plan_seconds, bound=
                              round(float(np.max(milliseconds)), 2), bound, solver)))
 
 
-def bench_map(map_name, config_path):
+def bench_map(map_name, config_path, occlusion=False):
     """Powell, greedy and setcover on one map; a list of result rows."""
     config = load_config(config_path)
+    config["sonar"]["occlusion"] = occlusion
     optimizer = config["optimizer"]
     max_cycles, target = optimizer["max_cycles"], optimizer["target"]
     coverage = Coverage.from_config(load_map(map_name), config)
@@ -101,13 +103,16 @@ def main(argv=None):
     parser.add_argument("--config", default=str(DEFAULT_CONFIG))
     parser.add_argument("--out", default="results/bench")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--occlusion", choices=("off", "on"), default="off",
+                        help="off: the thesis's sonar, which sees through walls; on: as flown")
     args = parser.parse_args(argv)
     began = time.perf_counter()
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        futures = {name: pool.submit(bench_map, name, args.config) for name in args.maps}
+        futures = {name: pool.submit(bench_map, name, args.config, args.occlusion == "on") for name in args.maps}
         rows_by_map = {name: future.result() for name, future in futures.items()}
     print("Planners against Powell, cycles to each share of the map (targets on the square map: setcover "
           "100 % in <= 56 cycles, <= 1.3 x the bound, path < 50 m)")
+    print(f"sonar occlusion {args.occlusion}")
     print_table(rows_by_map)
     print(f"wall time {time.perf_counter() - began:.1f} s")
     out = Path(args.out)

@@ -12,8 +12,9 @@ driver and, by priority (the first that holds wins):
 3. a second node publishing /cmd_vel: land and end the mission (``foreign_commands: land``), or
    stop commanding and end the mission, leaving the drone to it (``yield``: a manual take-over).
 4. position lost (airborne, no landmark for ``landmark_timeout`` and the position's standard
-   deviation above ``max_position_std``): hold position and descend to ``reacquire_altitude``, where
-   the bottom camera reads the floor codes; not back within ``lost_land_after``: land, end.
+   deviation above ``max_position_std``): hold position and climb or descend to
+   ``reacquire_altitude``, where the bottom camera reads the floor codes (lower it sees no whole
+   code, higher it resolves none); not back within ``lost_land_after``: land, end.
 5. geofence (airborne, the estimate beyond the flight bounds by more than ``geofence_margin``):
    the commander's commands are dropped and the guard flies back inside the bounds.
 6. the commander silent for ``command_timeout`` while airborne: hover.
@@ -34,6 +35,7 @@ from dron_path.ardrone import DroneState
 DEFAULTS = settings.defaults("flight_guard.yaml")
 # the firmware obeys /cmd_vel in these states (not while taking off or landing)
 COMMANDED = (DroneState.FLYING, DroneState.HOVERING, DroneState.GOTO_FIX_POINT)
+REACQUIRE_BAND = 0.15  # [m] position lost: within this of reacquire_altitude the drone holds its height
 
 
 class Mode(Enum):
@@ -241,13 +243,13 @@ class FlightGuard:
             return Decision(Mode.POSITION_LOST_LANDING, Action.LAND,
                             f"position lost: no landmark for {blind:.0f} s, position std {std:.2f} m "
                             f"(over {config.max_position_std:g} m) for {now - self._lost_since:.0f} s: landing")
-        climb = 0.0
-        if position[2] > config.reacquire_altitude:
-            climb = -min(config.descent_speed / self.vz_max, 1.0)
         reason = f"position lost: no landmark for {blind:.0f} s, position std {std:.2f} m: holding"
-        if climb:
-            return Decision(Mode.POSITION_LOST, Action.COMMAND, reason + f", descending to {config.reacquire_altitude:g} m",
-                            (0.0, 0.0, climb, 0.0))
+        offset = config.reacquire_altitude - position[2]
+        if abs(offset) > REACQUIRE_BAND:  # too high to read a code, or too low to see a whole one
+            speed = np.copysign(min(config.descent_speed / self.vz_max, 1.0), offset)
+            return Decision(Mode.POSITION_LOST, Action.COMMAND,
+                            reason + f", {'climbing' if offset > 0 else 'descending'} to {config.reacquire_altitude:g} m",
+                            (0.0, 0.0, float(speed), 0.0))
         return Decision(Mode.POSITION_LOST, Action.HOVER, reason)
 
     def _geofence_decision(self):

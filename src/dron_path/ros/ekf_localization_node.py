@@ -4,8 +4,8 @@ Parameters (robot_localization's names and meanings): frequency [Hz], sensor_tim
 two_d_mode, map_frame, odom_frame, base_link_frame, world_frame (default odom_frame), publish_tf,
 odomN / poseN / twistN / imuN topics with _config (15 booleans), _differential, _relative,
 _queue_size, _pose_rejection_threshold, _twist_rejection_threshold (Mahalanobis) and (imu)
-_remove_gravitational_acceleration, gravitational_acceleration, and two of our own (stamp gates:
-max_future_stamp, max_stamp_lag [s]),
+_remove_gravitational_acceleration, gravitational_acceleration, and three of our own (stamp gates:
+max_future_stamp, max_stamp_lag [s]; initialpose: listen to rviz's /initialpose, default true),
 process_noise_covariance and initial_estimate_covariance (225 values, or 15 diagonal values under
 *_diagonal), initial_state (15 values; any other length is ignored with a warning, as
 robot_localization does).  Publishes odometry/filtered (pose in world_frame, twist in
@@ -56,7 +56,7 @@ DEFAULT_INITIAL_COVARIANCE = [1e-9] * STATE_SIZE
 FILTER_PARAMETERS = {"frequency", "sensor_timeout", "two_d_mode", "map_frame", "odom_frame", "base_link_frame",
                      "world_frame", "publish_tf", "gravitational_acceleration", "initial_state",
                      "process_noise_covariance", "process_noise_covariance_diagonal", "initial_estimate_covariance",
-                     "initial_estimate_covariance_diagonal", "max_future_stamp", "max_stamp_lag"}
+                     "initial_estimate_covariance_diagonal", "max_future_stamp", "max_stamp_lag", "initialpose"}
 SENSOR_PARAMETER = re.compile(r"(odom|pose|twist|imu)[0-9]+(_config|_differential|_relative|_queue_size|"
                               r"_pose_rejection_threshold|_twist_rejection_threshold|"
                               r"_remove_gravitational_acceleration)?")
@@ -137,7 +137,8 @@ class EkfLocalization:
         self.last_published = -float("inf")
         self.lock = threading.Lock()  # the filter, between the sensors' threads, set_pose and the cycle
         rospy.Subscriber("set_pose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
-        rospy.Subscriber("/initialpose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
+        if rospy.get_param("~initialpose", True):  # false where world_to_odom moves odom to it instead
+            rospy.Subscriber("/initialpose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
         rospy.Service("set_pose", SetPose, self._set_pose_service)
         rospy.Timer(rospy.Duration(1.0 / self.frequency), self.cycle)
         rospy.Timer(rospy.Duration(1.0), self.publish_diagnostics)

@@ -4,6 +4,7 @@ Parameters: ~map, ~method (default Powell; any scipy method or greedy / setcover
 (coverage fraction to stop at) and ~max_cycles (defaults: config/coverage.yaml's optimizer
 section), ~frame_id (world), ~results_dir (if set, the mission's cycles.csv, summary.csv and
 coverage.png are written there), ~resume (a results folder: the mission goes on from its record),
+~preflight (take off only once /preflight/passed is true: a real drone),
 and config/coverage.yaml's sections (sonar, optimizer, recommend, candidates, setcover,
 flight_margin, mission: the goal, take-off and landing timeouts [s of ROS time], the fault
 timeouts [s of wall time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
@@ -27,7 +28,7 @@ import rospy
 from actionlib import CommState
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
-from std_msgs.msg import ColorRGBA, Empty
+from std_msgs.msg import Bool, ColorRGBA, Empty
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -48,7 +49,7 @@ from dron_path.srv import CheckPose, SetSeen
 from dron_path.world.maps import MapFileError, load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
-OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir", "resume")
+OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir", "resume", "preflight")
 
 
 class Optimizer:
@@ -84,6 +85,7 @@ class Optimizer:
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
                                     mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time())
         self.log = self.mission.log
+        self.preflight = bool(params.get("preflight", False))
         self.resume_from = params.get("resume", "")
         if self.resume_from:  # MissionRecordError (a ValueError) names the file when it cannot be used
             self.mission.resume(read_record(self.resume_from))
@@ -198,6 +200,15 @@ class Optimizer:
     def state(self):
         return None if self.navdata is None else self.navdata.state
 
+    def _wait_for_preflight(self):
+        """With ~preflight: block until /preflight/passed (latched) says whether the drone may fly."""
+        if not self.preflight:
+            return
+        rospy.loginfo("optimizer: waiting for the preflight checks")
+        answer = rospy.wait_for_message("/preflight/passed", Bool)
+        if not answer.data:
+            raise MissionError("the preflight checks failed (their lines above say why); the drone did not take off")
+
     def _take_off(self):
         try:
             if not take_off(lambda: self.state, lambda: self.takeoff_pub.publish(Empty()), self.takeoff_timeout,
@@ -222,6 +233,7 @@ class Optimizer:
         self.log.wall_start = time.monotonic()
         self.watch.start_clock_watch()
         try:
+            self._wait_for_preflight()
             self._take_off()
             while not rospy.is_shutdown() and not self.stop_reason \
                     and not self.mission.done(self.target, self.max_cycles):
