@@ -14,7 +14,6 @@ import time
 
 import numpy as np
 import rospy
-import tf2_ros
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo
 from std_msgs.msg import Bool, String
