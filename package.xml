@@ -38,10 +38,12 @@
   <exec_depend>rosservice</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-pil</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend version_gte="1.17">python3-numpy</exec_depend>
+  <!-- scipy.optimize.milp (the set-cover planner) is 1.9's: Noetic's Ubuntu 20.04 has 1.3, pip's
+       requirements.txt brings a newer one there (README, "Supported platforms") -->
+  <exec_depend version_gte="1.9">python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend version_gte="3.1">python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-qrcode</exec_depend>
   <exec_depend>python3-opencv</exec_depend>

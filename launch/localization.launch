@@ -26,6 +26,8 @@
     <rosparam command="load" file="$(find dron_path)/config/visp_auto_tracker.yaml" />
     <!-- the map's code size [m], so a floor printed at another size just works -->
     <param name="code_size" command="rosrun dron_path map_info code_size $(arg map)" />
+    <!-- our calibration of the bottom camera, for a driver whose camera_info has none -->
+    <rosparam command="load" file="$(find dron_path)/config/cameras/bottom.yaml" ns="fallback_camera" />
     <remap from="/visp_auto_tracker/image_raw" to="$(arg camera)/image_raw" />
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>

@@ -19,7 +19,10 @@
 //               can slide onto a neighbouring code, whose payload differs), ~roi_margin (zbar scans
 //               the tracked code's projection grown by this fraction of its size, the full frame
 //               when that finds nothing or no code is tracked), ~timing_period [s of wall time]
-//               (how often the cost per frame is logged; 0 = only at exit).
+//               (how often the cost per frame is logged; 0 = only at exit), ~code_size [m] and
+//               ~model_code_size [m] (the map's printed codes and the model files' size: the model
+//               is scaled by their ratio), ~fallback_camera (a camera_calibration file's contents:
+//               the intrinsics used when the camera_info carries none).
 // Debian's ViSP has no zbar, so QR codes are found and decoded with libzbar; ViSP computes the pose
 // from the corners (vpPose) and tracks the code's square between detections (vpMbGenericTracker).
 // Unlike lagadic's, a pose is published only while the code is tracked.
@@ -187,6 +190,8 @@ public:
     private_.param<double>("max_refine_turn", max_refine_turn_, 15.0);
     private_.param<double>("roi_margin", roi_margin_, 0.5);
     private_.param<double>("max_corner_error", max_corner_error_, 2.0);
+    // a calibration in camera_calibration's format (config/cameras/bottom.yaml) for a camera_info without one
+    private_.getParam("fallback_camera/camera_matrix/data", fallback_K_);
     double timing_period;
     private_.param<double>("timing_period", timing_period, 30.0);
     if (timing_period > 0)
@@ -253,7 +258,8 @@ private:
     static const std::vector<std::string> known = {
       "model_path", "model_name", "tracker_config_path", "code_message", "tracker_ref_frame", "debug_display",
       "max_projection_error", "refine_projection_error", "max_refine_shift", "max_refine_turn",
-      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period", "code_size", "model_code_size"
+      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period", "code_size", "model_code_size",
+      "fallback_camera"
     };
     std::vector<std::string> names;
     ros::param::getParamNames(names);
@@ -436,12 +442,17 @@ private:
       ROS_WARN_THROTTLE(5.0, "visp_auto_tracker: %s", error.what());
       return;
     }
-    if (info->K[0] <= 0 || info->K[4] <= 0)
+    // the driver's calibration when it has one (its camera_info), else ours (~fallback_camera)
+    const bool calibrated = info->K[0] > 0 && info->K[4] > 0;
+    if (!calibrated && fallback_K_.size() != 9)
     {
-      ROS_WARN_THROTTLE(5.0, "visp_auto_tracker: camera_info has no focal length");
+      ROS_WARN_THROTTLE(5.0, "visp_auto_tracker: camera_info has no focal length and no ~fallback_camera is given");
       return;
     }
-    camera_.initPersProjWithoutDistortion(info->K[0], info->K[4], info->K[2], info->K[5]);
+    if (!calibrated)
+      ROS_WARN_ONCE("visp_auto_tracker: the camera_info is uncalibrated: using ~fallback_camera's (README, 'The camera')");
+    const double *K = calibrated ? info->K.data() : fallback_K_.data();
+    camera_.initPersProjWithoutDistortion(K[0], K[4], K[2], K[5]);
     tracker_.setCameraParameters(camera_);
 
     times_.add(StageTimes::CONVERT, start);
@@ -565,6 +576,7 @@ private:
   ros::WallTimer timing_timer_;
   vpHomogeneousMatrix cMo_;
   std::vector<vpPoint> corners_;
+  std::vector<double> fallback_K_;  // row-major 3 x 3, empty without ~fallback_camera
   std::string wanted_message_, ref_frame_, message_;
   double max_projection_error_, refine_projection_error_, max_refine_shift_, max_refine_turn_, roi_margin_,
       max_corner_error_;

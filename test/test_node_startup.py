@@ -99,7 +99,7 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     finally:
         process.terminate()
         try:
-            process.communicate(timeout=30)
+            process.communicate(timeout=5)
         except subprocess.TimeoutExpired:  # rospy can deadlock in its own SIGTERM handler
             process.kill()
             process.communicate()
@@ -164,3 +164,27 @@ def test_a_frozen_estimate_does_not_freeze_the_simulation(master):
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.communicate()
+
+
+def test_without_ardrone_autonomy_the_driver_launch_says_what_to_install(master):
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    done = subprocess.run([str(DEVEL_BIN / "driver_check")], env=env, capture_output=True, text=True, timeout=60)
+    output = done.stdout + done.stderr
+    assert done.returncode == 1 and "ardrone_autonomy is not installed" in output, output[-2000:]
+    assert "github.com/AutonomyLab/ardrone_autonomy" in output and "Traceback" not in output
+
+
+def test_the_driver_launch_gives_the_driver_our_limits():
+    import yaml
+
+    from dron_path.ardrone import driver_params
+    from dron_path.settings import defaults
+
+    done = subprocess.run(["roslaunch", "--dump-params", "dron_path", "ardrone_driver.launch"], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    params = yaml.safe_load(done.stdout)
+    ours = {**driver_params(), **defaults("ardrone_driver.yaml")}
+    for key in ("euler_angle_max", "control_vz_max", "control_yaw", "altitude_max", "navdata_demo", "video_channel",
+                "realtime_navdata", "looprate"):
+        assert params[f"/ardrone_driver/{key}"] == pytest.approx(ours[key]), key

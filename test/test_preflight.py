@@ -1,0 +1,42 @@
+"""The preflight checks' verdicts (dron_path.mission.preflight), fed by hand."""
+import numpy as np
+
+from dron_path.ardrone import DroneState, driver_params
+from dron_path.mission import preflight
+
+BOUNDS = np.array([[0.3, 4.7], [0.3, 4.7], [0.5, 2.7]])
+
+
+def test_each_check_passes_on_what_the_mission_assumes():
+    checks = [preflight.navdata_rate(600, 3.0, 200.0), preflight.drone_state(int(DroneState.LANDED)),
+              preflight.driver_limits(driver_params(), driver_params()), preflight.camera(180, 3.0, 60.0, True),
+              preflight.landmark(5, 3), preflight.battery(80.0, 25.0), preflight.inside_bounds(np.array([2.5, 0.5, 0.0]),
+                                                                                           BOUNDS),
+              preflight.transforms([])]
+    assert preflight.all_passed(checks), [c.line() for c in checks]
+    assert all(c.line().startswith("PASS ") and "fix:" not in c.line() for c in checks)
+
+
+def test_each_check_fails_with_its_reason_and_fix():
+    wrong = {**driver_params(), "control_yaw": 3.0}
+    cases = {
+        preflight.navdata_rate(45, 3.0, 200.0): "15 Hz (expected 200 Hz)",       # demo navdata
+        preflight.drone_state(int(DroneState.EMERGENCY)): "EMERGENCY",
+        preflight.drone_state(None): "no navdata",
+        preflight.driver_limits(wrong, driver_params()): "control_yaw 3.0 (ours 1.75)",
+        preflight.driver_limits({}, driver_params()): "euler_angle_max None",
+        preflight.camera(0, 3.0, 60.0, False): "camera_info missing",
+        preflight.landmark(0, 0): "0 code readings",
+        preflight.battery(12.0, 25.0): "12 % (at least 25 %",
+        preflight.inside_bounds(np.array([6.0, 1.0, 0.0]), BOUNDS): "(6.00, 1.00) m",
+        preflight.inside_bounds(None, BOUNDS): "no estimate",
+        preflight.transforms(["world -> odom"]): "missing world -> odom",
+    }
+    for check, reason in cases.items():
+        assert not check.passed and reason in check.detail, check
+        assert check.line().startswith(f"FAIL {check.name}: ") and " -- fix: " in check.line()
+
+
+def test_a_code_not_required_passes_saying_so():
+    check = preflight.landmark(0, 0, required=False)
+    assert check.passed and "not required" in check.detail
