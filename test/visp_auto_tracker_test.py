@@ -20,7 +20,6 @@ from dron_path.sim.simulator import Simulator
 from dron_path.world.maps import load_map
 
 CONFIG = Path(__file__).resolve().parents[1] / "config" / "simulator.yaml"
-START_YAW = math.pi / 2  # the square map's start heading: the IMU's yaw counts from it
 
 
 class Latest:
@@ -42,12 +41,16 @@ class Latest:
         return None
 
 
-class TrackerTest(unittest.TestCase):
+class TrackerRig:
+    """The simulator rendering the bottom camera of map ``MAP`` into the tracker, and its outputs."""
+
+    MAP = "square"
+
     @classmethod
     def setUpClass(cls):
         config = yaml.safe_load(CONFIG.read_text())
         config["noise"] = {}
-        cls.sim = Simulator(load_map("square"), config)
+        cls.sim = Simulator(load_map(cls.MAP), config)
         cls.camera = cls.sim.cameras["bottom"]
         cls.image_pub = rospy.Publisher("/ardrone/bottom/image_raw", Image, queue_size=1)
         cls.info_pub = rospy.Publisher("/ardrone/bottom/camera_info", CameraInfo, queue_size=1)
@@ -75,7 +78,7 @@ class TrackerTest(unittest.TestCase):
             info.header = image.header
             imu = Imu()
             imu.header.stamp = stamp
-            q = Rotation.from_euler("xyz", [0, 0, yaw - START_YAW]).as_quat()
+            q = Rotation.from_euler("xyz", [0, 0, yaw - self.sim.map.start_pose[3]]).as_quat()
             imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
             self.imu_pub.publish(imu)
             self.image_pub.publish(image)
@@ -89,6 +92,8 @@ class TrackerTest(unittest.TestCase):
         eye, rotation = self.camera.pose_in_world(truth.position, truth.rotation)
         return rotation.T @ (np.array(marker.position) - eye), rotation.T @ OBJECT_IN_WORLD
 
+
+class TrackerTest(TrackerRig, unittest.TestCase):
     def test_pose_of_a_code_within_2_cm_and_2_degrees(self):
         markers = {marker.payload: marker for marker in load_map("square").qr_markers}
         results = []
