@@ -205,7 +205,11 @@ class Optimizer:
         if not self.preflight:
             return
         rospy.loginfo("optimizer: waiting for the preflight checks")
-        answer = rospy.wait_for_message("/preflight/passed", Bool)
+        try:
+            answer = rospy.wait_for_message("/preflight/passed", Bool, timeout=self.watch.server_timeout)
+        except rospy.ROSException:
+            raise MissionError(f"no preflight answer within {self.watch.server_timeout:g} s; "
+                               "the drone did not take off") from None
         if not answer.data:
             raise MissionError("the preflight checks failed (their lines above say why); the drone did not take off")
 
