@@ -15,7 +15,8 @@ max_position_std: 2.0      # [m] ... and the estimate's horizontal position std 
 reacquire_altitude: 1.0    # [m] position lost: hold position and climb or descend to this height, where the
                            # bottom camera reads the codes (at 0.5 m it sees no whole one, above 2 m it resolves none)
 descent_speed: 0.3         # [m/s] ... at this vertical speed
-lost_land_after: 20.0      # [s] position lost this long: land and end the mission
+lost_land_after: 20.0      # [s] position lost this long (back only once the std is below max_position_std: a
+                           # drifted filter refuses true fixes) : land and end the mission
 geofence_margin: 0.3       # [m] the estimate beyond the flight bounds (the map's, inset by config/coverage.yaml's
                            # flight_margin) by more than this: drop the commands and fly back inside
 return_gain: 0.3           # [command fraction per m] the return's pull toward the bounds ...

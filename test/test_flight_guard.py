@@ -134,11 +134,13 @@ def test_position_lost_descends_holds_then_lands():
     assert decision.mode == Mode.POSITION_LOST_LANDING and decision.action == Action.LAND
 
 
-def test_position_comes_back_with_a_landmark_or_a_small_std():
+def test_position_comes_back_when_the_filter_takes_a_fix():
     flight = Flight(std=0.8)
     flight.landmarks = False
     assert flight.run(6.0).mode == Mode.POSITION_LOST
-    flight.landmarks = True
+    flight.landmarks = True  # fixes arrive, but a drifted filter refuses them: its std stays up
+    assert flight.run(1.0).mode == Mode.POSITION_LOST
+    flight.std = 0.1  # a fix taken
     assert flight.run(0.1).mode == Mode.NOMINAL
     flight.landmarks = False
     flight.run(6.0)

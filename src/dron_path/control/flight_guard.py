@@ -14,7 +14,9 @@ driver and, by priority (the first that holds wins):
 4. position lost (airborne, no landmark for ``landmark_timeout`` and the position's standard
    deviation above ``max_position_std``): hold position and climb or descend to
    ``reacquire_altitude``, where the bottom camera reads the floor codes (lower it sees no whole
-   code, higher it resolves none); not back within ``lost_land_after``: land, end.
+   code, higher it resolves none); it is back when the filter's std is below the bound again (a
+   fix arriving is not enough: a drifted filter refuses true fixes); not back within
+   ``lost_land_after``: land, end.
 5. geofence (airborne, the estimate beyond the flight bounds by more than ``geofence_margin``):
    the commander's commands are dropped and the guard flies back inside the bounds.
 6. the commander silent for ``command_timeout`` while airborne: hover.
@@ -234,7 +236,11 @@ class FlightGuard:
             return None
         _, position, _, _, std = self._estimate
         blind = now - max(self._landmark_at if self._landmark_at is not None else -np.inf, self._airborne_at)
-        if blind <= config.landmark_timeout or std <= config.max_position_std:
+        # once lost, a fix only counts when the filter took it (its std comes down): a filter that has
+        # drifted far refuses true fixes as outliers, and the position is still lost
+        regained = std <= config.max_position_std if self._lost_since is not None \
+            else blind <= config.landmark_timeout or std <= config.max_position_std
+        if regained:
             self._lost_since = None
             return None
         if self._lost_since is None:
