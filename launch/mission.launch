@@ -37,6 +37,8 @@
     <param name="map" value="$(arg map)" />
     <param name="driver" value="$(arg driver)" />
     <param name="require_code" value="$(arg require_code)" />
+    <param name="stay" value="true" />  <!-- its latched answer lives as long as the node -->
+    <param name="settle" value="10.0" />
   </node>
   <include file="$(find dron_path)/launch/optimizer.launch">
     <arg name="preflight" value="$(eval not sim)" />

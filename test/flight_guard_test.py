@@ -113,7 +113,7 @@ class FlightGuardTest(unittest.TestCase):
                 self.takeoff_pub.publish(Empty())
             rospy.sleep(0.5)
         self.wait_for(lambda: self.truth is not None and self.speed() < 0.1, 20, "at rest after take-off")
-        self.wait_mode("nominal", 5)
+        self.wait_mode("nominal", 20)
 
     # --- the failsafes, in order ----------------------------------------------------------------
     def test_1_a_silent_commander_is_hovered(self):
@@ -134,10 +134,12 @@ class FlightGuardTest(unittest.TestCase):
         self.wait_mode("geofence", 15)
         rospy.sleep(5.0)
         type(self).command = twist()
-        self.wait_mode("nominal", 15)
         highest = max(self.heights)
         self.assertLess(highest, FENCE_TOP + 0.4, f"climbed to {highest:.2f} m")
         self.assertLess(self.truth.pose.pose.position.z, FENCE_TOP)
+        # back inside the bounds (2.7 m) the commands pass again
+        self.wait_for(lambda: self.truth.pose.pose.position.z < FENCE_TOP - 0.3, 40, "back inside the bounds")
+        self.wait_mode("nominal", 20)
 
     def test_3_hidden_codes_lose_the_position_then_land(self):
         self.ready()

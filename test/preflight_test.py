@@ -14,7 +14,7 @@ from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
 from dron_path.srv import SetBattery
 
-SIM = ["_driver:=/pybullet_bridge/ardrone", "_listen:=2.0"]
+SIM = ["_driver:=/pybullet_bridge/ardrone", "_listen:=1.5"]
 
 
 RUNS = iter(range(1000))

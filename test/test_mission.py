@@ -158,3 +158,15 @@ def test_stopped_mission_keeps_its_record(tmp_path):
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
     assert int(summary["cycles"]) >= 2 and 0 < float(summary["coverage"]) < 1
     assert (tmp_path / "coverage.png").stat().st_size > 0
+
+
+def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
+    """The drone stands elsewhere than the map's start pose, facing another way; /initialpose moves
+    odom there and the mission flies from it: the estimate follows the ground truth."""
+    launch = Path(__file__).resolve().parent / "placed_mission.launch"
+    roslaunch(str(launch), f"results_dir:={tmp_path}", timeout=300)
+    summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert float(summary["coverage"]) >= 0.03 and summary["ended"] == "done", summary
+    assert float(summary["estimate_error_max_m"]) < 0.5, summary  # unplaced: the heading 90 deg off
+    first = next(csv.DictReader(open(tmp_path / "cycles.csv")))
+    assert abs(float(first["reached_x"]) - float(first["truth_x"])) < 0.3, first

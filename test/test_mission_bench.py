@@ -11,7 +11,8 @@ pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourc
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "mission_bench"
 NODES = {"pybullet_bridge", "visp_auto_tracker", "ekf_localization", "optimizer", "simulador_odometry",
-         "server_waypoint", "qr_marker", "points_acomulador", "world_to_odom", "rosmaster", "rosout", "roslaunch"}
+         "server_waypoint", "flight_guard", "qr_marker", "points_acomulador", "world_to_odom", "rosmaster", "rosout",
+         "roslaunch"}
 
 
 def test_a_short_mission_bench_writes_every_nodes_cost(tmp_path):

@@ -158,22 +158,25 @@ def test_the_office_counts_its_coverable_points():
 
 
 # --- planners, routes, marking -------------------------------------------------------------------------
-def test_no_candidate_or_planned_pose_is_inside_an_obstacle_or_its_clearance():
+def test_no_candidate_or_planned_pose_is_inside_an_obstacle_or_its_clearance(tmp_path):
     """The candidate set (greedy's and setcover's poses), Powell's cycles and the recommended views
-    on the office: every pose clear of every obstacle by the candidates' clearance, and the set sees
-    every coverable point."""
-    office = load_map("office")
+    in a room with a pillar and a table: every pose clear of every obstacle by the candidates'
+    clearance, and the set sees every coverable point."""
+    table = PILLAR.replace("2.0, 1.5", "0.8, 0.6").replace("2.0, 2.5", "0.8, 1.0").replace("2.5, 2.5", "1.4, 1.0") \
+        .replace("2.5, 1.5", "1.4, 0.6") + "    height: 0.75\n"
+    cmap = room(tmp_path, PILLAR + table)
+    assert [o.height for o in cmap.obstacles] == [3.0, 0.75]
     config = {section: values for section, values in defaults("coverage.yaml").items()}
     clearance = CandidateGrid.from_dict().clearance
-    candidates = CandidateSet(Coverage.from_config(office, config))
-    assert np.all(office.surfaces.clear_of_obstacles(candidates.poses[:, :3], clearance - 1e-9))
+    candidates = CandidateSet(Coverage.from_config(cmap, config))
+    assert np.all(cmap.surfaces.clear_of_obstacles(candidates.poses[:, :3], clearance - 1e-9))
     assert candidates.coverable.all()
-    powell = make_method(Coverage.from_config(office, config), "Powell", config)
-    powell.run(max_cycles=4)
+    powell = make_method(Coverage.from_config(cmap, config), "Powell", config)
+    powell.run(max_cycles=6)
     poses = np.array([cycle.pose for cycle in powell.cycles])
-    assert np.all(office.surfaces.clear_of_obstacles(poses[:, :3], clearance - 1e-9))
-    recommended = Coverage.from_config(office, config)
-    for _ in range(3):
+    assert np.all(cmap.surfaces.clear_of_obstacles(poses[:, :3], clearance - 1e-9))
+    recommended = Coverage.from_config(cmap, config)
+    for _ in range(5):
         pose = recommended.recommend()
         assert recommended.fits(pose)
         recommended.mark(pose)

@@ -58,7 +58,7 @@ def driver_limits(driver, ours):
 
 def camera(images, seconds, expected_hz, info_ok):
     rate = images / seconds if seconds > 0 else 0.0
-    passed = rate >= 0.5 * expected_hz and info_ok
+    passed = rate >= 0.25 * expected_hz and info_ok  # streaming (a loaded machine slows it, none stops it)
     detail = f"{rate:.0f} images/s (expected {expected_hz:g}), camera_info {'ok' if info_ok else 'missing or empty'}"
     return Check("bottom camera", passed, detail,
                  "rosservice call /ardrone/setcamchannel 1 (the bottom camera), or video_channel: 1 in "

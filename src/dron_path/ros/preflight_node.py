@@ -7,7 +7,8 @@ code read and a fix where the drone stands), odometry/filtered (inside the fligh
 and tf (world -> odom -> ardrone_base_link -> ardrone_base_bottomcam); reads the driver's limits
 from ~driver.  Publishes ~passed (std_msgs/Bool, latched): mission.launch sim:=false runs it, and
 the optimizer takes off only on true.  Parameters: config/preflight.yaml's keys, ~map, ~min_battery
-(default: config/flight_guard.yaml's, plus battery_margin).
+(default: config/flight_guard.yaml's, plus battery_margin), ~stay (keep the node, and so its latched
+answer, until ROS shuts down: a latched message goes with its publisher; mission.launch sets it).
 """
 import threading
 import time
@@ -27,7 +28,7 @@ from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import MapFileError, load_map
 
-OWN = ("map", "min_battery")
+OWN = ("map", "min_battery", "stay")
 FRAMES = (("world", "odom"), ("odom", "ardrone_base_link"), ("ardrone_base_link", "ardrone_base_bottomcam"))
 
 
@@ -46,9 +47,8 @@ class Counter:
                 self.kept = message
 
 
-def run():
+def run(given):
     """Gather, check and print; returns the list of Checks."""
-    given = dict(rospy.get_param("~", {}))
     own = {key: given.pop(key) for key in OWN if key in given}
     config = settings.merged(settings.defaults("preflight.yaml"), given, "preflight")
     room = load_map(own.get("map", "square"))
@@ -65,7 +65,7 @@ def run():
     estimate = Counter("odometry/filtered", Odometry)
     in_world = PoseInFrame("world")
     tf_buffer = in_world.buffer
-    time.sleep(0.5)  # the subscriptions connect
+    time.sleep(0.5 + float(config["settle"]))  # the subscriptions connect (and the nodes beside it start)
     counts = {name: counter.count for name, counter in (("navdata", navdata_count), ("images", images))}
     began = time.monotonic()
     time.sleep(float(config["listen"]))
@@ -94,8 +94,10 @@ def run():
 def main():
     rospy.init_node("preflight")
     passed_pub = Publisher("~passed", Bool, queue_size=1, latch=True)
+    given = dict(rospy.get_param("~", {}))
+    stay = bool(given.get("stay", False))
     try:
-        checks = run()
+        checks = run(given)
     except (MapFileError, ValueError) as error:  # settings.ConfigError too
         rospy.logfatal("preflight: %s", error)
         passed_pub.publish(Bool(False))
@@ -105,5 +107,6 @@ def main():
     passed = preflight.all_passed(checks)
     rospy.loginfo("preflight: %s", "every check passed" if passed else "FAILED: the drone must not take off")
     passed_pub.publish(Bool(passed))
-    time.sleep(1.0)  # the latched answer reaches the optimizer before this node goes
+    if stay:
+        rospy.spin()
     raise SystemExit(0 if passed else 1)
