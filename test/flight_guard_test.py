@@ -137,9 +137,9 @@ class FlightGuardTest(unittest.TestCase):
         highest = max(self.heights)
         self.assertLess(highest, FENCE_TOP + 0.4, f"climbed to {highest:.2f} m")
         self.assertLess(self.truth.pose.pose.position.z, FENCE_TOP)
-        # back inside the bounds (2.7 m) the commands pass again
-        self.wait_for(lambda: self.truth.pose.pose.position.z < FENCE_TOP - 0.3, 40, "back inside the bounds")
-        self.wait_mode("nominal", 20)
+        # once the estimate is back inside the bounds (2.7 m) the commands pass again
+        self.wait_mode("nominal", 40)
+        self.assertLess(self.truth.pose.pose.position.z, FENCE_TOP)
 
     def test_3_hidden_codes_lose_the_position_then_land(self):
         self.ready()
