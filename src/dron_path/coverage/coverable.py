@@ -11,7 +11,7 @@ so the cost grows with the points, not with points x poses.
 import numpy as np
 
 from dron_path.coverage.recommend import clip_pose
-from dron_path.coverage.sonar import SonarCone, sonar_cone_visible_pairs
+from dron_path.coverage.sonar import sonar_cone_visible_pairs
 
 STANDOFFS = (0.5, 1.0, 1.75, 2.5)  # [m] from the point, along the bearing
 BEARINGS = 7                       # directions spread over the incidence the sonar accepts
@@ -43,8 +43,7 @@ def coverable_points(coverage_map, cone, clearance, witnesses=False):
         poses = clip_pose(poses, bounds)
         poses[:, 3] = np.arctan2(p[owner, 1] - poses[:, 1], p[owner, 0] - poses[:, 0])
         # the cone first (cheap), then where the drone fits, then what hides the point
-        cone_only = SonarCone(cone.half_angle, cone.range, cone.max_incidence, occlusion=False)
-        tried = np.flatnonzero(sonar_cone_visible_pairs(p[owner], n[owner], poses, cone_only))
+        tried = np.flatnonzero(sonar_cone_visible_pairs(p[owner], n[owner], poses, cone))  # no surfaces: the cone alone
         tried = tried[surfaces.clear_of_obstacles(poses[tried, :3], clearance)]  # the bounds keep it in the room
         if cone.occlusion:
             tried = tried[~surfaces.blocked(poses[tried, :3], p[owner[tried]])]

@@ -32,7 +32,8 @@ def covariance_matrix(values, size):
     raise ValueError(f"expected {size} diagonal or {size * size} values, got {values.size}")
 
 
-def _rotate_block(covariance, rotation, size=6):
+def rotate_covariance(covariance, rotation, size=6):
+    """A (size x size) covariance of stacked 3-vectors (position and orientation) turned by ``rotation``."""
     big = np.kron(np.eye(size // 3), rotation)
     return big @ covariance @ big.T
 
@@ -48,7 +49,7 @@ def pose_measurement(time, position, quaternion, covariance, mask, rotation=IDEN
     m.values[0:3] = rotation @ np.asarray(position, dtype=float) + np.asarray(translation, dtype=float)
     orientation = Rotation.from_matrix(rotation) * Rotation.from_quat(_normalised(quaternion))
     m.values[3:6] = orientation.as_euler("xyz")
-    m.covariance[0:6, 0:6] = _rotate_block(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
+    m.covariance[0:6, 0:6] = rotate_covariance(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
     return m
 
 
@@ -57,7 +58,7 @@ def twist_measurement(time, linear, angular, covariance, mask, rotation=IDENTITY
     m = _measurement(time, mask, source)
     m.values[6:9] = rotation @ np.asarray(linear, dtype=float)
     m.values[9:12] = rotation @ np.asarray(angular, dtype=float)
-    m.covariance[6:12, 6:12] = _rotate_block(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
+    m.covariance[6:12, 6:12] = rotate_covariance(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
     return m
 
 

@@ -33,7 +33,6 @@ from dron_path.world.maps import MapFileError, load_map
 
 OWN = ("map", "frame_id", "ardrone")
 LAND_REPEAT = 1.0  # [s] a landing request is repeated this often until the drone is landing
-LEVEL = {Action.FORWARD: DiagnosticStatus.OK}
 
 
 def position_std(covariance):
@@ -143,7 +142,8 @@ class FlightGuardNode:
             self.status_at = now
 
     def _status(self, decision):
-        level = DiagnosticStatus.ERROR if decision.mode.final else LEVEL.get(decision.action, DiagnosticStatus.WARN)
+        level = DiagnosticStatus.ERROR if decision.mode.final else \
+            DiagnosticStatus.OK if decision.action == Action.FORWARD else DiagnosticStatus.WARN
         return DiagnosticStatus(level=level, name="flight_guard", hardware_id="ardrone",
                                 message=decision.reason or decision.mode.value,
                                 values=[KeyValue("mode", decision.mode.value),

@@ -8,20 +8,17 @@ its top, and the drone has not come down.
 A navdata message with NaN, values no AR.Drone reports, an old stamp or one from the future is
 dropped with a throttled warning and changes nothing.
 """
-import numpy as np
 import rospy
-import tf2_ros
 from nav_msgs.msg import Odometry
 from scipy.spatial.transform import Rotation
 
 from dron_path import settings
 from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 from dron_path.msg import Navdata
+from dron_path.ros.conversions import PoseInFrame
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import MapFileError, load_map
-
-TF_PERIOD = 1.0  # [s] how often world -> odom is looked up again (it is static but for a set_pose)
 
 
 class SimuladorOdometry:
@@ -33,41 +30,25 @@ class SimuladorOdometry:
         self.publisher = Publisher("ardrone/odometry", Odometry, synchronous=True)
         room = load_map(params.get("map", "square"))
         self.surfaces = room.surfaces if room.obstacles else None
-        self.estimate_xy = self.world_from_odom = None
+        self.below = 0.0  # [m] what is under the estimate: a table's top, else the floor
         if self.surfaces is not None:  # only then is the estimate needed
-            self.world_frame = params.get("world_frame", "world")
-            self.tf_buffer = tf2_ros.Buffer()
-            self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+            self.in_world = PoseInFrame(params.get("world_frame", "world"))
             rospy.Subscriber("odometry/filtered", Odometry, self._on_estimate, queue_size=1)
-            rospy.Timer(rospy.Duration(TF_PERIOD), self._look_up_odom)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
 
     def _on_estimate(self, odometry):
-        p = odometry.pose.pose.position
-        self.estimate_xy = np.array([p.x, p.y])
-
-    def _look_up_odom(self, _event):
         try:
-            transform = self.tf_buffer.lookup_transform(self.world_frame, self.frame_id, rospy.Time(0)).transform
-        except tf2_ros.TransformException as error:
-            rospy.logwarn_throttle(10.0, f"simulador_odometry: no {self.world_frame} -> {self.frame_id}: {error}")
+            x, y, _, _ = self.in_world.odometry(odometry, latest=True)
+        except ValueError as error:  # FrameError too: keep the last height
+            rospy.logwarn_throttle(10.0, f"simulador_odometry: {error}")
             return
-        q, t = transform.rotation, transform.translation
-        rotation = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()[:2, :2]
-        self.world_from_odom = (rotation, np.array([t.x, t.y]))
-
-    def ground(self):
-        """The height [m] of what is under the estimate (0 without obstacles or an estimate)."""
-        if self.surfaces is None or self.estimate_xy is None or self.world_from_odom is None:
-            return 0.0
-        rotation, translation = self.world_from_odom
-        return float(self.surfaces.height_below((rotation @ self.estimate_xy + translation)[None])[0])
+        self.below = float(self.surfaces.height_below([[x, y]])[0])
 
     def on_navdata(self, navdata):
         try:
             estimate = self.dead_reckoning.update(navdata.header.stamp.to_sec(), navdata.vx, navdata.vy, navdata.vz,
                                                   (navdata.rotX, navdata.rotY, navdata.rotZ), navdata.altd,
-                                                  now=rospy.get_time(), ground=self.ground())
+                                                  now=rospy.get_time(), ground=self.below)
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"simulador_odometry: dropped: {error}")
             return

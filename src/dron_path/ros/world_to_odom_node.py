@@ -13,7 +13,9 @@ import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, TransformStamped
+from scipy.spatial.transform import Rotation
 
+from dron_path.localization.measurements import rotate_covariance
 from dron_path.mission.log import start_map
 from dron_path.poses import quaternion_from_yaw
 from dron_path.ros.conversions import PoseInFrame, pose_of
@@ -53,10 +55,8 @@ class WorldToOdom:
             rospy.logerr("world_to_odom: /initialpose refused: %s", error)
             return
         covariance = np.reshape(np.asarray(message.pose.covariance, float), (6, 6)).copy()
-        if message.header.frame_id in ("", self.world_frame):
-            c, s = np.cos(yaw), np.sin(yaw)
-            rotation = np.array([[c, s], [-s, c]])  # world -> odom for the x-y block
-            covariance[:2, :2] = rotation @ covariance[:2, :2] @ rotation.T
+        if message.header.frame_id in ("", self.world_frame):  # into odom, which turns with the pose
+            covariance = rotate_covariance(covariance, Rotation.from_euler("z", -yaw).as_matrix())
         self.send(np.array([x, y, 0.0, yaw]))
         stamped = PoseWithCovarianceStamped()
         stamped.header.frame_id, stamped.header.stamp = self.odom_frame, rospy.Time(0)

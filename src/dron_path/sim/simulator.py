@@ -139,6 +139,8 @@ class Simulator:
         self._build_world(any(camera.renderer == "pybullet" for camera in self.cameras.values()))
         self._velocity = np.zeros(3)
         self._acceleration = np.zeros(3)
+        self._below = 0.0  # [m] the height of what is under the body (a table's top, else the floor)
+        self._look_below()
         self._last_sensor_time = 0.0
         self._truth = None
 
@@ -239,8 +241,7 @@ class Simulator:
         if self.link_up and self.driver_command is not None:
             self.firmware.command(self.driver_command)
         # the firmware holds altitude on its sonar, which reads a table's top under it, not the floor
-        below = float(self.map.surfaces.height_below(np.array([position[:2]]))[0]) if self.map.obstacles else 0.0
-        actuation = self.firmware.step(self.dt, position[2] - below, velocity, touching)
+        actuation = self.firmware.step(self.dt, position[2] - self._below, velocity, touching)
         if actuation.motors_on:
             quaternion = p.getQuaternionFromEuler(actuation.rpy.tolist())
             rotation = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
@@ -252,9 +253,16 @@ class Simulator:
                 self.firmware.battery_empty()
         self._call(p.stepSimulation)
         self.time += self.dt
+        self._look_below()
         new_velocity = np.array(self._call(p.getBaseVelocity, self.body)[0])
         self._acceleration = (new_velocity - np.asarray(velocity)) / self.dt
         self._truth = None
+
+    def _look_below(self):
+        """What the downward sonar sees under the body, once a step (and once a placement)."""
+        if self.map.obstacles:
+            position, _ = self._call(pybullet.getBasePositionAndOrientation, self.body)
+            self._below = float(self.map.surfaces.height_below([position[:2]])[0])
 
     def place(self, position, yaw):
         """Put the body at ``position`` [m] with heading ``yaw`` [rad], level and at rest (benchmarks,
@@ -267,6 +275,7 @@ class Simulator:
         self._call(pybullet.resetBaseVelocity, self.body, [0, 0, 0], [0, 0, 0])
         self._acceleration = np.zeros(3)
         self._truth = None
+        self._look_below()
 
     @property
     def state(self):
@@ -297,8 +306,7 @@ class Simulator:
         attitude = apply("attitude", truth.rpy[:2], dt)
         yaw = float(apply("yaw", truth.rpy[2:], dt)[0]) - self.heading_offset
         # the downward sonar measures to what is below: an obstacle's top, else the floor
-        below = float(self.map.surfaces.height_below(truth.position[None, :2])[0]) if self.map.obstacles else 0.0
-        altitude = float(apply("altitude", [truth.position[2] - below], dt)[0])
+        altitude = float(apply("altitude", [truth.position[2] - self._below], dt)[0])
         rpy = np.array([attitude[0], attitude[1], wrap_angle(yaw)])
         return {
             "rpy": rpy,

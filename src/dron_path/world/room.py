@@ -37,28 +37,36 @@ def inside_room(xy, walls, clearance=0.0):
     return inside
 
 
+def _segments_meet(a0, a1, b0, b1, touching):
+    """(meets, overlap), each (A, B): segment a of the first set crosses or touches segment b of the
+    second at a point; collinear ones overlap along a stretch (``touching``: an end on the other's
+    counts, else only a stretch inside both)."""
+    d, e = a1 - a0, b1 - b0
+    r = b0[None, :, :] - a0[:, None, :]  # from segment a's start to segment b's start
+
+    def cross(p, q):
+        return p[..., 0] * q[..., 1] - p[..., 1] * q[..., 0]
+
+    denominator = cross(d[:, None, :], e[None, :, :])
+    eps = 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(r, e[None, :, :]) / denominator  # along segment a
+        u = cross(r, d[:, None, :]) / denominator  # along segment b
+    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
+    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
+    length2 = np.sum(d * d, axis=1)[:, None]
+    along_start = np.einsum("ijk,ik->ij", r, d) / length2
+    along_end = np.einsum("ijk,ik->ij", r + e[None, :, :], d) / length2
+    high, low = np.maximum(along_start, along_end), np.minimum(along_start, along_end)
+    overlap = collinear & ((high >= -eps) & (low <= 1 + eps) if touching else (high > eps) & (low < 1 - eps))
+    return meets, overlap
+
+
 def crossing_walls(starts, ends):
     """The first pair (i, j) of walls that touch or cross other than at the end they share with
     their neighbour in the loop; None when there is none."""
     n = len(starts)
-    d = ends - starts
-    r = starts[None, :, :] - starts[:, None, :]          # from wall i's start to wall j's start
-
-    def cross(a, b):
-        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-    denominator = cross(d[:, None, :], d[None, :, :])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = cross(r, d[None, :, :]) / denominator        # along wall i
-        u = cross(r, d[:, None, :]) / denominator        # along wall j
-    eps = 1e-9
-    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
-    # collinear walls that overlap
-    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
-    length2 = np.sum(d * d, axis=1)[:, None]
-    along_start = np.einsum("ijk,ik->ij", r, d) / length2
-    along_end = np.einsum("ijk,ik->ij", r + d[None, :, :], d) / length2
-    overlap = collinear & (np.maximum(along_start, along_end) > eps) & (np.minimum(along_start, along_end) < 1 - eps)
+    meets, overlap = _segments_meet(starts, ends, starts, ends, touching=False)
     index = np.arange(n)
     neighbours = (np.abs(index[:, None] - index[None, :]) == 1) | (np.abs(index[:, None] - index[None, :]) == n - 1)
     # neighbours share one end: only an overlap along their length counts
@@ -69,27 +77,8 @@ def crossing_walls(starts, ends):
 
 def loops_cross(walls, others):
     """Whether any wall of one loop touches or crosses any wall of another (Wall lists)."""
-    a0 = np.array([w.start for w in walls], dtype=float)
-    a1 = np.array([w.end for w in walls], dtype=float)
-    b0 = np.array([w.start for w in others], dtype=float)
-    b1 = np.array([w.end for w in others], dtype=float)
-    d, e = a1 - a0, b1 - b0
-    r = b0[None, :, :] - a0[:, None, :]
-
-    def cross(p, q):
-        return p[..., 0] * q[..., 1] - p[..., 1] * q[..., 0]
-
-    denominator = cross(d[:, None, :], e[None, :, :])
-    eps = 1e-9
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = cross(r, e[None, :, :]) / denominator
-        u = cross(r, d[:, None, :]) / denominator
-    meets = (np.abs(denominator) > eps) & (t >= -eps) & (t <= 1 + eps) & (u >= -eps) & (u <= 1 + eps)
-    collinear = (np.abs(denominator) <= eps) & (np.abs(cross(r, d[:, None, :])) <= eps)
-    length2 = np.sum(d * d, axis=1)[:, None]
-    s0 = np.einsum("ijk,ik->ij", r, d) / length2
-    s1 = np.einsum("ijk,ik->ij", r + e[None, :, :], d) / length2
-    overlap = collinear & (np.maximum(s0, s1) >= -eps) & (np.minimum(s0, s1) <= 1 + eps)
+    ends = [np.array([getattr(w, end) for w in loop], dtype=float) for loop in (walls, others) for end in ("start", "end")]
+    meets, overlap = _segments_meet(*ends, touching=True)
     return bool(np.any(meets | overlap))
 
 
