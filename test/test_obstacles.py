@@ -214,3 +214,13 @@ def test_a_cloud_map_takes_its_obstacles_from_a_file_beside_it(tmp_path):
     (tmp_path / "bad_room.yaml").write_text("cloud: room.ply\nobstacles: missing.yaml\n")
     with pytest.raises(MapFileError, match="obstacles file"):
         load_map(tmp_path / "bad_room.yaml")
+
+
+def test_a_clearance_is_kept_whatever_the_last_bit():
+    """x = 7.0 is 0.3 m from the office table's face at 6.7 m, though 7.0 - 6.7 rounds to
+    0.2999999999999998: a clearance within CLEARANCE_TOLERANCE counts as kept, the same for the
+    point written another way, and a centimetre short is not."""
+    surfaces = load_map("office").surfaces
+    on_the_clearance = [[7.0, 1.3, 0.5], [7.0 + 1e-12, 1.3, 0.5], [6.7 + 0.3, 1.3, 0.5]]
+    assert surfaces.clear_of_obstacles(on_the_clearance, 0.3).all()
+    assert not surfaces.clear_of_obstacles([[6.99, 1.3, 0.5]], 0.3)[0]

@@ -7,7 +7,8 @@ surface by a clearance, over a low obstacle counted from its top), how far is th
 what is under a point (an obstacle's top, else the floor), and is the straight segment between
 two points blocked by a face before it reaches its end.
 
-Boundaries are decided with a tolerance, never by the last bit: a segment that ends on a face (the
+Boundaries are decided with a tolerance, never by the last bit: a clearance is kept within
+``CLEARANCE_TOLERANCE``, and a segment that ends on a face (the
 sonar's target on its own wall) or grazes a face's edge (a corner shared with the target's wall, an
 obstacle's corner) is not blocked; it must cross a face's interior ``BLOCK_TOLERANCE`` before its end.
 """
@@ -18,6 +19,9 @@ from matplotlib.path import Path as Polygon
 from dron_path.world.room import room_polygon
 
 BLOCK_TOLERANCE = 1e-6  # [m] a crossing this close to the segment's end or a face's edge does not block
+# [m] a point this little short of a clearance still has it: grids put points exactly a clearance
+# from a face (x = 7.0 by the table's 6.7), where the last bit of the distance would decide
+CLEARANCE_TOLERANCE = 1e-9
 _PAIR_FACES = 2_000_000  # segment x face elements per vectorised block
 
 
@@ -88,10 +92,10 @@ class Surfaces:
         faces = slice(self.outline_faces, None)
         horizontal = self._horizontal_distance(points[:, :2], faces)
         above = np.maximum(points[:, 2:3] - self.top[None, faces], 0.0)
-        clear &= np.sqrt(horizontal ** 2 + above ** 2).min(axis=1) >= clearance
+        clear &= np.sqrt(horizontal ** 2 + above ** 2).min(axis=1) >= clearance - CLEARANCE_TOLERANCE
         which = self.inside_obstacle(points[:, :2])
         inside = which >= 0
-        inside[inside] = points[inside, 2] < self.obstacle_tops[which[inside]] + clearance
+        inside[inside] = points[inside, 2] < self.obstacle_tops[which[inside]] + clearance - CLEARANCE_TOLERANCE
         return clear & ~inside
 
     def is_free(self, points, clearance=0.0):
@@ -100,7 +104,8 @@ class Surfaces:
         points = np.atleast_2d(np.asarray(points, dtype=float))
         free = np.ones(len(points), dtype=bool) if self.outline is None else self.outline.contains_points(points[:, :2])
         if self.outline_faces and clearance > 0:
-            free &= self._horizontal_distance(points[:, :2], slice(0, self.outline_faces)).min(axis=1) >= clearance
+            free &= self._horizontal_distance(points[:, :2], slice(0, self.outline_faces)).min(axis=1) \
+                >= clearance - CLEARANCE_TOLERANCE
         return free & self.clear_of_obstacles(points, clearance)
 
     # --- what can be seen ---------------------------------------------------------------------------
