@@ -202,3 +202,15 @@ def test_silence_counts_from_take_off():
     flight.state = FLYING  # the commander's first command comes a moment after the drone hovers
     assert flight.run(0.5).mode == Mode.NOMINAL
     assert flight.run(1.0).mode == Mode.COMMAND_SILENT
+
+
+def test_flying_back_inside_lasts_through_a_lost_position():
+    flight = Flight(position=(2.5, 2.0, 3.1))  # above the 2.5 m bounds by more than the margin
+    assert flight.run(0.1).mode == Mode.GEOFENCE
+    flight.position[2] = 2.7  # back within the margin, not yet inside
+    flight.std, flight.landmarks = 0.8, False
+    assert flight.run(6.0).mode == Mode.POSITION_LOST
+    flight.std = 0.1
+    assert flight.run(0.1).mode == Mode.GEOFENCE  # still outside the bounds: flying back goes on
+    flight.position[2] = 2.4
+    assert flight.run(0.1).mode == Mode.NOMINAL

@@ -128,6 +128,7 @@ class FlightGuard:
         self._command_at = self._navdata_at = self._landmark_at = None
         self._lost_since = self._silent_since = self._recovering_since = None
         self._airborne_at = None  # when the drone last became commandable (silences count from there)
+        self._returning = False   # the geofence flies the drone back until it is inside the bounds
         self._state = self._battery = None
         self._estimate = None  # (time, position (3,), yaw, body velocity (3,), position std)
         self._foreign = None
@@ -165,6 +166,7 @@ class FlightGuard:
         was = self.mode
         self.mode, self.reason, self._foreign = Mode.NOMINAL, "", None
         self._lost_since = self._silent_since = self._recovering_since = None
+        self._returning = False
         return True, f"re-armed (was {was.value})"
 
     @property
@@ -266,7 +268,10 @@ class FlightGuard:
         margin = self.config.geofence_margin
         outside = np.any(position < low - margin) or np.any(position > high + margin)
         inside = np.all(position >= low) and np.all(position <= high)
-        if not (outside or (self.mode == Mode.GEOFENCE and not inside)):
+        # flying back lasts until the drone is inside the bounds, whatever overrode it meanwhile
+        # (a position lost on the way)
+        self._returning = bool(outside or (self._returning and not inside))
+        if not self._returning:
             return None
         return Decision(Mode.GEOFENCE, Action.COMMAND,
                         f"estimate {np.round(position, 2).tolist()} beyond the flight bounds: flying back",
