@@ -9,9 +9,10 @@ base_link_frame: ardrone_base_link  # ... and the drone
 # world_frame: odom            # the frame the filter estimates in (default odom_frame, as the thesis leaves it)
 publish_tf: true               # odom -> ardrone_base_link
 # Not robot_localization's (it trusts stamps): a measurement stamped more than this ahead of the
-# clock (a few /clock periods) or behind the filter is dropped, so one bad stamp cannot throw the
-# filter's time forward or correct it with stale data.
-max_future_stamp: 0.05         # [s] ahead of now
+# clock or behind the filter is dropped, so one bad stamp cannot throw the filter's time forward or
+# correct it with stale data.  On simulated time "now" is the last /clock this node has read, which
+# on a loaded machine lags the sensors' stamps by a few /clock periods (0.05 s dropped good ones).
+max_future_stamp: 0.1          # [s] ahead of now
 max_stamp_lag: 1.0             # [s] behind the filter's time (a QR fix is ~50 ms late)
 initialpose: false             # not robot_localization's: false leaves rviz's /initialpose to world_to_odom, which
                                # moves odom (the drone's switch-on pose, where the IMU's heading counts from) to it

@@ -17,9 +17,10 @@ lead_wait: 0.5             # [s of wall time] a wait longer than this stops wait
                            # (a dead or absent EKF does not freeze the simulation)
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
-  clock: 100.0             # /clock with clock: sim.  Every node on sim time wakes for each message, so this is
-                           # the rate the nodes need (the EKF's 50 Hz, the controller's 30 Hz), not the physics'
-                           # 200 Hz; a message is stamped at most one clock period ahead of /clock
+  clock: 50.0              # /clock with clock: sim.  Every node on sim time wakes for each message, so this is
+                           # the rate the nodes need (the EKF's 50 Hz; the controller's 30 Hz loop wakes on the
+                           # next tick, 30 Hz on average), not the physics' 200 Hz; a message is stamped at most
+                           # one clock period (20 ms) ahead of /clock, inside the nodes' 50 ms max_future gates
   ground_truth: 100.0      # 0: no /ground_truth/state (as with a real drone)
   sonar: 25.0
 seed: 0                    # random seed of the sensor noise (a run is repeatable)

@@ -3,9 +3,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from dron_path.localization.ekf import STATE_SIZE, VX, YAW, Ekf, Measurement, X
-from dron_path.localization.measurements import covariance_matrix, imu_measurement, parse_config, pose_measurement, twist_measurement
+from dron_path.localization.measurements import (
+    IDENTITY,
+    covariance_matrix,
+    imu_measurement,
+    parse_config,
+    pose_measurement,
+    twist_measurement,
+)
 from dron_path.localization.pipeline import LocalizationFilter
 
 BAG = Path(__file__).resolve().parent / "data" / "robot_localization_test2.bag"
@@ -156,6 +164,35 @@ def test_measurement_builders():
     no_orientation = imu_measurement(0.0, (0, 0, 0, 1), [-1] + [0] * 8, (0, 0, 0), [0.01] + [0] * 8, (0, 0, 0),
                                      [0.01] + [0] * 8, parse_config([True] * 15))
     assert not no_orientation.update[3:6].any()
+
+
+def test_measurements_in_the_filters_frame_equal_those_turned_by_an_identity():
+    """IDENTITY (the sensor's frame is the filter's) skips the turning; the result is the same as
+    turning by an identity matrix, and a mounted IMU's attitude is the base's, as scipy composes it."""
+    rng = np.random.default_rng(3)
+    everything = parse_config([True] * 15)
+    covariance = np.diag(rng.uniform(0.01, 0.1, 3)).ravel()
+    mount = Rotation.from_euler("xyz", [0.1, -0.2, 0.3])
+    for attitude in Rotation.random(20, random_state=rng):
+        q, w, a = attitude.as_quat(), rng.normal(size=3), rng.normal(size=3)
+        fast = imu_measurement(0.0, q, covariance, w, covariance, a, covariance, everything, True, IDENTITY)
+        turned = imu_measurement(0.0, q, covariance, w, covariance, a, covariance, everything, True, np.eye(3))
+        np.testing.assert_allclose(fast.values[3:], turned.values[3:], atol=1e-12)
+        np.testing.assert_allclose(fast.covariance, turned.covariance, atol=1e-15)
+        mounted = imu_measurement(0.0, q, covariance, w, covariance, a, covariance, everything, False,
+                                  mount.as_matrix())
+        base = (attitude * mount.inv()).as_euler("xyz")
+        if abs(base[1]) < 1.5:
+            np.testing.assert_allclose(mounted.values[3:6], base, atol=1e-9)
+        np.testing.assert_allclose(mounted.values[9:12], mount.as_matrix() @ w, atol=1e-12)
+        pose_fast = pose_measurement(0.0, a, q, np.eye(6), everything, IDENTITY, w)
+        pose_turned = pose_measurement(0.0, a, q, np.eye(6), everything, np.eye(3), w)
+        np.testing.assert_allclose(pose_fast.values[:6], pose_turned.values[:6], atol=1e-12)
+        twist_fast = twist_measurement(0.0, a, w, np.eye(6), everything, IDENTITY)
+        twist_turned = twist_measurement(0.0, a, w, np.eye(6), everything, np.eye(3))
+        np.testing.assert_allclose(twist_fast.values[6:12], twist_turned.values[6:12], atol=1e-12)
+    nan_attitude = imu_measurement(0.0, [np.nan] * 4, covariance, w, covariance, a, covariance, everything)
+    assert np.all(np.isnan(nan_attitude.values[3:6]))  # dropped by the filter, never a finite pitch
 
 
 def test_robot_localization_regression_bag_offline():

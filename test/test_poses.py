@@ -1,10 +1,18 @@
 """Pose conversions and the display helpers of points_acomulador."""
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from dron_path.coverage.display import seen_colours
 from dron_path.coverage.sonar import SonarCone, sonar_cone_mesh
-from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw
+from dron_path.poses import (
+    pose_from_position_quaternion,
+    quaternion_from_rpy,
+    quaternion_from_yaw,
+    quaternion_product,
+    rotation_matrix,
+    rpy_from_quaternion,
+)
 
 
 @pytest.mark.parametrize("yaw", [0.0, 1.0, np.pi / 2, -2.5, 3.0])
@@ -69,3 +77,25 @@ def test_inset_bounds_keep_the_hull_off_walls_and_their_tops():
     np.testing.assert_allclose(inset_bounds(bounds, 0.3, min_height=0.5)[2], [0.5, 2.7])
     with pytest.raises(ValueError):
         inset_bounds(bounds, 0.3, min_height=2.8)   # above the lowered top: nowhere to fly
+
+
+def test_single_rotations_agree_with_scipy():
+    """The plain-arithmetic rotations the EKF and the simulator use, against scipy's Rotation, over
+    random attitudes (away from the gimbal lock, where roll and yaw are not unique)."""
+    rng = np.random.default_rng(7)
+    for a, b in zip(Rotation.random(300, random_state=rng), Rotation.random(300, random_state=rng)):
+        rpy = a.as_euler("xyz")
+        if abs(rpy[1]) < 1.5:
+            np.testing.assert_allclose(rpy_from_quaternion(a.as_quat()), rpy, atol=1e-9)
+        np.testing.assert_allclose(rotation_matrix(a.as_quat()), a.as_matrix(), atol=1e-12)
+        np.testing.assert_allclose(Rotation.from_quat(quaternion_from_rpy(*rpy)).as_matrix(), a.as_matrix(), atol=1e-12)
+        np.testing.assert_allclose(Rotation.from_quat(quaternion_product(a.as_quat(), b.as_quat())).as_matrix(),
+                                   (a * b).as_matrix(), atol=1e-12)
+
+
+def test_rpy_of_a_quaternion_at_and_past_the_pole():
+    """Rounding may put sin(pitch) a hair past 1: pitch is then 90 degrees, not a math error; a NaN
+    quaternion gives NaN angles (the EKF drops them), never a finite pitch."""
+    q = quaternion_from_rpy(0.0, np.pi / 2, 0.0) * (1 + 1e-12)
+    assert rpy_from_quaternion(q)[1] == pytest.approx(np.pi / 2)
+    assert np.all(np.isnan(rpy_from_quaternion([np.nan] * 4)))

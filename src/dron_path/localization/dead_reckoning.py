@@ -8,7 +8,7 @@ sensors' variances.
 """
 
 from dataclasses import dataclass
-from math import cos, radians, sin
+from math import cos, isfinite, radians, sin
 
 import numpy as np
 
@@ -17,7 +17,8 @@ import numpy as np
 MAX_SPEED_MM = 10_000.0      # [mm/s] per axis; the drone flies at up to ~5 m/s
 MAX_ALTITUDE_MM = 20_000.0   # [mm]
 MAX_TILT_DEG = 90.0          # [deg] rotX, rotY
-MAX_FUTURE = 0.05            # [s] a stamp this far ahead of the clock is not believed
+MAX_FUTURE = 0.1             # [s] a stamp this far ahead of the clock is not believed (as the EKF's
+                             # max_future_stamp: on sim time the node's clock lags by a few /clock periods)
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,10 @@ class DeadReckoning:
 
     def __init__(self, noise=DeadReckoningNoise()):
         self.noise = noise
+        # the sensors' variances are fixed; only x's and y's grow
+        self._pose_covariance = np.diag([0.0, 0.0, noise.altitude ** 2, noise.attitude ** 2, noise.attitude ** 2,
+                                         noise.yaw ** 2])
+        self._twist_covariance = np.diag([noise.velocity ** 2] * 3 + [1e6] * 3)  # no body rates from navdata
         self.position = np.zeros(3)
         self.xy_variance = 0.0
         self.last_stamp = None
@@ -60,9 +65,9 @@ class DeadReckoning:
         MAX_* bounds), a stamp that is not after the previous one or (given the clock ``now`` [s])
         more than MAX_FUTURE ahead of it: the message is then ignored.  ``ground`` [m]: the height of
         what the sonar sees below (a table's top; 0 over the floor), added to altd for z."""
-        values = np.array([stamp, vx_mm, vy_mm, vz_mm, *rot_deg, altd_mm], dtype=float)
-        if not np.all(np.isfinite(values)):
-            raise ValueError(f"navdata has non-finite values {values.tolist()}")
+        values = (stamp, vx_mm, vy_mm, vz_mm, *rot_deg, altd_mm)
+        if not all(isfinite(value) for value in values):
+            raise ValueError(f"navdata has non-finite values {[float(value) for value in values]}")
         if max(abs(vx_mm), abs(vy_mm), abs(vz_mm)) > MAX_SPEED_MM or not 0 <= altd_mm <= MAX_ALTITUDE_MM \
                 or max(abs(rot_deg[0]), abs(rot_deg[1])) > MAX_TILT_DEG or abs(rot_deg[2]) > 360.0:
             raise ValueError(f"navdata out of what the drone can report: v {[vx_mm, vy_mm, vz_mm]} mm/s, "
@@ -80,9 +85,7 @@ class DeadReckoning:
             self.xy_variance += (self.noise.velocity * dt) ** 2
         self.position[2] = altd_mm / 1000.0 + float(ground)
         self.last_stamp = stamp
-        n = self.noise
-        pose_covariance = np.diag([self.xy_variance, self.xy_variance, n.altitude ** 2,
-                                   n.attitude ** 2, n.attitude ** 2, n.yaw ** 2])
-        twist_covariance = np.diag([n.velocity ** 2] * 3 + [1e6] * 3)  # no body rates from navdata
+        pose_covariance = self._pose_covariance.copy()
+        pose_covariance[0, 0] = pose_covariance[1, 1] = self.xy_variance
         return OdometryEstimate(self.position.copy(), np.radians(rot_deg), np.array([vx, vy, vz]),
-                                pose_covariance, twist_covariance)
+                                pose_covariance, self._twist_covariance.copy())

@@ -25,6 +25,8 @@ ANGLES = (ROLL, PITCH, YAW)
 IS_ANGLE = np.isin(np.arange(STATE_SIZE), ANGLES)
 ANGLE_INDEX = np.array(ANGLES)
 MIN_VARIANCE = 1e-9
+IDENTITY = np.eye(STATE_SIZE)
+IDENTITY.setflags(write=False)
 
 
 @dataclass
@@ -68,7 +70,7 @@ class Ekf:
                              [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
                              [-sp, cp * sr, cp * cr]])
         euler_rates = np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr * secp, cr * secp]])
-        F = np.eye(STATE_SIZE)
+        F = IDENTITY.copy()
         F[0:3, 6:9] = rotation * dt
         F[0:3, 12:15] = rotation * (0.5 * dt * dt)
         F[3:6, 9:12] = euler_rates * dt
@@ -113,27 +115,27 @@ class Ekf:
         values = np.asarray(measurement.values, dtype=float)
         covariance = np.asarray(measurement.covariance, dtype=float)
         used = np.flatnonzero(np.asarray(measurement.update, dtype=bool) & np.isfinite(values)
-                              & np.isfinite(np.diag(covariance)))
+                              & np.isfinite(covariance.diagonal()))
         if len(used) == 0:
             return 0
-        R = covariance[np.ix_(used, used)].copy()
+        R = covariance[used[:, None], used]
         R[~np.isfinite(R)] = 0.0
-        diagonal = np.abs(np.diag(R))
-        np.fill_diagonal(R, np.maximum(diagonal, MIN_VARIANCE))
+        R.flat[::len(used) + 1] = np.maximum(np.abs(R.diagonal()), MIN_VARIANCE)
         # H selects the used entries, so P H^T, H P H^T and K H are column and row picks of P and K
         innovation = values[used] - self.state[used]
         angular = IS_ANGLE[used]
-        innovation[angular] = wrap_angle(innovation[angular])
+        if angular.any():
+            innovation[angular] = wrap_angle(innovation[angular])
         PHt = self.covariance[:, used]
         innovation_inverse = np.linalg.inv(PHt[used] + R)
         # robot_localization's *_rejection_threshold: an outlier by this many sigmas is refused whole
-        if np.isfinite(measurement.rejection_threshold):
+        if measurement.rejection_threshold != float("inf"):
             if innovation @ innovation_inverse @ innovation >= measurement.rejection_threshold ** 2:
                 return 0
         gain = PHt @ innovation_inverse
-        self.state = self.state + gain @ innovation
+        self.state += gain @ innovation
         self.state[ANGLE_INDEX] = wrap_angle(self.state[ANGLE_INDEX])
-        residual = np.eye(STATE_SIZE)
+        residual = IDENTITY.copy()
         residual[:, used] -= gain
         self.covariance = residual @ self.covariance @ residual.T + gain @ R @ gain.T
         return len(used)

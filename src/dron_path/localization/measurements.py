@@ -10,8 +10,10 @@ from scipy.spatial.transform import Rotation
 
 from dron_path.ardrone import GRAVITY
 from dron_path.localization.ekf import STATE_SIZE, Measurement
+from dron_path.poses import quaternion_product, rotation_matrix, rpy_from_quaternion
 
-IDENTITY = np.eye(3)
+IDENTITY = np.eye(3)  # "the sensor's frame is the target's": passed as is, the values are not turned
+IDENTITY.setflags(write=False)
 
 
 def parse_config(values):
@@ -46,19 +48,31 @@ def pose_measurement(time, position, quaternion, covariance, mask, rotation=IDEN
                      source=""):
     """x y z roll pitch yaw of a pose (6x6 covariance) moved into the world frame."""
     m = _measurement(time, mask, source)
-    m.values[0:3] = rotation @ np.asarray(position, dtype=float) + np.asarray(translation, dtype=float)
-    orientation = Rotation.from_matrix(rotation) * Rotation.from_quat(_normalised(quaternion))
-    m.values[3:6] = orientation.as_euler("xyz")
-    m.covariance[0:6, 0:6] = rotate_covariance(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
+    covariance = np.asarray(covariance, dtype=float).reshape(6, 6)
+    quaternion = _normalised(quaternion)
+    if rotation is IDENTITY:  # the sensor's frame is the filter's: nothing to turn (most messages)
+        m.values[0:3] = position
+        m.covariance[0:6, 0:6] = covariance
+    else:
+        m.values[0:3] = rotation @ np.asarray(position, dtype=float)
+        quaternion = quaternion_product(Rotation.from_matrix(rotation).as_quat(), quaternion)
+        m.covariance[0:6, 0:6] = rotate_covariance(covariance, rotation)
+    m.values[0:3] += translation
+    m.values[3:6] = rpy_from_quaternion(quaternion)
     return m
 
 
 def twist_measurement(time, linear, angular, covariance, mask, rotation=IDENTITY, source=""):
     """vx vy vz vroll vpitch vyaw of a twist (6x6 covariance) turned into the base frame."""
     m = _measurement(time, mask, source)
+    covariance = np.asarray(covariance, dtype=float).reshape(6, 6)
+    if rotation is IDENTITY:  # the twist's frame is the base's: nothing to turn
+        m.values[6:9], m.values[9:12] = linear, angular
+        m.covariance[6:12, 6:12] = covariance
+        return m
     m.values[6:9] = rotation @ np.asarray(linear, dtype=float)
     m.values[9:12] = rotation @ np.asarray(angular, dtype=float)
-    m.covariance[6:12, 6:12] = rotate_covariance(np.asarray(covariance, dtype=float).reshape(6, 6), rotation)
+    m.covariance[6:12, 6:12] = rotate_covariance(covariance, rotation)
     return m
 
 
@@ -71,29 +85,40 @@ def imu_measurement(time, quaternion, orientation_covariance, angular, angular_c
     not used, and gravity is then removed with the filter's own attitude ``state_rpy``.
     """
     m = _measurement(time, mask, source)
+    turned = rotation is not IDENTITY  # else the IMU's frame is the base's (most messages): no turning
+
+    def turn(covariance):
+        covariance = np.asarray(covariance, float).reshape(3, 3)
+        return rotation @ covariance @ rotation.T if turned else covariance
+
+    def into_base(vector, covariance, members):
+        vector = np.asarray(vector, dtype=float)
+        m.values[members] = rotation @ vector if turned else vector
+        m.covariance[members, members] = turn(covariance)
+
     has_orientation = abs(orientation_covariance[0] + 1.0) > 1e-9
     if has_orientation:
-        attitude = Rotation.from_quat(_normalised(quaternion))
-        base_attitude = attitude * Rotation.from_matrix(rotation).inv()  # the base's attitude
-        m.values[3:6] = base_attitude.as_euler("xyz")
-        m.covariance[3:6, 3:6] = rotation @ np.asarray(orientation_covariance, float).reshape(3, 3) @ rotation.T
+        quaternion = _normalised(quaternion)
+        base_attitude = quaternion  # the base's attitude: the sensor's turned back by its mount
+        if turned:
+            base_attitude = quaternion_product(quaternion, Rotation.from_matrix(rotation).inv().as_quat())
+        m.values[3:6] = rpy_from_quaternion(base_attitude)
+        m.covariance[3:6, 3:6] = turn(orientation_covariance)
     else:
         m.update[3:6] = False
     if abs(angular_covariance[0] + 1.0) > 1e-9:
-        m.values[9:12] = rotation @ np.asarray(angular, dtype=float)
-        m.covariance[9:12, 9:12] = rotation @ np.asarray(angular_covariance, float).reshape(3, 3) @ rotation.T
+        into_base(angular, angular_covariance, slice(9, 12))
     else:
         m.update[9:12] = False
     if abs(acceleration_covariance[0] + 1.0) > 1e-9:
         accel = np.asarray(acceleration, dtype=float)
         if remove_gravity:
             if has_orientation:
-                sensor_attitude = Rotation.from_quat(_normalised(quaternion)).as_matrix()
+                sensor_attitude = rotation_matrix(quaternion)
             else:
                 sensor_attitude = Rotation.from_euler("xyz", state_rpy).as_matrix() @ rotation
             accel = accel - sensor_attitude.T @ np.array([0.0, 0.0, gravity])
-        m.values[12:15] = rotation @ accel
-        m.covariance[12:15, 12:15] = rotation @ np.asarray(acceleration_covariance, float).reshape(3, 3) @ rotation.T
+        into_base(accel, acceleration_covariance, slice(12, 15))
     else:
         m.update[12:15] = False
     return m

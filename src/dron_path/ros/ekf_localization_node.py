@@ -30,6 +30,7 @@ from sensor_msgs.msg import Imu
 
 from dron_path.localization.ekf import STATE_SIZE, Ekf
 from dron_path.localization.measurements import (
+    IDENTITY,
     covariance_matrix,
     differential_twist,
     imu_measurement,
@@ -40,6 +41,7 @@ from dron_path.localization.measurements import (
     twist_measurement,
 )
 from dron_path.localization.pipeline import LocalizationFilter
+from dron_path.poses import quaternion_from_rpy
 from dron_path.ros.publisher import Publisher
 from dron_path.settings import ConfigError
 from dron_path.srv import SetPose, SetPoseResponse
@@ -115,7 +117,7 @@ class EkfLocalization:
                   matrix_param("initial_estimate_covariance", DEFAULT_INITIAL_COVARIANCE), initial_state)
         self.filter = LocalizationFilter(ekf, float(rospy.get_param("~sensor_timeout", 1.0 / self.frequency)),
                                          bool(rospy.get_param("~two_d_mode", False)),
-                                         float(rospy.get_param("~max_future_stamp", 0.05)),
+                                         float(rospy.get_param("~max_future_stamp", 0.1)),
                                          float(rospy.get_param("~max_stamp_lag", 1.0)))
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
@@ -147,7 +149,7 @@ class EkfLocalization:
     def _rotation_translation(self, source_frame, target_frame, stamp):
         """(R, t) of ``source_frame`` in ``target_frame``, identity when they are the same."""
         if source_frame in ("", target_frame):
-            return np.eye(3), np.zeros(3)
+            return IDENTITY, np.zeros(3)
         transform = self.tf_buffer.lookup_transform(target_frame, source_frame, stamp, rospy.Duration(0.1)).transform
         q, t = transform.rotation, transform.translation
         return Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(), np.array([t.x, t.y, t.z])
@@ -275,7 +277,7 @@ class EkfLocalization:
         odometry.child_frame_id = self.base_frame
         pose, twist = odometry.pose.pose, odometry.twist.twist
         pose.position.x, pose.position.y, pose.position.z = x[0:3]
-        q = Rotation.from_euler("xyz", x[3:6]).as_quat()
+        q = quaternion_from_rpy(*x[3:6])
         pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = q
         twist.linear.x, twist.linear.y, twist.linear.z = x[6:9]
         twist.angular.x, twist.angular.y, twist.angular.z = x[9:12]

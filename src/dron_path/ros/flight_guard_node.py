@@ -27,6 +27,7 @@ from dron_path.ardrone import DroneState, driver_params
 from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig
 from dron_path.poses import inset_bounds
 from dron_path.ros.conversions import PoseInFrame
+from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import MapFileError, load_map
@@ -55,7 +56,7 @@ class FlightGuardNode:
         self.in_frame = PoseInFrame(own.get("frame_id", "world"))
         self.lock = threading.Lock()
         self.name = rospy.get_name()
-        self.odometry = None
+        self.odometry = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read at the guard's rate
         self.last = None  # the last Decision
         self.status_at = self.land_at = -np.inf
 
@@ -66,7 +67,6 @@ class FlightGuardNode:
         rospy.Subscriber("~cmd_vel", Twist, self._on_command, queue_size=1)
         rospy.Subscriber("cmd_vel", rospy.AnyMsg, self._on_driver_command, queue_size=10)
         rospy.Subscriber("landmark_odom", rospy.AnyMsg, lambda _: self._locked(self.guard.landmark), queue_size=1)
-        rospy.Subscriber("odometry/filtered", Odometry, lambda m: setattr(self, "odometry", m), queue_size=1)
         rospy.Service("~reset", Trigger, self._on_reset)
         rospy.Timer(rospy.Duration(1.0 / float(config["rate"])), lambda _: self.tick())
         rospy.loginfo("flight_guard: geofence %s + %g m, min battery %g %%, foreign commands: %s",
@@ -95,11 +95,11 @@ class FlightGuardNode:
             self._locked(self.guard.foreign_command, caller)
 
     def _estimate(self, now):
-        odometry = self.odometry
+        odometry = self.odometry.message
         if odometry is None:
             return
         try:
-            x, y, z, yaw = self.in_frame.odometry(odometry, latest=True)
+            x, y, z, yaw = self.in_frame.odometry(odometry)
         except ValueError as error:  # FrameError too: no estimate for the geofence this time
             rospy.logwarn_throttle(5.0, f"flight_guard: {error}")
             return

@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
 
 TICKS = os.sysconf("SC_CLK_TCK")
@@ -89,6 +90,21 @@ class ClockSpan:
         return 0.0 if self.first is None else self.last - self.first
 
 
+class EkfDrops:
+    """The EKF's count of dropped measurements by source, from its last /diagnostics status: a
+    chain that is fast because it drops what is late or early is not faster."""
+
+    def __init__(self):
+        self.dropped = {}
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self._on_diagnostics, queue_size=5)
+
+    def _on_diagnostics(self, message):
+        for status in message.status:
+            if status.name.startswith("ekf_localization"):
+                self.dropped = {value.key[len("dropped "):]: int(value.value) for value in status.values
+                                if value.key.startswith("dropped ")}
+
+
 def start_launch(port, arguments, log):
     """roslaunch dron_path mission.launch ``arguments`` on its own master at ``port`` (loopback), its
     output copied to ``log``; this process's ROS environment points at that master too.
@@ -128,12 +144,12 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     launch, reader = start_launch(port, [f"method:={method}", f"map:={map_name}", f"target:={target}",
                                          "real_time_factor:=0", f"record:={str(record).lower()}",
                                          f"results_dir:={results}"], log)
-    cpu, names, clock = {}, {}, None
+    cpu, names, clock, drops = {}, {}, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and _master_up(port):
                 rospy.init_node("mission_bench", anonymous=True, disable_signals=True)
-                clock = ClockSpan()
+                clock, drops = ClockSpan(), EkfDrops()
             for pid in process_tree(launch.pid):
                 seconds = cpu_seconds(pid)
                 name = process_name(pid)  # read each time: a child is roslaunch until it execs the node
@@ -153,7 +169,7 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     rows = sorted(((name, seconds, seconds / sim if sim > 0 else float("nan")) for name, seconds in totals.items()),
                   key=lambda row: -row[1])
     summary = next(csv.DictReader(open(results / "summary.csv")), {}) if (results / "summary.csv").exists() else {}
-    return rows, sim, wall, ended, summary, log
+    return rows, sim, wall, ended, summary, log, {} if drops is None else drops.dropped
 
 
 def _master_up(port):
@@ -183,7 +199,7 @@ def main(argv=None):
     parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds before the mission is stopped")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
-    rows, sim, wall, ended, summary, log = run(args.method, args.map, args.target, args.record, args.timeout)
+    rows, sim, wall, ended, summary, log, dropped = run(args.method, args.map, args.target, args.record, args.timeout)
     out = Path(args.out) / "mission_bench.csv"
     write_csv(out, rows, sim, wall, args.method, args.map, args.target)
     print(f"\nmission bench: {args.method} on {args.map} to {100 * args.target:.0f} % ({ended}; "
@@ -194,5 +210,6 @@ def main(argv=None):
         print(f"  {name:<22}{seconds:>8.1f}{per_sim:>15.3f}")
     total = sum(row[1] for row in rows)
     print(f"  {'total':<22}{total:>8.1f}{(total / sim if sim else float('nan')):>15.3f}   (2 cores: 2.0 is the machine)")
+    print(f"  EKF measurements dropped: {', '.join(f'{k} {v}' for k, v in sorted(dropped.items())) or 'none'}")
     print(f"  written to {out}")
     return 0 if ended == "done" else 1

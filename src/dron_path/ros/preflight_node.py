@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 import rospy
+import tf2_ros
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo
 from std_msgs.msg import Bool, String
@@ -64,7 +65,8 @@ def run(given):
     fixes = Counter("/landmark_odom")
     estimate = Counter("odometry/filtered", Odometry)
     in_world = PoseInFrame("world")
-    tf_buffer = in_world.buffer
+    tf_buffer = tf2_ros.Buffer()  # every frame the mission needs, the EKF's dynamic one too
+    tf_listener = tf2_ros.TransformListener(tf_buffer)  # noqa: F841  (listens while it lives)
     time.sleep(0.5 + float(config["settle"]))  # the subscriptions connect (and the nodes beside it start)
     counts = {name: counter.count for name, counter in (("navdata", navdata_count), ("images", images))}
     began = time.monotonic()
@@ -73,7 +75,7 @@ def run(given):
     position = None
     if estimate.kept is not None:
         try:
-            position = np.array(in_world.odometry(estimate.kept, latest=True)[:3])
+            position = np.array(in_world.odometry(estimate.kept)[:3])
         except ValueError as error:  # FrameError too
             rospy.logwarn("preflight: the estimate cannot be brought into world: %s", error)
     missing = [f"{parent} -> {child}" for parent, child in FRAMES

@@ -34,6 +34,7 @@ from std_srvs.srv import EmptyResponse, SetBool, SetBoolResponse
 from dron_path.ardrone import HOVER, Command
 from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
+from dron_path.ros.latest_message import LatestMessage, header_stamp
 from dron_path.ros.publisher import Publisher
 from dron_path.sim.cameras import CalibrationError
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
@@ -79,6 +80,9 @@ class PyBulletBridge:
         self.sim = Simulator(start_map(own.get("map", "square"), own.get("resume", "")), given,
                              own.get("calibration_dir", CALIBRATION_DIR))
         config = self.sim.config
+        variance = self.sim.noise.variance  # fixed sigmas: the IMU message's covariances once
+        self.imu_covariances = tuple(np.diag(v).ravel().tolist() for v in (
+            np.concatenate([variance("attitude"), variance("yaw")]), variance("gyro"), variance("accel")))
         self.lock = threading.Lock()
         self.real_time_factor = float(config["real_time_factor"])
         self.clock = config["clock"]
@@ -98,7 +102,8 @@ class PyBulletBridge:
         self.max_lead, self.lead_wait = float(config["max_lead"]), float(config["lead_wait"])
         self.lead_stamp = self.gave_up_at = None
         if self.clock == "sim" and self.max_lead > 0:
-            rospy.Subscriber("odometry/filtered", Odometry, self._on_estimate, queue_size=1)
+            # only the stamp matters: read from the raw bytes, the message is never decoded
+            self.estimate = LatestMessage("odometry/filtered", Odometry, on_raw=self._on_estimate)
         self.report_schedule = Periodic(1.0 / float(config["report_period"]))
         self.selection = CameraSelection(config["selected_camera"])
         self.camera_streams = config["camera_streams"]
@@ -238,10 +243,8 @@ class PyBulletBridge:
         w, a = imu.angular_velocity, imu.linear_acceleration
         w.x, w.y, w.z = sensors["angular_velocity"]
         a.x, a.y, a.z = sensors["specific_force"]
-        variance = self.sim.noise.variance
-        imu.orientation_covariance = np.diag(np.concatenate([variance("attitude"), variance("yaw")])).ravel().tolist()
-        imu.angular_velocity_covariance = np.diag(variance("gyro")).ravel().tolist()
-        imu.linear_acceleration_covariance = np.diag(variance("accel")).ravel().tolist()
+        imu.orientation_covariance, imu.angular_velocity_covariance, imu.linear_acceleration_covariance = \
+            self.imu_covariances
         self.imu_pub.publish(imu)
         mag = Vector3Stamped()
         mag.header = imu.header
@@ -277,8 +280,12 @@ class PyBulletBridge:
         if selected:
             self.selected_info_pub.publish(camera.info)
 
-    def _on_estimate(self, odometry):
-        stamp = odometry.header.stamp.to_sec()
+    def _on_estimate(self, raw):
+        try:
+            stamp = header_stamp(raw)
+        except ValueError as error:
+            rospy.logwarn_throttle(10.0, f"pybullet_bridge: odometry/filtered: {error}")
+            return
         if self.gave_up_at is None or stamp > self.gave_up_at:  # waiting resumes once the estimate moves
             self.lead_stamp, self.gave_up_at = stamp, None
 

@@ -24,6 +24,7 @@ from std_msgs.msg import String
 
 from dron_path import settings
 from dron_path.localization.landmarks import MapCodes, attitude_from_code, base_position, position_variance
+from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import MapFileError, load_map
@@ -52,11 +53,10 @@ class QrMarker:
         self.code = None      # (arrival [s], (x, y, z)) of the last payload that parsed
         self.pending = None   # (arrival [s], PoseStamped): a pose that came before its payload
         self.lock = threading.Lock()  # the two topics arrive on their own threads
-        self.imu = None
+        self.imu = LatestMessage("ardrone/imu", Imu)  # 200 Hz, read at the fixes' rate
         self.publisher = Publisher("/landmark_odom", Odometry, queue_size=10)
         rospy.Subscriber("/visp_auto_tracker/code_message", String, self.on_code, queue_size=5)
         rospy.Subscriber("/visp_auto_tracker/object_position", PoseStamped, self.on_pose, queue_size=5)
-        rospy.Subscriber("ardrone/imu", Imu, lambda m: setattr(self, "imu", m), queue_size=1)
 
     def on_code(self, message):
         if not message.data:
@@ -103,10 +103,11 @@ class QrMarker:
             if self.attitude_source == "code":
                 attitude = attitude_from_code(rotation_of(stamped.pose.orientation).as_matrix(), mount_rotation)
             else:
-                if self.imu is None:
+                imu = self.imu.message
+                if imu is None:
                     return
                 world_odom, _ = self._lookup(self.world_frame, self.odom_frame, rospy.Time(0))
-                attitude = world_odom @ rotation_of(self.imu.orientation).as_matrix()
+                attitude = world_odom @ rotation_of(imu.orientation).as_matrix()
         except tf2_ros.TransformException as error:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return

@@ -33,6 +33,7 @@ from dron_path.control.outcome import GoalOutcome
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryFeedback
 from dron_path.poses import require_inside
 from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
+from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
@@ -114,15 +115,11 @@ class ServerWaypoint:
         self.takeoff_timeout = config["takeoff_timeout"]
         self.controller = DroneController(config["command_period"])
         self.in_frame = PoseInFrame(self.frame_id)
-        self.odometry = None
-        rospy.Subscriber("odometry/filtered", Odometry, self._on_odometry, queue_size=1)
+        self.odometry = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read by the 30 Hz loop
         self.server = actionlib.SimpleActionServer("server_waypoint", MultiDofFollowJointTrajectoryAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.server.start()
         rospy.loginfo("server_waypoint: ready, goals in %s within %s", self.frame_id, self.bounds[:3].tolist())
-
-    def _on_odometry(self, odometry):
-        self.odometry = odometry
 
     # --- goals ---------------------------------------------------------------------------------
     def goal_poses(self, goal):
@@ -157,7 +154,7 @@ class ServerWaypoint:
     # --- odometry ------------------------------------------------------------------------------
     def current(self):
         """(pose (x, y, z, yaw) in ~frame_id, world velocity [m/s], stamp [s]) or None if stale."""
-        odometry = self.odometry
+        odometry = self.odometry.message
         if odometry is None or rospy.get_time() - odometry.header.stamp.to_sec() > self.odometry_timeout:
             return None
         try:
@@ -174,7 +171,8 @@ class ServerWaypoint:
     def silent_for(self, since):
         """[s] how long the odometry has been silent, counted from ``since`` at the earliest: a goal
         that starts right after a gap waits up to odometry_timeout for a fresh estimate."""
-        stamp = -np.inf if self.odometry is None else self.odometry.header.stamp.to_sec()
+        odometry = self.odometry.message
+        stamp = -np.inf if odometry is None else odometry.header.stamp.to_sec()
         return rospy.get_time() - max(stamp, since)
 
     # --- execution -----------------------------------------------------------------------------

@@ -10,11 +10,11 @@ dropped with a throttled warning and changes nothing.
 """
 import rospy
 from nav_msgs.msg import Odometry
-from scipy.spatial.transform import Rotation
 
 from dron_path import settings
 from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 from dron_path.msg import Navdata
+from dron_path.poses import quaternion_from_rpy
 from dron_path.ros.conversions import PoseInFrame
 from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
@@ -38,7 +38,7 @@ class SimuladorOdometry:
 
     def _on_estimate(self, odometry):
         try:
-            x, y, _, _ = self.in_world.odometry(odometry, latest=True)
+            x, y, _, _ = self.in_world.odometry(odometry)
         except ValueError as error:  # FrameError too: keep the last height
             rospy.logwarn_throttle(10.0, f"simulador_odometry: {error}")
             return
@@ -58,7 +58,7 @@ class SimuladorOdometry:
         pose, twist = odometry.pose.pose, odometry.twist.twist
         pose.position.x, pose.position.y, pose.position.z = estimate.position
         q = pose.orientation
-        q.x, q.y, q.z, q.w = Rotation.from_euler("xyz", estimate.rpy).as_quat()
+        q.x, q.y, q.z, q.w = quaternion_from_rpy(*estimate.rpy)
         twist.linear.x, twist.linear.y, twist.linear.z = estimate.velocity
         odometry.pose.covariance = estimate.pose_covariance.ravel().tolist()
         odometry.twist.covariance = estimate.twist_covariance.ravel().tolist()

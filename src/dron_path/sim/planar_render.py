@@ -13,7 +13,6 @@ about a millimetre.  Colours match the pybullet scene of ``dron_path.sim.simulat
 import cv2
 import numpy as np
 from matplotlib.path import Path as Polygon
-from scipy.spatial import ConvexHull  # 2-D vertices come counter-clockwise
 
 from dron_path.world.qr_images import qr_modules
 
@@ -374,7 +373,10 @@ class PlanarScene:
         shadow = np.column_stack([eye[:2, None], footprint]).T
         centre = shadow.mean(axis=0)
         shadow = centre + (shadow - centre) * 1.01 + WARP_MARGIN * np.sign(shadow - centre)
-        if _walls_meet_polygon(self.wall_start, self.wall_dir, shadow[ConvexHull(shadow).vertices]):
+        # OpenCV's hull, counter-clockwise with y up (scipy's opens a temporary file a call); float32
+        # moves a corner by micrometres, far inside the margin just added
+        hull = cv2.convexHull(shadow.astype(np.float32), clockwise=False)[:, 0].astype(float)
+        if _walls_meet_polygon(self.wall_start, self.wall_dir, hull):
             return None
         return self._warp_floor(camera, eye, to_world)
 

@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pybullet
 from PIL import Image
-from scipy.spatial.transform import Rotation
 
 from dron_path import settings
 from dron_path.angles import wrap_angle
 from dron_path.ardrone import GRAVITY, CommandLimits, DroneState, driver_params
+from dron_path.poses import quaternion_from_rpy, rotation_matrix, rpy_from_quaternion
 from dron_path.resources import config_path
 from dron_path.sim.cameras import Calibration, MountedCamera
 from dron_path.sim.planar_render import FLOOR_GREY, OBSTACLE_GREY, WALL_GREY, PlanarScene
@@ -288,9 +288,8 @@ class Simulator:
             p = pybullet
             position, quaternion = self._call(p.getBasePositionAndOrientation, self.body)
             velocity, angular = self._call(p.getBaseVelocity, self.body)
-            rotation = Rotation.from_quat(quaternion)
-            matrix = rotation.as_matrix()
-            self._truth = DroneTruth(np.array(position), rotation.as_euler("xyz"), np.array(quaternion), matrix,
+            matrix = rotation_matrix(quaternion)
+            self._truth = DroneTruth(np.array(position), rpy_from_quaternion(quaternion), np.array(quaternion), matrix,
                                      np.array(velocity), matrix.T @ np.array(angular), self._acceleration.copy())
         return self._truth
 
@@ -310,7 +309,7 @@ class Simulator:
         rpy = np.array([attitude[0], attitude[1], wrap_angle(yaw)])
         return {
             "rpy": rpy,
-            "quaternion": Rotation.from_euler("xyz", rpy).as_quat(),
+            "quaternion": quaternion_from_rpy(*rpy),
             "heading_velocity": apply("velocity", truth.heading_velocity, dt),
             "altitude": max(altitude, 0.0),
             "angular_velocity": apply("gyro", truth.angular_velocity, dt),
