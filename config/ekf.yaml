@@ -11,8 +11,9 @@ publish_tf: true               # odom -> ardrone_base_link
 # Not robot_localization's (it trusts stamps): a measurement stamped more than this ahead of the
 # clock or behind the filter is dropped, so one bad stamp cannot throw the filter's time forward or
 # correct it with stale data.  On simulated time "now" is the last /clock this node has read, which
-# on a loaded machine lags the sensors' stamps by a few /clock periods (0.05 s dropped good ones).
-max_future_stamp: 0.1          # [s] ahead of now
+# on a loaded machine lags the sensors' stamps by several /clock periods (0.05 and 0.1 s dropped
+# good ones; a bad stamp is seconds or years off).
+max_future_stamp: 0.25         # [s] ahead of now
 max_stamp_lag: 1.0             # [s] behind the filter's time (a QR fix is ~50 ms late)
 initialpose: false             # not robot_localization's: false leaves rviz's /initialpose to world_to_odom, which
                                # moves odom (the drone's switch-on pose, where the IMU's heading counts from) to it

@@ -20,7 +20,7 @@ publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdat
   clock: 50.0              # /clock with clock: sim.  Every node on sim time wakes for each message, so this is
                            # the rate the nodes need (the EKF's 50 Hz; the controller's 30 Hz loop wakes on the
                            # next tick, 30 Hz on average), not the physics' 200 Hz; a message is stamped at most
-                           # one clock period (20 ms) ahead of /clock, inside the nodes' 50 ms max_future gates
+                           # one clock period (20 ms) ahead of /clock, inside the nodes' max_future gates (0.25 s)
   ground_truth: 100.0      # 0: no /ground_truth/state (as with a real drone)
   sonar: 25.0
 seed: 0                    # random seed of the sensor noise (a run is repeatable)

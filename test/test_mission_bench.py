@@ -26,4 +26,5 @@ def test_a_short_mission_bench_writes_every_nodes_cost(tmp_path):
     total = rows["total"]
     assert float(total["sim_seconds"]) > 5 and float(total["wall_seconds"]) > 0
     assert float(total["cpu_seconds"]) > 0 and float(total["real_time_factor"]) > 0
-    assert "real-time factor" in done.stdout
+    assert float(total["running_real_time_factor"]) >= float(total["real_time_factor"])  # start-up left out
+    assert "real-time factor" in done.stdout and "EKF measurements dropped" in done.stdout

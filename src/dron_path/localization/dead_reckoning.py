@@ -17,8 +17,8 @@ import numpy as np
 MAX_SPEED_MM = 10_000.0      # [mm/s] per axis; the drone flies at up to ~5 m/s
 MAX_ALTITUDE_MM = 20_000.0   # [mm]
 MAX_TILT_DEG = 90.0          # [deg] rotX, rotY
-MAX_FUTURE = 0.1             # [s] a stamp this far ahead of the clock is not believed (as the EKF's
-                             # max_future_stamp: on sim time the node's clock lags by a few /clock periods)
+MAX_FUTURE = 0.25            # [s] a stamp this far ahead of the clock is not believed (as the EKF's
+                             # max_future_stamp: on sim time the node's clock lags by several /clock periods)
 
 
 @dataclass(frozen=True)

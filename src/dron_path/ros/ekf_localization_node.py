@@ -117,7 +117,7 @@ class EkfLocalization:
                   matrix_param("initial_estimate_covariance", DEFAULT_INITIAL_COVARIANCE), initial_state)
         self.filter = LocalizationFilter(ekf, float(rospy.get_param("~sensor_timeout", 1.0 / self.frequency)),
                                          bool(rospy.get_param("~two_d_mode", False)),
-                                         float(rospy.get_param("~max_future_stamp", 0.1)),
+                                         float(rospy.get_param("~max_future_stamp", 0.25)),
                                          float(rospy.get_param("~max_stamp_lag", 1.0)))
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)

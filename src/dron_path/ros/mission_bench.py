@@ -74,20 +74,27 @@ def process_name(pid):
 
 
 class ClockSpan:
-    """The first and last simulated time seen on /clock."""
+    """The first and last simulated time seen on /clock, and the wall times they came at."""
 
     def __init__(self):
         self.first = self.last = None
+        self.first_wall = self.last_wall = None
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
 
     def _on_clock(self, message):
-        now = message.clock.to_sec()
-        self.first = now if self.first is None else self.first
-        self.last = now
+        now, wall = message.clock.to_sec(), time.monotonic()
+        if self.first is None:
+            self.first, self.first_wall = now, wall
+        self.last, self.last_wall = now, wall
 
     @property
     def seconds(self):
         return 0.0 if self.first is None else self.last - self.first
+
+    @property
+    def wall_seconds(self):
+        """Wall time while the simulation ran (the launch's start-up and shut-down left out)."""
+        return 0.0 if self.first is None else self.last_wall - self.first_wall
 
 
 class EkfDrops:
@@ -163,13 +170,14 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
             rospy.signal_shutdown("mission over")
     wall = time.monotonic() - began
     sim = clock.seconds if clock is not None else 0.0
+    running = clock.wall_seconds if clock is not None else 0.0
     totals = {}
     for pid, seconds in cpu.items():
         totals[names[pid]] = totals.get(names[pid], 0.0) + seconds
     rows = sorted(((name, seconds, seconds / sim if sim > 0 else float("nan")) for name, seconds in totals.items()),
                   key=lambda row: -row[1])
     summary = next(csv.DictReader(open(results / "summary.csv")), {}) if (results / "summary.csv").exists() else {}
-    return rows, sim, wall, ended, summary, log, {} if drops is None else drops.dropped
+    return rows, sim, wall, running, ended, summary, log, {} if drops is None else drops.dropped
 
 
 def _master_up(port):
@@ -177,17 +185,18 @@ def _master_up(port):
         return probe.connect_ex(("127.0.0.1", port)) == 0
 
 
-def write_csv(path, rows, sim, wall, method, map_name, target):
+def write_csv(path, rows, sim, wall, running, method, map_name, target):
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as stream:
         writer = csv.writer(stream)
         writer.writerow(["process", "cpu_seconds", "cpu_per_sim_second", "sim_seconds", "wall_seconds",
-                         "real_time_factor", "method", "map", "target"])
+                         "real_time_factor", "running_real_time_factor", "method", "map", "target"])
         factor = sim / wall if wall > 0 else 0.0
+        running_factor = sim / running if running > 0 else 0.0
         for name, seconds, per_sim in rows + [("total", sum(r[1] for r in rows), sum(r[1] for r in rows) / sim
                                                 if sim > 0 else float("nan"))]:
             writer.writerow([name, round(seconds, 3), round(per_sim, 4), round(sim, 2), round(wall, 2), round(factor, 3),
-                             method, map_name, target])
+                             round(running_factor, 3), method, map_name, target])
 
 
 def main(argv=None):
@@ -199,12 +208,13 @@ def main(argv=None):
     parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds before the mission is stopped")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
-    rows, sim, wall, ended, summary, log, dropped = run(args.method, args.map, args.target, args.record, args.timeout)
+    rows, sim, wall, running, ended, summary, log, dropped = run(args.method, args.map, args.target, args.record, args.timeout)
     out = Path(args.out) / "mission_bench.csv"
-    write_csv(out, rows, sim, wall, args.method, args.map, args.target)
+    write_csv(out, rows, sim, wall, running, args.method, args.map, args.target)
     print(f"\nmission bench: {args.method} on {args.map} to {100 * args.target:.0f} % ({ended}; "
           f"{summary.get('cycles', '?')} cycles, coverage {summary.get('coverage', '?')}), log {log}")
-    print(f"  sim {sim:.1f} s, wall {wall:.1f} s, real-time factor {sim / wall if wall else 0:.2f}")
+    print(f"  sim {sim:.1f} s, wall {wall:.1f} s, real-time factor {sim / wall if wall else 0:.2f} (launch to end); "
+          f"while the simulation ran {running:.1f} s wall, {sim / running if running else 0:.2f}")
     print(f"  {'process':<22}{'CPU s':>8}{'CPU s / sim s':>15}")
     for name, seconds, per_sim in rows:
         print(f"  {name:<22}{seconds:>8.1f}{per_sim:>15.3f}")

@@ -101,6 +101,7 @@ class PyBulletBridge:
         # flat out, the simulation waits for the localization (see config/simulator.yaml max_lead)
         self.max_lead, self.lead_wait = float(config["max_lead"]), float(config["lead_wait"])
         self.lead_stamp = self.gave_up_at = None
+        self.waited = 0.0  # [s of wall time] spent waiting for the estimate, in the progress line
         if self.clock == "sim" and self.max_lead > 0:
             # only the stamp matters: read from the raw bytes, the message is never decoded
             self.estimate = LatestMessage("odometry/filtered", Odometry, on_raw=self._on_estimate)
@@ -300,8 +301,9 @@ class PyBulletBridge:
                 rospy.logwarn_throttle(10.0, "pybullet_bridge: the estimate is %.2f s behind; not waiting for it",
                                        self.sim.time - self.lead_stamp)
                 self.gave_up_at, self.lead_stamp = self.lead_stamp, None
-                return
+                break
             time.sleep(0.0005)
+        self.waited += time.monotonic() - began
 
     # --- the loop --------------------------------------------------------------------------
     def run(self):
@@ -319,9 +321,10 @@ class PyBulletBridge:
                 if ahead > 0.002:
                     time.sleep(ahead)
             if self.report_schedule.due(self.sim.time):
-                rospy.loginfo("pybullet_bridge: sim time %.0f s, real-time factor %.2f, state %s, battery %.0f %%",
+                rospy.loginfo("pybullet_bridge: sim time %.0f s, real-time factor %.2f (%.0f %% of the wall time "
+                              "waiting for the estimate), state %s, battery %.0f %%",
                               self.sim.time, (self.sim.time - sim_start) / max(elapsed, 1e-9),
-                              self.sim.state.name, self.sim.battery)
+                              100 * self.waited / max(elapsed, 1e-9), self.sim.state.name, self.sim.battery)
         self.sim.close()
 
 

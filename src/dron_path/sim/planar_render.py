@@ -373,6 +373,11 @@ class PlanarScene:
         shadow = np.column_stack([eye[:2, None], footprint]).T
         centre = shadow.mean(axis=0)
         shadow = centre + (shadow - centre) * 1.01 + WARP_MARGIN * np.sign(shadow - centre)
+        # most frames: every wall is farther from the centre than the farthest corner, so none can
+        # meet the shadow (a wall near that circle goes to the exact test below)
+        radius = np.sqrt(np.max(np.sum((shadow - centre) ** 2, axis=1)))
+        if np.min(self._wall_distance(centre), initial=np.inf) > radius + WARP_MARGIN:
+            return self._warp_floor(camera, eye, to_world)
         # OpenCV's hull, counter-clockwise with y up (scipy's opens a temporary file a call); float32
         # moves a corner by micrometres, far inside the margin just added
         hull = cv2.convexHull(shadow.astype(np.float32), clockwise=False)[:, 0].astype(float)
