@@ -53,6 +53,7 @@ catkin_install_python(PROGRAMS
   scripts/map_info
   scripts/print_markers
   scripts/render_mission
+  scripts/mission_table
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -3,6 +3,7 @@
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
 #   make bench     set up, build, run the thesis's coverage experiment, the planners against it, the sonar
 #                  and simulator benchmarks, and the whole mission's speed (mission_bench)
+#   make table     the thesis's Tables 5.1-5.3 of every mission under results/ (mission_table)
 # Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
 
 SHELL := /bin/bash
@@ -34,13 +35,17 @@ BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.ms
 BENCH_ARGS ?=
 # Mission arguments, e.g. make mission MISSION_ARGS="map:=L method:=setcover"
 MISSION_ARGS ?=
+# Table arguments: the folders to tabulate (default: every mission under results/), e.g.
+# make table TABLE_ARGS="results/20261215-043950 results/20261215-051200"
+TABLE_ARGS ?= $(RESULTS)
 
-.PHONY: help setup build test unit-test rostest lint bench mission clean
+.PHONY: help setup build test unit-test rostest lint bench mission table clean
 
 help:
 	@echo "make mission  set up, build and fly the whole mission headless (results/<timestamp>/)"
 	@echo "make test     set up, build and run every test"
 	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3), greedy and set-cover planners, sonar and simulator benchmarks"
+	@echo "make table    the thesis's Tables 5.1-5.3 of the missions under results/ (results/table/)"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
 
 setup: $(STAMPS)/debian $(STAMPS)/venv
@@ -114,6 +119,9 @@ mission: $(STAMPS)/build
 	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
 	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \
 	  echo "mission bag (lz4): $$(du -h $$dir/mission.bag | cut -f1)"
+
+table: $(STAMPS)/build
+	$(ROS) python scripts/mission_table $(TABLE_ARGS) --out $(RESULTS)/table
 
 clean:
 	rm -rf $(VENV) $(STAMPS) build

@@ -65,10 +65,15 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     rate: 15.0             # [Hz]
     renderer: planar
     pixel_step: 1          # 1 = every pixel; n > 1 ray-casts one sample per n x n block (a coarse preview)
-noise:                     # per channel: sigma = white noise std, drift = random walk [unit/sqrt(s)]
-  velocity: {sigma: 0.02, drift: 0.003}   # navdata vx vy vz [m/s]: the optical-flow speed's bias wanders
-  attitude: {sigma: 0.002, drift: 0.0}    # rotX rotY and the IMU's roll, pitch [rad]
-  yaw: {sigma: 0.002, drift: 0.0005}      # rotZ and the IMU's yaw [rad]
-  altitude: {sigma: 0.005, drift: 0.0}    # altd, /sonar_height [m]
-  gyro: {sigma: 0.002, drift: 0.0}        # IMU angular velocity [rad/s]
-  accel: {sigma: 0.05, drift: 0.0}        # IMU and navdata acceleration [m/s^2]
+noise:                     # per channel: sigma = white noise std [unit], drift = the bias's random walk
+                           # [unit/sqrt(s)], correlation_time = how fast the bias forgets [s] (0: never, a
+                           # random walk without bound; else it settles at drift * sqrt(correlation_time / 2))
+  velocity: {sigma: 0.02, drift: 0.003, correlation_time: 100.0}  # navdata vx vy vz [m/s]: the optical-flow
+                                          # speed's bias wanders, bounded (0.021 m/s std): it measures the
+                                          # floor anew every frame (unbounded, it reached 0.14 m/s in 25 min)
+  attitude: {sigma: 0.002, drift: 0.0, correlation_time: 0.0}   # rotX rotY and the IMU's roll, pitch [rad]
+  yaw: {sigma: 0.002, drift: 0.0005, correlation_time: 0.0}     # rotZ and the IMU's yaw [rad]: the heading
+                                          # integrates the gyro, so its error does walk (0.02 rad in 25 min)
+  altitude: {sigma: 0.005, drift: 0.0, correlation_time: 0.0}   # altd, /sonar_height [m]
+  gyro: {sigma: 0.002, drift: 0.0, correlation_time: 0.0}       # IMU angular velocity [rad/s]
+  accel: {sigma: 0.05, drift: 0.0, correlation_time: 0.0}       # IMU and navdata acceleration [m/s^2]

@@ -77,11 +77,29 @@ def roslaunch(*args, timeout):
     return done, env
 
 
-def test_short_mission_covers_lands_and_records(tmp_path):
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    """The folder holding this module's mission records, for mission_table at the end."""
+    return tmp_path_factory.mktemp("flown")
+
+
+@pytest.fixture
+def results(flown, request):
+    """A mission's results folder, named after its test, under ``flown``."""
+    path = flown / request.node.name
+    path.mkdir()
+    return path
+
+
+def test_short_mission_covers_lands_and_records(results):
+    tmp_path = results
     _, env = roslaunch("dron_path", "mission.launch", "method:=greedy", "target:=0.08", "real_time_factor:=0",
                        f"results_dir:={tmp_path}", timeout=420)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
     assert float(summary["coverage"]) >= 0.08 and int(summary["cycles"]) >= 2
+    # what produced it, for the tables
+    assert (summary["sonar"], summary["drone"], float(summary["target"])) == ("occluded", "simulated", 0.08)
+    assert summary["commit"] and float(summary["min_height"]) > 0
     rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert all(row["truth_x"] != "nan" for row in rows)
     assert (tmp_path / "coverage.png").stat().st_size > 0
@@ -107,13 +125,14 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     assert red.sum() > 1000 and green.sum() > 100  # unseen walls red, the seen patches green
 
 
-def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
+def test_mission_without_simulator_runs_against_a_driver_in_real_time(results):
     """sim:=false: nothing of the mission needs /clock or ground truth; the simulated drone, started
     apart as hardware (wall clock, no /ground_truth/state), is flown, mapped and landed."""
+    tmp_path = results
     launch = Path(__file__).resolve().parent / "real_driver_mission.launch"
     done, _ = roslaunch(str(launch), f"results_dir:={tmp_path}", "target:=0.05", timeout=420)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
-    assert float(summary["coverage"]) >= 0.05
+    assert float(summary["coverage"]) >= 0.05 and summary["drone"] == "real"
     rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert rows and all(row["truth_x"] == "nan" for row in rows)  # no ground truth on a real drone
     # stamps are wall-clock time, not simulated seconds since start
@@ -126,8 +145,9 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     assert states[-1] == DroneState.LANDED
 
 
-def test_stopped_mission_keeps_its_record(tmp_path):
+def test_stopped_mission_keeps_its_record(results):
     """Ctrl-C during the flight: the cycles flown so far, the summary and the plot are written."""
+    tmp_path = results
     command, env = own_master()
     mission = subprocess.Popen([*command, "dron_path", "mission.launch", "method:=greedy",
                                 "real_time_factor:=0", "record:=false", f"results_dir:={tmp_path}"],
@@ -160,9 +180,10 @@ def test_stopped_mission_keeps_its_record(tmp_path):
     assert (tmp_path / "coverage.png").stat().st_size > 0
 
 
-def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
+def test_a_drone_placed_with_initialpose_flies_from_there(results):
     """The drone stands elsewhere than the map's start pose, facing another way; /initialpose moves
     odom there and the mission flies from it: the estimate follows the ground truth."""
+    tmp_path = results
     launch = Path(__file__).resolve().parent / "placed_mission.launch"
     roslaunch(str(launch), f"results_dir:={tmp_path}", timeout=300)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
@@ -170,3 +191,18 @@ def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
     assert float(summary["estimate_error_max_m"]) < 0.5, summary  # unplaced: the heading 90 deg off
     first = next(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert abs(float(first["reached_x"]) - float(first["truth_x"])) < 0.3, first
+
+
+def test_mission_table_tabulates_the_missions_flown_here(flown, tmp_path):
+    """mission_table over this module's records: every run in the Markdown, a picture per map, and
+    the runs flown against a driver (drone: real) footnoted beside the simulated ones."""
+    folders = sorted(p.name for p in flown.iterdir() if (p / "summary.csv").exists())
+    assert len(folders) >= 2, folders
+    script = Path(__file__).resolve().parents[1] / "scripts" / "mission_table"
+    done = subprocess.run([sys.executable, str(script), str(flown), "--out", str(tmp_path)], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stdout[-2000:] + done.stderr[-2000:]
+    tables = (tmp_path / "tables.md").read_text()
+    assert all(f"({name})" in tables for name in folders), tables
+    assert "Table 5.1, square map" in tables and "the runs differ in drone" in tables
+    assert (tmp_path / "coverage_square.png").stat().st_size > 0 and (tmp_path / "tables.csv").exists()

@@ -8,6 +8,7 @@ from pyzbar import pyzbar
 
 from dron_path.ardrone import Command, DroneState
 from dron_path.sim.cameras import Calibration, CalibrationError
+from dron_path.sim.sensor_noise import NoisyChannel
 from dron_path.sim.simulator import CameraSelection, Periodic, Simulator
 from dron_path.world.maps import MapFileError, load_map
 
@@ -151,6 +152,24 @@ def test_noise_is_seeded_and_zero_noise_is_exact(square):
     assert np.abs(readings[0]).max() > 0.01
     with pytest.raises(ValueError, match="unknown noise"):
         Simulator(square, config(noise={"speed": {"sigma": 1}}))
+    with pytest.raises(ValueError, match=r"noise channel velocity: unknown key\(s\) \['sigm'\]"):
+        Simulator(square, config(noise={"velocity": {"sigm": 1}}))
+
+
+def test_a_bias_with_a_correlation_time_stays_bounded():
+    """Over 25 simulated minutes in 50 ms steps, 200 seeded channels: the Gauss-Markov bias settles at
+    drift * sqrt(tau / 2) (0.021 m/s for the shipped velocity), the pure random walk goes on growing
+    as drift * sqrt(t) (0.116 m/s); each within 15 % of its law."""
+    rng = np.random.default_rng(11)
+    bounded = NoisyChannel(drift=0.003, size=200, correlation_time=100.0)
+    walk = NoisyChannel(drift=0.003, size=200)
+    for _ in range(int(1500 / 0.05)):
+        bounded.apply(np.zeros(200), 0.05, rng)
+        walk.apply(np.zeros(200), 0.05, rng)
+    assert np.std(bounded.bias) == pytest.approx(0.003 * np.sqrt(50.0), rel=0.15)
+    assert np.std(walk.bias) == pytest.approx(0.003 * np.sqrt(1500.0), rel=0.15)
+    with pytest.raises(ValueError, match="must be >= 0"):
+        NoisyChannel(drift=0.1, correlation_time=-1.0)
 
 
 def code_corners(sim, marker, camera="bottom"):

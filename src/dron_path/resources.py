@@ -33,3 +33,21 @@ def share_dir():
 def config_path(*parts):
     """A path under the package's ``config/``, e.g. ``config_path("maps", "square.yaml")``."""
     return share_dir().joinpath("config", *parts)
+
+
+@lru_cache(maxsize=1)
+def source_commit():
+    """The git commit the package runs from ("<hash>", "<hash>+changes" with uncommitted changes to
+    tracked files), or "unknown" outside a git checkout (an install space, a tarball): what a
+    mission's record says produced it."""
+    import subprocess
+
+    root = share_dir()
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                                text=True, timeout=10, check=True).stdout.strip()
+        changes = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                                 capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return f"{commit}+changes" if changes else commit

@@ -18,17 +18,17 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from dron_path.planning.experiment import DEFAULT_CONFIG, METHODS, load_config, run_experiment
+from dron_path.planning.experiment import (
+    DEFAULT_CONFIG,
+    METHODS,
+    TABLE_NUMBERS,
+    THESIS_TABLES,
+    load_config,
+    run_experiment,
+)
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
-# Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in 500 cycles).
-THESIS_TABLES = {
-    "square": {"Powell": (8, 28, 44, 169), "COBYLA": (18, 33, 68, 192), "Nelder-Mead": (17, 35, 61, 330)},
-    "L": {"Powell": (8, 21, 36, 185), "COBYLA": (10, 33, 59, 185), "Nelder-Mead": (16, 41, 56, 315)},
-    "H": {"Powell": (12, 29, 53, 199), "COBYLA": (17, 44, 86, 300), "Nelder-Mead": (22, 55, 112, None)},
-}
-TABLE_NUMBERS = {"square": "5.1", "L": "5.2", "H": "5.3"}
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
                 "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
 
@@ -66,7 +66,7 @@ def print_tables(results, maps, methods, max_cycles):
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
 
 
-def write_outputs(results, out, maps, methods):
+def write_outputs(results, out, maps, methods, sonar="thesis"):
     """cycles.csv, summary.csv and the PNGs under ``out``."""
     import matplotlib
 
@@ -82,14 +82,14 @@ def write_outputs(results, out, maps, methods):
                 writer.writerows(results[(map_name, method)]["rows"])
     with open(out / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "points", "cycles", "coverage", "wall_seconds"]
+        writer.writerow(["map", "method", "sonar", "points", "cycles", "coverage", "wall_seconds"]
                         + [f"cycles_to_{int(level * 100)}" for level in LEVELS]
                         + [f"thesis_cycles_to_{int(level * 100)}" for level in LEVELS])
         for map_name in maps:
             for method in methods:
                 r = results[(map_name, method)]
                 thesis = THESIS_TABLES.get(map_name, {}).get(method, (None,) * 4)
-                writer.writerow([map_name, method, r["points"], len(r["rows"]), r["rows"][-1]["coverage"] if r["rows"] else 0,
+                writer.writerow([map_name, method, sonar, r["points"], len(r["rows"]), r["rows"][-1]["coverage"] if r["rows"] else 0,
                                  round(r["seconds"], 2), *r["reached"], *thesis])
 
     def plot(ax, rows, label):
@@ -151,7 +151,7 @@ def main(argv=None):
     print(f"\nsonar occlusion {args.occlusion}" + (" (the thesis's model)" if args.occlusion == "off" else ""))
     print_tables(results, args.maps, methods, max_cycles)
     out = Path(args.out)
-    write_outputs(results, out, args.maps, methods)
+    write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis")
     print(f"\n{len(runs)} runs in {wall:.1f} s wall time with {args.jobs} job(s); CSVs and PNGs in {out}/")
 
 

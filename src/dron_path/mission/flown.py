@@ -56,7 +56,9 @@ class FlownMission:
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
         self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose, points=len(coverage.map),
-                              coverable_points=int(np.count_nonzero(coverage.coverable)))
+                              coverable_points=int(np.count_nonzero(coverage.coverable)),
+                              settings={"sonar": "occluded" if coverage.cone.occlusion else "thesis",
+                                        "wall_clearance": margin["wall_clearance"], "min_height": margin["min_height"]})
 
     def route(self, goal):
         """Poses (K, 4) from the estimated pose to ``goal`` around the walls, inside the flight

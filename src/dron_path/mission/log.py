@@ -22,6 +22,10 @@ from dron_path.planning.tour import path_length
 from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
+# What produced a run, recorded in its summary so that tables compare like with like: the sonar
+# model (occluded, or the thesis's, which sees through walls), the coverage target, the flight
+# margins the planner keeps, the simulator (or the real drone) and the package's commit.
+SETTINGS = ("sonar", "target", "wall_clearance", "min_height", "drone", "commit")
 
 
 @dataclass
@@ -50,6 +54,7 @@ class MissionLog:
     wall_before: float = 0.0          # [s] wall time of the cycles resumed from an earlier record
     points: Optional[int] = None      # the map's points, and those some pose can see (coverage counts
     coverable_points: Optional[int] = None  # these: the rest are behind obstacles or too close to them)
+    settings: dict = field(default_factory=dict)  # what produced the run (SETTINGS), for the tables
 
     def add(self, cycle):
         self.cycles.append(cycle)
@@ -74,6 +79,7 @@ class MissionLog:
         figures.update(self._estimate_errors())
         for level, reached_at in zip(LEVELS, cycles_to_reach(coverages, LEVELS)):
             figures[f"cycles_to_{int(level * 100)}"] = reached_at
+        figures.update({key: self.settings.get(key) for key in SETTINGS})
         return figures
 
     def _estimate_errors(self):

@@ -16,6 +16,13 @@ from dron_path.resources import config_path
 from dron_path.world.maps import load_map
 
 METHODS = ALL_METHODS + PLANNERS
+# Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in 500 cycles).
+THESIS_TABLES = {
+    "square": {"Powell": (8, 28, 44, 169), "COBYLA": (18, 33, 68, 192), "Nelder-Mead": (17, 35, 61, 330)},
+    "L": {"Powell": (8, 21, 36, 185), "COBYLA": (10, 33, 59, 185), "Nelder-Mead": (16, 41, 56, 315)},
+    "H": {"Powell": (12, 29, 53, 199), "COBYLA": (17, 44, 86, 300), "Nelder-Mead": (22, 55, 112, None)},
+}
+TABLE_NUMBERS = {"square": "5.1", "L": "5.2", "H": "5.3"}
 
 DEFAULT_CONFIG = config_path("coverage.yaml")
 

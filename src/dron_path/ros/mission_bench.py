@@ -22,9 +22,13 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
+
+from dron_path.ros.latest_message import LatestMessage, header_stamp
 
 TICKS = os.sysconf("SC_CLK_TCK")
 
@@ -112,6 +116,28 @@ class EkfDrops:
                                 if value.key.startswith("dropped ")}
 
 
+class FixLag:
+    """How late the QR fixes (/landmark_odom) come, in simulated seconds between their stamp (the
+    camera frame's) and the clock when they arrive here: the camera -> tracker -> qr_marker chain's
+    latency, which a faster simulation must not stretch past the EKF's max_stamp_lag."""
+
+    def __init__(self):
+        self.lags = []
+        self.fixes = LatestMessage("/landmark_odom", Odometry, on_raw=self._on_fix)
+
+    def _on_fix(self, raw):
+        try:
+            self.lags.append(rospy.get_time() - header_stamp(raw))
+        except ValueError:
+            pass
+
+    def summary(self):
+        if not self.lags:
+            return "no fixes"
+        median, p95, worst = np.percentile(self.lags, [50, 95, 100])
+        return f"{len(self.lags)} fixes, late by {median:.3f} s median, {p95:.3f} s 95 %, {worst:.3f} s max"
+
+
 def start_launch(port, arguments, log):
     """roslaunch dron_path mission.launch ``arguments`` on its own master at ``port`` (loopback), its
     output copied to ``log``; this process's ROS environment points at that master too.
@@ -151,12 +177,12 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     launch, reader = start_launch(port, [f"method:={method}", f"map:={map_name}", f"target:={target}",
                                          "real_time_factor:=0", f"record:={str(record).lower()}",
                                          f"results_dir:={results}"], log)
-    cpu, names, clock, drops = {}, {}, None, None
+    cpu, names, clock, drops, lag = {}, {}, None, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and _master_up(port):
                 rospy.init_node("mission_bench", anonymous=True, disable_signals=True)
-                clock, drops = ClockSpan(), EkfDrops()
+                clock, drops, lag = ClockSpan(), EkfDrops(), FixLag()
             for pid in process_tree(launch.pid):
                 seconds = cpu_seconds(pid)
                 name = process_name(pid)  # read each time: a child is roslaunch until it execs the node
@@ -177,7 +203,8 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     rows = sorted(((name, seconds, seconds / sim if sim > 0 else float("nan")) for name, seconds in totals.items()),
                   key=lambda row: -row[1])
     summary = next(csv.DictReader(open(results / "summary.csv")), {}) if (results / "summary.csv").exists() else {}
-    return rows, sim, wall, running, ended, summary, log, {} if drops is None else drops.dropped
+    return (rows, sim, wall, running, ended, summary, log, {} if drops is None else drops.dropped,
+            "no fixes" if lag is None else lag.summary())
 
 
 def _master_up(port):
@@ -208,7 +235,7 @@ def main(argv=None):
     parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds before the mission is stopped")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
-    rows, sim, wall, running, ended, summary, log, dropped = run(args.method, args.map, args.target, args.record, args.timeout)
+    rows, sim, wall, running, ended, summary, log, dropped, lag = run(args.method, args.map, args.target, args.record, args.timeout)
     out = Path(args.out) / "mission_bench.csv"
     write_csv(out, rows, sim, wall, running, args.method, args.map, args.target)
     print(f"\nmission bench: {args.method} on {args.map} to {100 * args.target:.0f} % ({ended}; "
@@ -221,5 +248,6 @@ def main(argv=None):
     total = sum(row[1] for row in rows)
     print(f"  {'total':<22}{total:>8.1f}{(total / sim if sim else float('nan')):>15.3f}   (2 cores: 2.0 is the machine)")
     print(f"  EKF measurements dropped: {', '.join(f'{k} {v}' for k, v in sorted(dropped.items())) or 'none'}")
+    print(f"  QR fixes (simulated time from the camera frame to their arrival): {lag}")
     print(f"  written to {out}")
     return 0 if ended == "done" else 1

@@ -38,6 +38,7 @@ from dron_path.coverage.coverage import Coverage
 from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.mission.log import read_record
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
+from dron_path.resources import source_commit
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
 from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.mission_watch import SERVER_SILENCE, MissionWatch
@@ -86,6 +87,8 @@ class Optimizer:
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth.message),
                                     mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time())
         self.log = self.mission.log
+        self.log.settings.update(target=self.target, commit=source_commit(),
+                                 drone="simulated" if rospy.get_param("/use_sim_time", False) else "real")
         self.preflight = bool(params.get("preflight", False))
         self.resume_from = params.get("resume", "")
         if self.resume_from:  # MissionRecordError (a ValueError) names the file when it cannot be used
