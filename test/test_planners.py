@@ -6,7 +6,15 @@ from dron_path.coverage.candidates import CandidateGrid, CandidateSet, grid_pose
 from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.sonar import sonar_cone_visible
 from dron_path.planning.experiment import load_config, make_method
-from dron_path.planning.planners import GreedyPlanner, LazyGreedy, SetCoverPlanner, greedy_cover, plan_set_cover, set_cover_lp
+from dron_path.planning.planners import (
+    MAX_TRIES,
+    GreedyPlanner,
+    LazyGreedy,
+    SetCoverPlanner,
+    greedy_cover,
+    plan_set_cover,
+    set_cover_lp,
+)
 from dron_path.planning.tour import leg_costs, path_length, tour_order
 from dron_path.world.maps import load_map
 
@@ -51,6 +59,21 @@ def test_lazy_greedy_pick_equals_brute_force(small_map, candidates):
         gains = candidates.gains(seen)
         assert index == int(np.argmax(gains)) and gain == gains.max()
         seen[candidates.sees(index)] = True
+
+
+def test_a_view_that_saw_less_than_planned_is_offered_again_a_few_times(small_map, candidates):
+    """Flown, a view may miss what it was planned for (the pose is reached within a tolerance): once
+    every gaining candidate was taken, each is offered again, MAX_TRIES times in all, then none."""
+    left = candidates.sees(0)[0]  # the one point left unseen, which no flight of a view marks
+    seen = np.ones(len(small_map), dtype=bool)
+    seen[left] = False
+    greedy = LazyGreedy(candidates, seen)
+    offered = []
+    while (picked := greedy.pick(seen)[0]) is not None:
+        offered.append(picked)  # flown, and its point still not seen
+        assert len(offered) <= len(candidates) * MAX_TRIES
+    seeing = [i for i in range(len(candidates)) if left in candidates.sees(i)]
+    assert sorted(offered) == sorted(seeing * MAX_TRIES)
 
 
 def test_lp_bound_never_exceeds_a_feasible_cover(small_map, candidates):

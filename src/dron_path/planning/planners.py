@@ -22,29 +22,47 @@ from dron_path.planning.tour import tour_order
 PLANNERS = ("greedy", "setcover")
 
 
+# A flown view lands within the flight tolerance of its candidate, not on it, and marks from the
+# estimate: one that saw less than planned may see the rest when flown again.  So once every
+# candidate that still gains has been taken, they are offered again, each at most this many times
+# in all (then the points only they see are left, and a mission always ends).  Offline, a taken
+# candidate's points are all seen, so nothing is offered twice.
+MAX_TRIES = 3
+
+
 class LazyGreedy:
     """The candidate seeing the most unseen points, under a ``seen`` mask that only ever grows."""
 
-    def __init__(self, candidates, seen):
-        gains = candidates.gains(seen)
+    def __init__(self, candidates, seen, max_tries=MAX_TRIES):
         self.candidates = candidates
-        self.heap = [(-int(g), i) for i, g in enumerate(gains) if g > 0]
+        self.max_tries = int(max_tries)
+        self.tries = np.zeros(len(candidates), dtype=int)
+        self._fill(seen)
+
+    def _fill(self, seen):
+        gains = self.candidates.gains(seen)
+        self.heap = [(-int(g), i) for i, g in enumerate(gains) if g > 0 and self.tries[i] < self.max_tries]
         heapq.heapify(self.heap)
 
     def pick(self, seen):
         """(index, gain, gains recomputed) of the best candidate now, or (None, 0, n) if none gains.
 
-        Ties go to the lowest index, as ``np.argmax`` of the full gains would.
+        Ties go to the lowest index, as ``np.argmax`` of the full gains would.  When every gaining
+        candidate has been taken, those tried fewer than ``max_tries`` times are offered again.
         """
         recomputed = 0
-        while self.heap:
-            bound, index = self.heap[0]
-            gain = int(np.count_nonzero(~seen[self.candidates.sees(index)]))
-            recomputed += 1
-            if gain == -bound:
-                heapq.heappop(self.heap)
-                return index, gain, recomputed
-            heapq.heapreplace(self.heap, (-gain, index)) if gain > 0 else heapq.heappop(self.heap)
+        for refill in (False, True):
+            if refill:
+                self._fill(seen)
+            while self.heap:
+                bound, index = self.heap[0]
+                gain = int(np.count_nonzero(~seen[self.candidates.sees(index)]))
+                recomputed += 1
+                if gain == -bound:
+                    heapq.heappop(self.heap)
+                    self.tries[index] += 1
+                    return index, gain, recomputed
+                heapq.heapreplace(self.heap, (-gain, index)) if gain > 0 else heapq.heappop(self.heap)
         return None, 0, recomputed
 
 
