@@ -150,3 +150,43 @@ def test_a_record_of_another_map_or_a_broken_one_is_refused_by_name(square, tmp_
         read_record(tmp_path)
     with pytest.raises(MissionRecordError, match="cannot read"):
         read_record(tmp_path / "nowhere")
+
+
+LOW_BOX = """name: low_box
+height: 2.0
+rows: 10
+spacing: 0.2
+walls:
+  - {from: [0, 0], to: [4.0, 0], corners: both}
+  - {from: [4.0, 0], to: [4.0, 3.0], corners: none}
+  - {from: [4.0, 3.0], to: [0, 3.0], corners: both}
+  - {from: [0, 3.0], to: [0, 0], corners: none}
+obstacles:
+  - walls:
+      - {from: [1.5, 1.0], to: [1.5, 2.0]}
+      - {from: [1.5, 2.0], to: [2.5, 2.0]}
+      - {from: [2.5, 2.0], to: [2.5, 1.0]}
+      - {from: [2.5, 1.0], to: [1.5, 1.0]}
+    height: 0.3
+"""
+
+
+def test_a_flown_mission_counts_what_its_flight_envelope_can_see(tmp_path):
+    """A 0.3 m box 1-1.5 m from the walls: its faces' lowest row is seen from a pose near the floor,
+    not from the flight bounds (0.5 m up and more, 0.3 m from the walls, with the planning cone).
+    The mission counts the points its envelope sees, and covers all of them."""
+    path = tmp_path / "low_box.yaml"
+    path.write_text(LOW_BOX)
+    room = load_map(path)
+    anywhere = Coverage(room).coverable
+    drone = FakeDrone(room.start_pose + [0, 0, 1.0, 0])
+    flown = mission(room, drone, method="greedy")
+    envelope = flown.coverage.coverable
+    floor_row = (room.points[:, 2] < 0.05) & (np.abs(room.points[:, 0] - 2.0) < 0.6) \
+        & (np.abs(room.points[:, 1] - 1.5) < 0.6)  # the box's faces at the floor
+    assert floor_row.any() and anywhere[floor_row].all() and not envelope[floor_row].any()
+    assert flown.log.coverable_points == np.count_nonzero(envelope) < np.count_nonzero(anywhere)
+    for _ in range(200):
+        if flown.step() is None or flown.coverage.fraction >= 1.0:
+            break
+    assert flown.coverage.fraction == 1.0

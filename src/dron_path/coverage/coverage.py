@@ -84,6 +84,14 @@ class Coverage:
                 else np.ones(len(self.map), dtype=bool)
         return self._coverable | self.seen
 
+    def restrict_coverable(self, mask):
+        """Count as coverable only the points of ``mask`` (N,) bool (and those seen): a flown mission
+        counts what its flight envelope can see (dron_path.mission.flown)."""
+        mask = np.asarray(mask, dtype=bool)
+        if mask.shape != (len(self.map),):
+            raise ValueError(f"a coverable mask needs {len(self.map)} flags, got {mask.shape}")
+        self._coverable = self.coverable & mask
+
     @property
     def fraction(self):
         """Fraction of the coverable points seen so far, in [0, 1] (all the points of a room where

@@ -52,6 +52,10 @@ class FlownMission:
                                  coverage.cone.shrunk(margin["range"], margin["angle"]),
                                  coverage.recommend_depth, coverage.recommend_standoff)
         self.planning.assign_seen(coverage.seen)
+        # the mission counts what its flight envelope can see: a point only a pose below the bounds'
+        # floor or outside them sees (the office table's lowest quarter metre, which would need the
+        # drone 1.7 m off the face at 0.5 m up: outside the room) is not its to cover
+        coverage.restrict_coverable(self.planning.coverable)
         self.config = config
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
