@@ -5,7 +5,13 @@ from pathlib import Path
 
 
 def suites(path):
-    root = ElementTree.parse(path).getroot()
+    """The testsuites of a JUnit file; a file that is not XML (a test node killed while writing it)
+    is one suite with one error, named."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError as error:
+        print(f"{path}: not a JUnit result ({error}): counted as an error", file=sys.stderr)
+        return [ElementTree.Element("testsuite", tests="1", errors="1")]
     return [root] if root.tag == "testsuite" else root.findall("testsuite")
 
 

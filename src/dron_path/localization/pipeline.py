@@ -29,7 +29,7 @@ TWO_D_VARIANCE = 1e-6
 class LocalizationFilter:
     """An Ekf fed from a queue of Measurements (see the module docstring)."""
 
-    def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False, max_future=0.05, max_lag=1.0):
+    def __init__(self, ekf, sensor_timeout=0.1, two_d_mode=False, max_future=0.25, max_lag=1.0):
         if not isinstance(ekf, Ekf):
             raise TypeError("ekf must be a dron_path.localization.ekf.Ekf")
         if not sensor_timeout > 0:

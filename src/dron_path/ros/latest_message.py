@@ -24,7 +24,11 @@ def header_stamp(raw):
 
 class LatestMessage:
     """The newest ``message_type`` on ``topic`` (None before the first); ``on_raw(raw bytes)`` is
-    called on each arrival, in rospy's receiving thread."""
+    called on each arrival, in rospy's receiving thread.
+
+    rospy gives all of a node's subscriptions to one topic the type of the first: do not use it on a
+    topic the node also subscribes with a type (nor where a remapping can make two topics one).
+    """
 
     def __init__(self, topic, message_type, on_raw=None):
         self.message_type = message_type

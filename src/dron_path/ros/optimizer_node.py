@@ -40,7 +40,6 @@ from dron_path.mission.log import read_record
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.resources import source_commit
 from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
-from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.mission_watch import SERVER_SILENCE, MissionWatch
 from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.params import private_params
@@ -67,14 +66,16 @@ class Optimizer:
         self.land_timeout = timeouts["land_timeout"]
         self.results_dir = params.get("results_dir", "")
         self.in_frame = PoseInFrame(self.frame_id)
-        self.odometry = None
-        self.truth = LatestMessage("ground_truth/state", Odometry)  # 100 Hz, read at the cycles' ends
+        self.odometry = self.truth = None
         self.navdata = None  # the drone's state, listened to only while taking off and landing
         self.clock_offset = 0.0  # [s] added to ROS time in the log: a resumed mission's clock goes on
         self.stop_reason = None
         self.watch = MissionWatch(timeouts, on_estimate=lambda m: setattr(self, "odometry", m),
                                   on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended)
         rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
+        # typed, not a LatestMessage: a test flies on the ground truth as odometry/filtered, and rospy
+        # gives one topic's subscriptions in a node one type (the first's)
+        rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.poses_pub = Publisher("~poses", MarkerArray, queue_size=1, latch=True)
@@ -84,7 +85,7 @@ class Optimizer:
         self.check_pose = rospy.ServiceProxy("points_acomulador/check_pose", CheckPose)
         self.set_seen = rospy.ServiceProxy("points_acomulador/set_seen", SetSeen)
         self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
-                                    where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth.message),
+                                    where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
                                     mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time())
         self.log = self.mission.log
         self.log.settings.update(target=self.target, commit=source_commit(),
