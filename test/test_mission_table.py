@@ -39,9 +39,9 @@ def write_offline(folder):
     folder.mkdir(parents=True)
     with open(folder / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "cycles", "coverage", "cycles_to_25", "cycles_to_50", "cycles_to_75",
-                         "cycles_to_100", "thesis_cycles_to_25"])
-        writer.writerow(["square", "Powell", "thesis", 156, 1.0, 8, 16, 29, 156, 8])
+        writer.writerow(["map", "method", "sonar", "cycles", "coverage", "wall_seconds", "cycles_to_25", "cycles_to_50",
+                         "cycles_to_75", "cycles_to_100", "thesis_cycles_to_25"])
+        writer.writerow(["square", "Powell", "thesis", 156, 1.0, 8.6, 8, 16, 29, 156, 8])
     return folder / "summary.csv"
 
 
@@ -56,6 +56,7 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     rows = {row[0]: row[1:] for row in square.rows()}
     assert rows["cycles to 100 %"] == ["4", "192", "4", "156", "169"]
     assert rows["path [m]"] == ["12", "-", "12", "-", "-"]
+    assert rows["cycles flown"] == ["4", "-", "4", "156", "-"] and rows["wall time [s]"][3] == "-"
     # the offline figure is of the thesis's sonar model, the flown runs' of the occluded one
     assert any("Powell offline: sonar model thesis (flown: occluded)" in note for note in square.notes)
     h_rows = {row[0]: row[1:] for row in h.rows()}

@@ -20,6 +20,7 @@ from dron_path.planning.experiment import TABLE_NUMBERS, THESIS_TABLES
 MAP_ORDER = ("square", "L", "H")  # the thesis's tables first, then any other map by name
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
 REQUIRED = ["map", "method", "cycles", "coverage", *LEVEL_KEYS]
+OFFLINE_KEYS = {"cycles", "coverage", *LEVEL_KEYS}  # what an offline column has of the rows
 ROWS = (  # (label, summary key, format); a missing figure is shown as a dash
     *((f"cycles to {int(level * 100)} %", key, "{:.0f}") for level, key in zip(LEVELS, LEVEL_KEYS)),
     ("ended", "ended", "{}"),
@@ -149,6 +150,8 @@ class MapTable:
         return f"Table {number}, {self.map_name} map" if number else f"The {self.map_name} map"
 
     def cell(self, column, key, style):
+        if column.kind == "offline" and key not in OFFLINE_KEYS:
+            return "-"  # the bench's wall_seconds is its computing time, not a flight's
         value = column.figures.get(key)
         if key == "cycles_to_100" and column.kind == "flown" and _number(value) is None:
             coverage = _number(column.figures.get("coverage"))
