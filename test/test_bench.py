@@ -29,6 +29,26 @@ def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
         assert (out / name).stat().st_size > 1000
 
 
+def test_bench_flies_the_flown_cycle_ideally(tmp_path, capsys):
+    config = load_config()
+    config["optimizer"].update(max_cycles=12, target=0.2, maxiter=200)
+    config_path = tmp_path / "coverage.yaml"
+    config_path.write_text(yaml.safe_dump(config))
+    out = tmp_path / "out"
+    bench_coverage.main(["--maps", "L", "--methods", "Powell", "--config", str(config_path), "--out", str(out),
+                         "--jobs", "1", "--occlusion", "on", "--flight", "ideal"])
+    assert "the flown cycle with an ideal flight" in capsys.readouterr().out
+    with open(out / "summary.csv") as stream:
+        (row,) = list(csv.DictReader(stream))
+    assert (row["sonar"], row["flight"]) == ("occluded", "ideal")
+    with open(out / "cycles.csv") as stream:
+        cycles = list(csv.DictReader(stream))
+    margin = config["flight_margin"]
+    assert all(float(c["z"]) >= margin["min_height"] - 1e-6 for c in cycles)  # inside the flight bounds
+    assert [c["start_x"] for c in cycles[1:]] == [c["x"] for c in cycles[:-1]]  # each starts where the last ended
+    assert float(cycles[-1]["coverage"]) >= 0.2 or len(cycles) == 12
+
+
 def test_simulator_bench_runs_each_kind_of_case():
     from dron_path.bench.simulator import CONFIG, run_case
     from dron_path.world.maps import load_map

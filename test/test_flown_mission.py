@@ -6,7 +6,7 @@ import pytest
 from dron_path import settings
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
-from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.mission.flown import FlownMission, MissionError, fly_ideally
 from dron_path.world.maps import load_map
 
 
@@ -68,6 +68,14 @@ def test_a_goal_that_fails_marks_from_where_the_drone_is(square, outcome):
     assert cycle.outcome == f"{outcome.value} (the fake says so)"
     np.testing.assert_allclose(cycle.reached, start)
     assert cycle.new_points > 0  # the drone looked from where it stopped
+
+
+def test_an_ideal_flight_reaches_every_planned_pose_and_stops_at_the_target(square):
+    log = fly_ideally(Coverage(square), "Powell", config(), target=0.3, max_cycles=40)
+    assert log.cycles and log.cycles[-1].coverage >= 0.3 and len(log.cycles) < 40
+    for cycle in log.cycles:
+        assert cycle.outcome == "succeeded"
+        np.testing.assert_allclose(cycle.reached, cycle.planned, atol=1e-9)
 
 
 def test_a_drone_that_does_not_take_off_ends_the_mission(square):

@@ -35,13 +35,13 @@ def write_run(folder, method="Powell", map_name="square", coverages=(0.3, 0.6, 0
     return folder
 
 
-def write_offline(folder):
+def write_offline(folder, sonar="thesis", flight="none", cycles=156):
     folder.mkdir(parents=True)
     with open(folder / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "cycles", "coverage", "wall_seconds", "cycles_to_25", "cycles_to_50",
-                         "cycles_to_75", "cycles_to_100", "thesis_cycles_to_25"])
-        writer.writerow(["square", "Powell", "thesis", 156, 1.0, 8.6, 8, 16, 29, 156, 8])
+        writer.writerow(["map", "method", "sonar", "flight", "cycles", "coverage", "wall_seconds", "cycles_to_25",
+                         "cycles_to_50", "cycles_to_75", "cycles_to_100", "thesis_cycles_to_25"])
+        writer.writerow(["square", "Powell", sonar, flight, cycles, 1.0, 8.6, 8, 16, 29, cycles, 8])
     return folder / "summary.csv"
 
 
@@ -49,7 +49,7 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     runs = [read_run(write_run(tmp_path / "a")), read_run(write_run(tmp_path / "b", method="COBYLA")),
             read_run(write_run(tmp_path / "c", map_name="H", coverages=(0.3, 0.4)))]
     offline = read_offline(write_offline(tmp_path / "bench"))
-    square, h = build_tables(runs, offline)
+    square, h = build_tables(runs, [offline])
     assert square.title == "Table 5.1, square map" and h.title == "Table 5.3, H map"
     assert [c.label for c in square.columns] == ["COBYLA flown (b)", "COBYLA thesis", "Powell flown (a)",
                                                  "Powell offline", "Powell thesis"]
@@ -60,6 +60,10 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     # the offline figure is of the thesis's sonar model, the flown runs' of the occluded one
     assert any("Powell offline: sonar model thesis (flown: occluded)" in note for note in square.notes)
     h_rows = {row[0]: row[1:] for row in h.rows()}
+    ideal = read_offline(write_offline(tmp_path / "ideal", sonar="occluded", flight="ideal", cycles=140))
+    square, _ = build_tables(runs, [offline, ideal])
+    assert [c.label for c in square.columns][3:5] == ["Powell offline", "Powell offline, occluded, ideal flight"]
+    assert {row[0]: row[1:] for row in square.rows()}["cycles to 100 %"][3:5] == ["156", "140"]
     assert h_rows["cycles to 100 %"][0] == "not reached (40.0 %) *" and h.columns[0].label.endswith(" *")
     assert any(note.startswith("*: the run stopped") for note in h.notes)
 
@@ -107,6 +111,7 @@ def test_the_command_tabulates_what_it_can_and_names_what_it_cannot(tmp_path):
     write_run(results / "20261215-010101")
     write_run(results / "20261215-020202", method="setcover", map_name="office", coverages=(0.5, 0.98))
     write_offline(results / "bench")
+    write_offline(results / "bench_occluded", sonar="occluded")
     (results / "20261215-030303").mkdir()
     (results / "20261215-030303" / "summary.csv").write_text("map,method\n")
     (results / "empty").mkdir()
@@ -119,7 +124,8 @@ def test_the_command_tabulates_what_it_can_and_names_what_it_cannot(tmp_path):
     assert f"{results / 'empty'}: no summary.csv in it nor in its sub-folders" in done.stderr
     assert f"{tmp_path / 'nowhere'}: no such folder" in done.stderr
     tables = (out / "tables.md").read_text()
-    assert "(20261215-010101)" in tables and "(20261215-020202) *" in tables and "Powell offline" in tables
+    assert "(20261215-010101)" in tables and "(20261215-020202) *" in tables and "Powell offline |" in tables
+    assert "Powell offline, occluded |" in tables  # every offline summary found is a column
     assert (out / "coverage_square.png").stat().st_size > 0 and (out / "coverage_office.png").stat().st_size > 0
     assert "Table 5.1, square map" in done.stdout
 

@@ -1,10 +1,14 @@
 """The thesis's chapter 5 experiment: methods x maps, cycles to 25/50/75/100 % (Tables 5.1-5.3).
 
     python -m dron_path.bench.coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
-                                       [--occlusion off|on]
+                                       [--occlusion off|on] [--flight none|ideal]
 
 The sonar sees through walls here by default (``--occlusion off``: the thesis's model, so its
 tables compare); ``on`` is what the package flies (walls and obstacles hide what is behind them).
+``--flight none`` (the default) is the thesis's loop: each pose counts as planned.  ``ideal`` runs
+the flown mission's cycle (dron_path.mission.flown: the cone shrunk by the flight margin, the
+flight bounds, routes around the walls) with a drone that flies every route perfectly, so a flown
+run's figures can be told apart into the envelope's share and the flight's.
 
 Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
 ``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
@@ -18,6 +22,10 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+import numpy as np
+
+from dron_path.coverage.coverage import Coverage
+from dron_path.mission.flown import fly_ideally
 from dron_path.planning.experiment import (
     DEFAULT_CONFIG,
     METHODS,
@@ -27,22 +35,41 @@ from dron_path.planning.experiment import (
     run_experiment,
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
+from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
                 "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
 
 
-def _run(map_name, method, config_path, occlusion=False):
+def _run(map_name, method, config_path, occlusion=False, flight="none"):
     """Worker: one run, returned as plain rows (picklable) with its wall time."""
     began = time.perf_counter()
     config = load_config(config_path)
     config["sonar"]["occlusion"] = occlusion
+    if flight == "ideal":
+        rows, points = _run_ideal_flight(map_name, method, config)
+        return map_name, method, rows, points, time.perf_counter() - began
     optimization, cycles = run_experiment(map_name, method, config)
     rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.index, c.start_kind, *c.start.round(4), *c.pose.round(4),
                                     c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4))))
             for c in cycles]
     return map_name, method, rows, len(optimization.coverage.map), time.perf_counter() - began
+
+
+def _run_ideal_flight(map_name, method, config):
+    """The flown cycle with an ideal drone: rows in CYCLE_FIELDS (each start is the pose the cycle
+    before reached; a planner's evaluations are not counted) and the map's points."""
+    coverage = Coverage.from_config(load_map(map_name), config)
+    stamps = [time.perf_counter()]
+    optimizer = config["optimizer"]
+    log = fly_ideally(coverage, method, config, optimizer["target"], optimizer["max_cycles"],
+                      on_cycle=lambda _cycle: stamps.append(time.perf_counter()))
+    starts = [coverage.map.start_pose] + [c.reached for c in log.cycles[:-1]]
+    rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.cycle, c.kind, *np.round(start, 4), *np.round(c.reached, 4),
+                                    c.new_points, round(c.coverage, 6), "", round(stamps[i + 1] - stamps[i], 4))))
+            for i, (c, start) in enumerate(zip(log.cycles, starts))]
+    return rows, len(coverage.map)
 
 
 def _cycles_text(cycles, limit):
@@ -66,7 +93,7 @@ def print_tables(results, maps, methods, max_cycles):
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
 
 
-def write_outputs(results, out, maps, methods, sonar="thesis"):
+def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
     """cycles.csv, summary.csv and the PNGs under ``out``."""
     import matplotlib
 
@@ -82,14 +109,15 @@ def write_outputs(results, out, maps, methods, sonar="thesis"):
                 writer.writerows(results[(map_name, method)]["rows"])
     with open(out / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "points", "cycles", "coverage", "wall_seconds"]
+        writer.writerow(["map", "method", "sonar", "flight", "points", "cycles", "coverage", "wall_seconds"]
                         + [f"cycles_to_{int(level * 100)}" for level in LEVELS]
                         + [f"thesis_cycles_to_{int(level * 100)}" for level in LEVELS])
         for map_name in maps:
             for method in methods:
                 r = results[(map_name, method)]
                 thesis = THESIS_TABLES.get(map_name, {}).get(method, (None,) * 4)
-                writer.writerow([map_name, method, sonar, r["points"], len(r["rows"]), r["rows"][-1]["coverage"] if r["rows"] else 0,
+                coverage = r["rows"][-1]["coverage"] if r["rows"] else 0
+                writer.writerow([map_name, method, sonar, flight, r["points"], len(r["rows"]), coverage,
                                  round(r["seconds"], 2), *r["reached"], *thesis])
 
     def plot(ax, rows, label):
@@ -125,6 +153,9 @@ def main(argv=None):
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
     parser.add_argument("--occlusion", choices=("off", "on"), default="off",
                         help="off: the thesis's sonar, which sees through walls (its tables compare); on: as flown")
+    parser.add_argument("--flight", choices=("none", "ideal"), default="none",
+                        help="none: the thesis's loop, poses counted as planned; ideal: the flown mission's "
+                             "cycle (flight margin, bounds, routes) with a drone that flies every route perfectly")
     args = parser.parse_args(argv)
     methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
     unknown = [m for m in methods if m not in METHODS]
@@ -140,7 +171,7 @@ def main(argv=None):
     runs = [(m, meth) for m in args.maps for meth in methods]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, \
             tqdm(total=len(runs), desc="coverage runs", unit="run") as bar:
-        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on") for m, meth in runs]
+        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on", args.flight) for m, meth in runs]
         for future in as_completed(futures):
             map_name, method, rows, points, seconds = future.result()
             results[(map_name, method)] = {"map": map_name, "rows": rows, "points": points, "seconds": seconds,
@@ -148,10 +179,11 @@ def main(argv=None):
             bar.set_postfix_str(f"{map_name}/{method}: {len(rows)} cycles")
             bar.update()
     wall = time.perf_counter() - began
-    print(f"\nsonar occlusion {args.occlusion}" + (" (the thesis's model)" if args.occlusion == "off" else ""))
+    print(f"\nsonar occlusion {args.occlusion}" + (" (the thesis's model)" if args.occlusion == "off" else "")
+          + ("; the flown cycle with an ideal flight" if args.flight == "ideal" else ""))
     print_tables(results, args.maps, methods, max_cycles)
     out = Path(args.out)
-    write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis")
+    write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis", args.flight)
     print(f"\n{len(runs)} runs in {wall:.1f} s wall time with {args.jobs} job(s); CSVs and PNGs in {out}/")
 
 

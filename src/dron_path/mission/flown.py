@@ -126,3 +126,32 @@ class FlownMission:
     def done(self, target, max_cycles):
         """True once ``target`` coverage is reached or ``max_cycles`` cycles are flown."""
         return self.coverage.fraction >= target or len(self.log.cycles) >= max_cycles
+
+
+class IdealFlight:
+    """A drone that flies every route to its last pose and knows exactly where it is: the flown
+    cycle offline, so the flight envelope's share of a flown run's figures can be told apart from
+    the flight's (python -m dron_path.bench.coverage --flight ideal)."""
+
+    def __init__(self, start):
+        self.pose = np.asarray(start, float)
+
+    def fly(self, poses):
+        self.pose = np.asarray(poses[-1], float)
+        return GoalOutcome.SUCCEEDED, "flown ideally"
+
+    def where(self):
+        return self.pose.copy()
+
+
+def fly_ideally(coverage, method_name, config, target, max_cycles, on_cycle=_nothing):
+    """The MissionLog of a FlownMission over ``coverage`` flown by an IdealFlight from the map's
+    start pose until ``target`` coverage or ``max_cycles``; ``on_cycle(cycle)`` after each."""
+    drone = IdealFlight(coverage.map.start_pose)
+    mission = FlownMission(coverage, method_name, config, fly=drone.fly, where=drone.where)
+    while not mission.done(target, max_cycles):
+        cycle = mission.step()
+        if cycle is None:
+            break
+        on_cycle(cycle)
+    return mission.log

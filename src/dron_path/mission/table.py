@@ -2,7 +2,9 @@
 offline experiment and the thesis's own figures.
 
 One table per map, a column per run: each flown run (its folder's summary.csv and cycles.csv), the
-offline experiment's figure for the same method (``make bench``'s summary.csv) and the thesis's.
+offline experiment's figures for the same method (``make bench``'s summary.csv, and any other run of
+python -m dron_path.bench.coverage: with the occluded sonar, the flown cycle flown ideally) and the
+thesis's.
 Rows: cycles to 25/50/75/100 % of the points, how the run ended and the coverage it reached, the
 path, simulated and wall time, the real-time factor, failed goals and the estimate's error.  A run
 that did not reach 100 % shows the coverage it reached, marked.  Runs of one map whose settings
@@ -115,9 +117,16 @@ def read_offline(path):
                     curves.setdefault((row["map"], row["method"]), []).append(float(row["coverage"]))
         except (OSError, UnicodeDecodeError, csv.Error, KeyError, TypeError, ValueError) as error:
             raise TableInputError(f"{cycles}: cannot be read ({error!r})") from None
-    return {(row["map"], row["method"]): Column("offline", row["method"], f"{row['method']} offline", row,
+    return {(row["map"], row["method"]): Column("offline", row["method"], _offline_label(row), row,
                                                  curves.get((row["map"], row["method"]), []), str(path))
             for row in rows}
+
+
+def _offline_label(row):
+    """"Powell offline", qualified by what is not the thesis's loop: the occluded sonar, the ideal flight."""
+    qualifiers = (["occluded"] if row.get("sonar") == "occluded" else []) \
+        + (["ideal flight"] if row.get("flight") == "ideal" else [])
+    return f"{row['method']} offline" + "".join(f", {q}" for q in qualifiers)
 
 
 def is_offline_summary(path):
@@ -175,10 +184,9 @@ class MapTable:
         return out
 
 
-def build_tables(runs, offline=None):
-    """MapTables of the flown ``runs`` (Columns) with, per method flown, the ``offline`` Column
-    ({(map, method): Column}) and the thesis's."""
-    offline = offline or {}
+def build_tables(runs, offline=()):
+    """MapTables of the flown ``runs`` (Columns) with, per method flown, its Column of each
+    ``offline`` summary (read_offline's {(map, method): Column}, in the order given) and the thesis's."""
     by_map = {}
     for run in runs:
         by_map.setdefault(run.figures["map"], []).append(run)
@@ -189,7 +197,7 @@ def build_tables(runs, offline=None):
         columns, notes = [], []
         for method in dict.fromkeys(run.method for run in flown):
             columns += [run for run in flown if run.method == method]
-            for extra in (offline.get((map_name, method)), _thesis(map_name, method)):
+            for extra in (*(summary.get((map_name, method)) for summary in offline), _thesis(map_name, method)):
                 if extra is not None:
                     columns.append(extra)
         notes += _setting_notes(flown)
