@@ -1,8 +1,9 @@
 # dron_path: the two commands of the README, and what they need.
 #   make mission   set up, build, fly the whole mission headless on the square map (results/<timestamp>/)
 #   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
-#   make bench     set up, build, run the thesis's coverage experiment, the planners against it, the sonar
-#                  and simulator benchmarks, and the whole mission's speed (mission_bench)
+#   make bench     set up, build, run the thesis's coverage experiment (and the flown cycle flown ideally),
+#                  the planners against it, the sonar and simulator benchmarks, and the whole mission's
+#                  speed (mission_bench)
 #   make table     the thesis's Tables 5.1-5.3 of every mission under results/ (mission_table)
 # Set-up is stamped under .make/, so a second run with nothing changed does no set-up work.
 
@@ -33,6 +34,8 @@ BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.ms
 
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=
+# The methods of the coverage experiment's two runs: the thesis's three, and the set-cover planner flown beside them
+BENCH_METHODS ?= Powell COBYLA Nelder-Mead setcover
 # Mission arguments, e.g. make mission MISSION_ARGS="map:=L method:=setcover"
 MISSION_ARGS ?=
 # Table arguments: the folders to tabulate (default: every mission under results/), e.g.
@@ -44,7 +47,7 @@ TABLE_ARGS ?= $(RESULTS)
 help:
 	@echo "make mission  set up, build and fly the whole mission headless (results/<timestamp>/)"
 	@echo "make test     set up, build and run every test"
-	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3), greedy and set-cover planners, sonar and simulator benchmarks"
+	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3; and flown ideally), greedy and set-cover planners, sonar and simulator benchmarks"
 	@echo "make table    the thesis's Tables 5.1-5.3 of the missions under results/ (results/table/)"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
 
@@ -102,7 +105,9 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.sonar
 	$(ROS) python -m dron_path.bench.simulator
 	$(ROS) python -m dron_path.bench.ekf
-	$(ROS) python -m dron_path.bench.coverage --out $(RESULTS)/bench $(BENCH_ARGS)
+	$(ROS) python -m dron_path.bench.coverage --methods $(BENCH_METHODS) --out $(RESULTS)/bench $(BENCH_ARGS)
+	$(ROS) python -m dron_path.bench.coverage --methods $(BENCH_METHODS) --occlusion on --flight ideal \
+	  --out $(RESULTS)/bench_ideal_flight $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
 	$(ROS) python scripts/fault_bench --out $(RESULTS)/bench
