@@ -58,7 +58,7 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     assert rows["path [m]"] == ["12", "-", "12", "-", "-"]
     assert rows["cycles flown"] == ["4", "-", "4", "156", "-"] and rows["wall time [s]"][3] == "-"
     # the offline figure is of the thesis's sonar model, the flown runs' of the occluded one
-    assert any("Powell offline: sonar model thesis (flown: occluded)" in note for note in square.notes)
+    assert any("sonar model thesis (flown: occluded): Powell offline;" in note for note in square.notes)
     h_rows = {row[0]: row[1:] for row in h.rows()}
     ideal = read_offline(write_offline(tmp_path / "ideal", sonar="occluded", flight="ideal", cycles=140))
     square, _ = build_tables(runs, [offline, ideal])
@@ -66,6 +66,13 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     assert {row[0]: row[1:] for row in square.rows()}["cycles to 100 %"][3:5] == ["156", "140"]
     assert h_rows["cycles to 100 %"][0] == "not reached (40.0 %) *" and h.columns[0].label.endswith(" *")
     assert any(note.startswith("*: the run stopped") for note in h.notes)
+
+
+def test_a_level_the_thesis_never_reached_is_shown_as_beyond_its_cap(tmp_path):
+    (table,) = build_tables([read_run(write_run(tmp_path / "a", method="Nelder-Mead", map_name="H"))])
+    rows = {row[0]: row[1:] for row in table.rows()}
+    assert [c.label for c in table.columns][1] == "Nelder-Mead thesis"
+    assert rows["cycles to 75 %"][1] == "112" and rows["cycles to 100 %"][1] == ">500"
 
 
 @pytest.mark.parametrize("key", SETTINGS)

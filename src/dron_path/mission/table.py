@@ -19,6 +19,7 @@ from pathlib import Path
 from dron_path.mission.log import LEVELS, SETTINGS
 from dron_path.planning.experiment import TABLE_NUMBERS, THESIS_TABLES
 
+THESIS_CAP = 500  # cycles the thesis's runs had (a None in THESIS_TABLES: not reached by then)
 MAP_ORDER = ("square", "L", "H")  # the thesis's tables first, then any other map by name
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
 REQUIRED = ["map", "method", "cycles", "coverage", *LEVEL_KEYS]
@@ -162,6 +163,8 @@ class MapTable:
         if column.kind == "offline" and key not in OFFLINE_KEYS:
             return "-"  # the bench's wall_seconds is its computing time, not a flight's
         value = column.figures.get(key)
+        if column.kind == "thesis" and key in LEVEL_KEYS and value is None:
+            return f">{THESIS_CAP}"  # the thesis's runs stopped there
         if key == "cycles_to_100" and column.kind == "flown" and _number(value) is None:
             coverage = _number(column.figures.get("coverage"))
             return "-" if coverage is None else f"not reached ({100 * coverage:.1f} %) *"
@@ -202,13 +205,14 @@ def build_tables(runs, offline=()):
                     columns.append(extra)
         notes += _setting_notes(flown)
         sonars = {run.figures.get("sonar") for run in flown} - {None, ""}
-        for column in columns:  # a model not recorded on either side is not guessed at
+        others = {}  # a model not recorded on either side is not guessed at
+        for column in columns:
             offline_sonar = column.figures.get("sonar")
             if column.kind == "offline" and sonars and offline_sonar and offline_sonar not in sonars:
-                notes.append(f"{column.label}: sonar model {offline_sonar} (flown: {', '.join(sorted(sonars))}); "
-                             "the thesis's figures are of "
-                             "the thesis's model, which sees through walls")
-                break
+                others.setdefault(offline_sonar, []).append(column.label)
+        for offline_sonar, labels in others.items():
+            notes.append(f"sonar model {offline_sonar} (flown: {', '.join(sorted(sonars))}): {', '.join(labels)}; "
+                         "the thesis's figures are of the thesis's model, which sees through walls")
         if any(column.kind == "flown" and _number(column.figures.get("cycles_to_100")) is None for column in columns):
             notes.append("*: the run stopped before it saw every point; the coverage it reached is shown")
         tables.append(MapTable(map_name, columns, notes))
