@@ -124,7 +124,8 @@ def read_offline(path):
 
 
 def _offline_label(row):
-    """"Powell offline", qualified by what is not the thesis's loop: the occluded sonar, the ideal flight."""
+    """An offline column's label ("Powell offline"), qualified by what is not the thesis's loop: the
+    occluded sonar, the ideal flight."""
     qualifiers = (["occluded"] if row.get("sonar") == "occluded" else []) \
         + (["ideal flight"] if row.get("flight") == "ideal" else [])
     return f"{row['method']} offline" + "".join(f", {q}" for q in qualifiers)
