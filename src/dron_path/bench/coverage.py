@@ -24,18 +24,18 @@ from pathlib import Path
 
 import numpy as np
 
-from dron_path.coverage.coverage import Coverage
 from dron_path.mission.flown import fly_ideally
 from dron_path.planning.experiment import (
     DEFAULT_CONFIG,
     METHODS,
     TABLE_NUMBERS,
+    THESIS_CAP,
     THESIS_TABLES,
     load_config,
+    make_coverage,
     run_experiment,
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
-from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
@@ -60,7 +60,7 @@ def _run(map_name, method, config_path, occlusion=False, flight="none"):
 def _run_ideal_flight(map_name, method, config):
     """The flown cycle with an ideal drone: rows in CYCLE_FIELDS (each start is the pose the cycle
     before reached; a planner's evaluations are not counted) and the map's points."""
-    coverage = Coverage.from_config(load_map(map_name), config)
+    coverage = make_coverage(map_name, config)
     stamps = [time.perf_counter()]
     optimizer = config["optimizer"]
     log = fly_ideally(coverage, method, config, optimizer["target"], optimizer["max_cycles"],
@@ -88,7 +88,7 @@ def print_tables(results, maps, methods, max_cycles):
             for method in methods:
                 cell = _cycles_text(results[(map_name, method)]["reached"][i], max_cycles)
                 thesis = THESIS_TABLES.get(map_name, {}).get(method)
-                cells.append(f"{cell} ({_cycles_text(thesis[i], 500)})" if thesis else cell)
+                cells.append(f"{cell} ({_cycles_text(thesis[i], THESIS_CAP)})" if thesis else cell)
             print(f"{int(level * 100):>9}" + "".join(f"{c:>16}" for c in cells))
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
 

@@ -17,9 +17,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from dron_path.mission.log import LEVELS, SETTINGS
-from dron_path.planning.experiment import TABLE_NUMBERS, THESIS_TABLES
+from dron_path.planning.experiment import TABLE_NUMBERS, THESIS_CAP, THESIS_TABLES
 
-THESIS_CAP = 500  # cycles the thesis's runs had (a None in THESIS_TABLES: not reached by then)
 MAP_ORDER = ("square", "L", "H")  # the thesis's tables first, then any other map by name
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
 REQUIRED = ["map", "method", "cycles", "coverage", *LEVEL_KEYS]
@@ -165,7 +164,7 @@ class MapTable:
             return "-"  # the bench's wall_seconds is its computing time, not a flight's
         value = column.figures.get(key)
         if column.kind == "thesis" and key in LEVEL_KEYS and value is None:
-            return f">{THESIS_CAP}"  # the thesis's runs stopped there
+            return f">{THESIS_CAP}"  # not reached when the thesis's runs stopped
         if key == "cycles_to_100" and column.kind == "flown" and _number(value) is None:
             coverage = _number(column.figures.get("coverage"))
             return "-" if coverage is None else f"not reached ({100 * coverage:.1f} %) *"

@@ -16,7 +16,8 @@ from dron_path.resources import config_path
 from dron_path.world.maps import load_map
 
 METHODS = ALL_METHODS + PLANNERS
-# Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in 500 cycles).
+THESIS_CAP = 500  # cycles the thesis's runs had
+# Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in THESIS_CAP cycles).
 THESIS_TABLES = {
     "square": {"Powell": (8, 28, 44, 169), "COBYLA": (18, 33, 68, 192), "Nelder-Mead": (17, 35, 61, 330)},
     "L": {"Powell": (8, 21, 36, 185), "COBYLA": (10, 33, 59, 185), "Nelder-Mead": (16, 41, 56, 315)},
@@ -53,9 +54,14 @@ def make_method(coverage, method, config):
     return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"])
 
 
+def make_coverage(map_name, config):
+    """A fresh Coverage of ``map_name`` with the sonar of ``config``."""
+    return Coverage.from_config(load_map(map_name), config)
+
+
 def make_optimization(map_name, method, config):
     """A fresh Coverage of ``map_name`` and the cycle loop running ``method`` over it."""
-    return make_method(Coverage.from_config(load_map(map_name), config), method, config)
+    return make_method(make_coverage(map_name, config), method, config)
 
 
 def run_experiment(map_name, method, config, on_cycle=None):
