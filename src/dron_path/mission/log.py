@@ -111,7 +111,9 @@ class MissionLog:
             writer = csv.writer(stream)
             writer.writerow(CYCLE_COLUMNS)
             for c in self.cycles:
-                writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *np.round(c.reached, 4),
+                # reached at full precision (a float's repr reads back exactly): a resumed mission marks
+                # the map again from these poses and must see the very points seen, boundary ones too
+                writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *(float(v) for v in c.reached),
                                  *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(c.sim_time, 3)])
         summary = self.summary()
         with open(folder / "summary.csv", "w", newline="") as stream:
