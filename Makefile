@@ -1,6 +1,7 @@
 # dron_path: the two commands of the README, and what they need.
 #   make mission   set up, build, fly the whole mission headless on the square map (results/<timestamp>/)
-#   make test      set up, build, run every test (pytest for the core, rostest for the nodes)
+#   make test      set up, build, run every test: lint, the unit and system tiers of pytest, every rostest
+#   make check     set up, build, run the unit tier alone (no master), in a shuffled order
 #   make bench     set up, build, run the thesis's coverage experiment (and the flown cycle flown ideally),
 #                  the planners against it, the sonar and simulator benchmarks, and the whole mission's
 #                  speed (mission_bench)
@@ -42,11 +43,12 @@ MISSION_ARGS ?=
 # make table TABLE_ARGS="results/20261215-043950 results/20261215-051200"
 TABLE_ARGS ?= $(RESULTS)
 
-.PHONY: help setup build test unit-test rostest lint bench mission table clean
+.PHONY: help setup build test check unit-test rostest lint bench mission table clean
 
 help:
 	@echo "make mission  set up, build and fly the whole mission headless (results/<timestamp>/)"
-	@echo "make test     set up, build and run every test"
+	@echo "make test     set up, build and run every test (lint, pytest's unit and system tiers, rostest)"
+	@echo "make check    the unit tier alone (no master, a few minutes), in a shuffled order"
 	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3; and flown ideally), greedy and set-cover planners, sonar and simulator benchmarks"
 	@echo "make table    the thesis's Tables 5.1-5.3 of the missions under results/ (results/table/)"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
@@ -79,9 +81,15 @@ lint: $(STAMPS)/build
 	$(ROS) catkin_lint -W2 --strict --ignore package_path_name $(ROOT)
 	ruff check src test tools nodes/* scripts/*
 
+# pytest's two tiers (pytest.ini): unit (no master) and system (marked: a master, a launch, a mission)
 unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
 	$(ROS) python -m pytest test -q --junitxml=$(TEST_OUT)/pytest.xml
+
+# The unit tier alone, in a random order (its seed printed: --random-order-seed=<seed> repeats it):
+# every test passes alone and in any order.
+check: $(STAMPS)/build
+	$(ROS) python -m pytest test -q -m "not system" --random-order -p no:cacheprovider
 
 # Every .test file runs, whatever the one before it did; the failing ones are named at the end.
 rostest: $(STAMPS)/build
@@ -119,7 +127,7 @@ bench: $(STAMPS)/build
 # reaches the flying drone.  ROS 1 has no authentication; the README says how to open it for a LAN.
 mission: $(STAMPS)/build
 	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
-	  port=$$(python tools/free_port.py) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \
+	  port=$$($(ROS) python -m dron_path.ros.launching) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \
 	  $(ROS) ROS_MASTER_URI=http://$(ROS_IP):$$port roslaunch -p $$port dron_path mission.launch \
 	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
 	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \

@@ -7,6 +7,7 @@ sonar:
                                     # obstacle first; false: the thesis's model, which sees through walls (its
                                     # Tables 5.1-5.3 are compared with that; the L's and H's inner corners hide)
 optimizer:
+  method: Powell       # the planner: a scipy method (Powell, COBYLA, Nelder-Mead, ...), greedy or setcover (§3.7)
   maxiter: 4000        # iteration cap handed to scipy.optimize.minimize each cycle (§4.3)
   max_cycles: 500      # cycles before giving up (§4.3)
   margin: 0.0001       # a cycle gaining less than this fraction of the map is stalled: recommend_pose next (§4.3)

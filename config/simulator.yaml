@@ -65,6 +65,16 @@ cameras:                   # calibration files are in config/cameras/; xyz [m], 
     rate: 15.0             # [Hz]
     renderer: planar
     pixel_step: 1          # 1 = every pixel; n > 1 ray-casts one sample per n x n block (a coarse preview)
+camera_defaults:           # what a camera under cameras: takes for a key it does not give
+  calibration: ""          # its calibration file in calibration_dir ("" = <name>.yaml)
+  frame_id: ""             # its frame ("" = ardrone_base_<name>cam, tum_simulator's naming)
+  xyz: [0.0, 0.0, 0.0]     # [m] its position in ardrone_base_link
+  rpy: [0.0, 0.0, 0.0]     # [rad] its orientation there
+  rate: 15.0               # [Hz]
+  renderer: planar         # planar or pybullet
+  pixel_step: 1            # 1 = every pixel; n > 1 one sample per n x n block
+noise_channel_defaults: {sigma: 0.0, drift: 0.0, correlation_time: 0.0}  # a channel not under noise:, or a key
+                           # it does not give: no noise
 noise:                     # per channel: sigma = white noise std [unit], drift = the bias's random walk
                            # [unit/sqrt(s)], correlation_time = how fast the bias forgets [s] (0: never, a
                            # random walk without bound; else it settles at drift * sqrt(correlation_time / 2))

@@ -1,10 +1,12 @@
 <launch>
   <!-- The thesis's localization (§4.1): dead-reckoning from navdata, QR landmarks from the bottom
        camera through the ViSP tracker, and the EKF fusing them with the IMU.  Also the static
-       world -> odom transform (the map's start pose), so odom starts where the drone does. -->
-  <arg name="map" default="square" doc="a shipped map (square, L, H) or a path; its start_pose places odom" />
-  <arg name="ekf_config" default="$(find dron_path)/config/ekf.yaml" doc="ekf_localization's parameters" />
-  <arg name="odometry_config" default="$(find dron_path)/config/odometry.yaml" doc="simulador_odometry's parameters" />
+       world -> odom transform (the map's start pose), so odom starts where the drone does.  An
+       argument left empty takes the nodes' defaults (config/nodes.yaml and each node's file); the
+       EKF runs on the thesis's configuration, config/ekf.yaml, over robot_localization's defaults. -->
+  <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path; its start_pose places odom" />
+  <arg name="ekf_config" default="$(find dron_path)/config/ekf.yaml" doc="ekf_localization's parameters (robot_localization's names)" />
+  <arg name="odometry_config" default="" doc="simulador_odometry's parameters of your own (config/odometry.yaml's layout)" />
   <arg name="camera" default="/ardrone/bottom" doc="the camera the tracker looks through" />
   <arg name="resume" default="" doc="a results folder: odom starts where that mission's last cycle reached" />
   <arg name="select_bottom_camera" default="true" doc="call /ardrone/setcamchannel 1 at start: a real AR.Drone 2.0 streams one camera at a time" />
@@ -14,12 +16,12 @@
 
   <!-- every node here respawns (docs/design.md, "Faults"): none holds state the mission cannot give back -->
   <node pkg="dron_path" type="world_to_odom" name="world_to_odom" output="screen" respawn="true" respawn_delay="1">
-    <param name="map" value="$(arg map)" />
-    <param name="resume" value="$(arg resume)" />
+    <param if="$(eval map != '')" name="map" value="$(arg map)" />
+    <param if="$(eval resume != '')" name="resume" value="$(arg resume)" />
   </node>
   <node pkg="dron_path" type="simulador_odometry" name="simulador_odometry" output="screen" respawn="true" respawn_delay="1">
-    <rosparam command="load" file="$(arg odometry_config)" />
-    <param name="map" value="$(arg map)" />
+    <rosparam if="$(eval odometry_config != '')" command="load" file="$(arg odometry_config)" />
+    <param if="$(eval map != '')" name="map" value="$(arg map)" />
   </node>
   <node pkg="dron_path" type="visp_auto_tracker" name="visp_auto_tracker" output="screen" respawn="true" respawn_delay="1">
     <param name="model_path" value="$(find dron_path)/config/tracker" />
@@ -32,8 +34,7 @@
     <remap from="/visp_auto_tracker/camera_info" to="$(arg camera)/camera_info" />
   </node>
   <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" respawn="true" respawn_delay="1">
-    <rosparam command="load" file="$(find dron_path)/config/qr_marker.yaml" />
-    <param name="map" value="$(arg map)" />
+    <param if="$(eval map != '')" name="map" value="$(arg map)" />
   </node>
   <!-- a restarted EKF starts at odom's origin: the optimizer places it at the last estimate (set_pose) -->
   <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true" respawn="true" respawn_delay="1">

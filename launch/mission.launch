@@ -1,19 +1,20 @@
 <launch>
   <!-- The thesis's whole mission: the simulated AR.Drone (or a real one with sim:=false), its
        localization, the waypoint server, the map and the optimizer, on simulated time.  The
-       mission ends (and every node with it) when the optimizer lands the drone. -->
-  <arg name="map" default="square" doc="a shipped map (square, L, H) or a path to a map YAML" />
-  <arg name="method" default="Powell" doc="a scipy method (Powell, COBYLA, Nelder-Mead, ...) or greedy / setcover" />
-  <arg name="target" default="1.0" doc="coverage fraction at which the drone lands" />
-  <arg name="max_cycles" default="500" doc="cycles before giving up" />
-  <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible" />
+       mission ends (and every node with it) when the optimizer lands the drone.  An argument left
+       empty takes the nodes' default (config/nodes.yaml, config/coverage.yaml, config/simulator.yaml). -->
+  <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
+  <arg name="method" default="" doc="a scipy method (Powell, COBYLA, Nelder-Mead, ...) or greedy / setcover" />
+  <arg name="target" default="" doc="coverage fraction at which the drone lands" />
+  <arg name="max_cycles" default="" doc="cycles before giving up" />
+  <arg name="real_time_factor" default="" doc="simulated seconds per wall second; 0 = as fast as possible" />
   <arg name="sim" default="true" doc="start pybullet_bridge; false: a real ardrone_autonomy driver is running" />
   <arg name="rviz" default="false" doc="open rviz with config/mission.rviz" />
   <arg name="record" default="true" doc="record the mission's topics with rosbag into results_dir" />
   <arg name="results_dir" default="" doc="where the bag, cycles.csv, summary.csv and coverage.png go ('' = nowhere)" />
   <arg name="resume" default="" doc="a results folder of a stopped mission: go on from its record, the drone where it last reached" />
-  <arg name="driver" default="/ardrone_driver" doc="sim:=false: the driver's parameter namespace, checked by preflight (the simulated drone's: /pybullet_bridge/ardrone)" />
-  <arg name="require_code" default="true" doc="sim:=false: preflight needs a floor code read before take-off (hold the drone over one)" />
+  <arg name="driver" default="" doc="sim:=false: the driver's parameter namespace, checked by preflight (the simulated drone's: /pybullet_bridge/ardrone)" />
+  <arg name="require_code" default="" doc="sim:=false: false lets preflight pass with no floor code read before take-off (true: hold the drone over one)" />
 
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
@@ -33,15 +34,14 @@
   </include>
   <!-- a real drone: the preflight checks first; the optimizer takes off only when they pass -->
   <node unless="$(arg sim)" pkg="dron_path" type="preflight" name="preflight" output="screen">
-    <rosparam command="load" file="$(find dron_path)/config/preflight.yaml" />
-    <param name="map" value="$(arg map)" />
-    <param name="driver" value="$(arg driver)" />
-    <param name="require_code" value="$(arg require_code)" />
+    <param if="$(eval map != '')" name="map" value="$(arg map)" />
+    <param if="$(eval driver != '')" name="driver" value="$(arg driver)" />
+    <param if="$(eval require_code != '')" name="require_code" value="$(arg require_code)" />
     <param name="stay" value="true" />  <!-- its latched answer lives as long as the node -->
     <param name="settle" value="10.0" />
   </node>
   <include file="$(find dron_path)/launch/optimizer.launch">
-    <arg name="preflight" value="$(eval not sim)" />
+    <arg unless="$(arg sim)" name="preflight" value="true" />
     <arg name="map" value="$(arg map)" />
     <arg name="method" value="$(arg method)" />
     <arg name="target" value="$(arg target)" />

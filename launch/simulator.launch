@@ -1,30 +1,31 @@
 <launch>
   <!-- pybullet_bridge: the simulated AR.Drone 2.0 on the ardrone_autonomy interface, on simulated time
-       (or, with clock:=wall, in real time as the drone it stands in for). -->
-  <arg name="map" default="square" doc="a shipped map (square, L, H) or a path to a map YAML" />
-  <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible" />
-  <arg name="navdata_demo" default="false" doc="true: navdata at 15 Hz; false: 200 Hz" />
-  <arg name="config" default="$(find dron_path)/config/simulator.yaml" doc="the simulator's parameters" />
-  <arg name="ardrone" default="$(find dron_path)/config/ardrone.yaml" doc="the drone's command limits (ardrone_autonomy's names and units) and drag, shared by the bridge and the controller" />
-  <arg name="clock" default="sim" doc="sim: simulated time on /clock; wall: real time, wall-clock stamps (a stand-in for the real drone)" />
-  <arg name="ground_truth" default="true" doc="publish /ground_truth/state (a real drone has none)" />
-  <arg name="camera_streams" default="both" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
-  <arg name="calibration_dir" default="$(find dron_path)/config/cameras" doc="the cameras' calibration files" />
-
+       (or, with clock:=wall, in real time as the drone it stands in for).  An argument left empty
+       takes the node's default (config/nodes.yaml, config/simulator.yaml, config/ardrone.yaml). -->
+  <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
+  <arg name="real_time_factor" default="" doc="simulated seconds per wall second; 0 = as fast as possible" />
+  <arg name="navdata_demo" default="" doc="true: navdata at 15 Hz; false: 200 Hz" />
+  <arg name="config" default="" doc="a simulator YAML of your own (config/simulator.yaml's layout), loaded over the defaults" />
+  <arg name="ardrone" default="" doc="the drone's command limits and drag of your own (config/ardrone.yaml's layout)" />
+  <arg name="clock" default="" doc="sim: simulated time on /clock; wall: real time, wall-clock stamps (a stand-in for the real drone)" />
+  <arg name="ground_truth" default="true" doc="false: no /ground_truth/state (a real drone has none)" />
+  <arg name="camera_streams" default="" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
+  <arg name="calibration_dir" default="" doc="the cameras' calibration files (default: the package's config/cameras)" />
   <arg name="resume" default="" doc="a results folder: the drone starts where that mission's last cycle reached" />
-  <param name="/use_sim_time" value="$(eval clock == 'sim')" />
+
+  <param name="/use_sim_time" value="$(eval clock != 'wall')" />
   <!-- neither required nor respawned, as a real drone: its death must not tear the launch down
        before the optimizer has written the mission's record (it ends the mission when /clock stops) -->
   <node pkg="dron_path" type="pybullet_bridge" name="pybullet_bridge" output="screen">
-    <rosparam command="load" file="$(arg config)" />
-    <rosparam command="load" file="$(arg ardrone)" ns="ardrone" />
-    <param name="map" value="$(arg map)" />
-    <param name="real_time_factor" value="$(arg real_time_factor)" />
-    <param name="navdata_demo" value="$(arg navdata_demo)" />
-    <param name="calibration_dir" value="$(arg calibration_dir)" />
-    <param name="resume" value="$(arg resume)" />
-    <param name="clock" value="$(arg clock)" />
-    <param name="camera_streams" value="$(arg camera_streams)" />
+    <rosparam if="$(eval config != '')" command="load" file="$(arg config)" />
+    <rosparam if="$(eval ardrone != '')" command="load" file="$(arg ardrone)" ns="ardrone" />
+    <param if="$(eval map != '')" name="map" value="$(arg map)" />
+    <param if="$(eval real_time_factor != '')" name="real_time_factor" value="$(arg real_time_factor)" />
+    <param if="$(eval navdata_demo != '')" name="navdata_demo" value="$(arg navdata_demo)" />
+    <param if="$(eval calibration_dir != '')" name="calibration_dir" value="$(arg calibration_dir)" />
+    <param if="$(eval resume != '')" name="resume" value="$(arg resume)" />
+    <param if="$(eval clock != '')" name="clock" value="$(arg clock)" />
+    <param if="$(eval camera_streams != '')" name="camera_streams" value="$(arg camera_streams)" />
     <param unless="$(arg ground_truth)" name="publish_rates/ground_truth" value="0" />
   </node>
 </launch>

@@ -2,8 +2,9 @@
 """rostest: each failsafe of flight_guard against the simulated drone (test/flight_guard.test).
 
 The test is the commander (it publishes flight_guard/cmd_vel, as server_waypoint does in a mission)
-and the fault: the bridge drops its link, hides its codes and sets its battery.  The cases run in
-order on one drone; each starts hovering with the guard re-armed.
+and the fault: the bridge drops its link, hides its codes and sets its battery.  The cases share
+one drone and pass in any order: each starts by making the drone hover with every fault cleared
+and the guard re-armed (``ready``), whatever the case before left.
 """
 import threading
 import time
@@ -115,8 +116,8 @@ class FlightGuardTest(unittest.TestCase):
         self.wait_for(lambda: self.truth is not None and self.speed() < 0.1, 20, "at rest after take-off")
         self.wait_mode("nominal", 20)
 
-    # --- the failsafes, in order ----------------------------------------------------------------
-    def test_1_a_silent_commander_is_hovered(self):
+    # --- the failsafes, each from ready ----------------------------------------------------------------
+    def test_a_silent_commander_is_hovered(self):
         self.ready()
         type(self).command = twist(forward=0.3)
         rospy.sleep(1.5)
@@ -127,7 +128,7 @@ class FlightGuardTest(unittest.TestCase):
         type(self).commanding = True
         self.wait_mode("nominal", 2)
 
-    def test_2_a_climb_over_the_walls_is_turned_back(self):
+    def test_a_climb_over_the_walls_is_turned_back(self):
         self.ready()
         type(self).heights = []
         type(self).command = twist(up=1.0)  # a commander gone mad: up, for ever (the firmware allows 4 m)
@@ -141,7 +142,7 @@ class FlightGuardTest(unittest.TestCase):
         self.wait_mode("nominal", 40)
         self.assertLess(self.truth.pose.pose.position.z, FENCE_TOP)
 
-    def test_3_hidden_codes_lose_the_position_then_land(self):
+    def test_hidden_codes_lose_the_position_then_land(self):
         self.ready()
         self.hide_codes(True)
         self.wait_mode("position_lost", 60)
@@ -154,7 +155,7 @@ class FlightGuardTest(unittest.TestCase):
         self.assertEqual(self.status.level, DiagnosticStatus.ERROR)
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
-    def test_4_a_dropped_link_stops_commanding_then_lands(self):
+    def test_a_dropped_link_stops_commanding_then_lands(self):
         self.ready()
         self.drop_link(True)
         self.wait_mode("navdata_silent", 3)
@@ -167,7 +168,7 @@ class FlightGuardTest(unittest.TestCase):
         self.drop_link(False)  # the landing request reaches the drone once the link is back
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
-    def test_5_a_flat_battery_lands(self):
+    def test_a_flat_battery_lands(self):
         self.ready()
         self.set_battery(10.0)
         self.wait_mode("battery_low", 3)
@@ -177,7 +178,7 @@ class FlightGuardTest(unittest.TestCase):
         self.assertIn("land first", answer.message)
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
-    def test_6_a_second_node_flooding_cmd_vel_is_landed_and_nothing_dies(self):
+    def test_a_second_node_flooding_cmd_vel_is_landed_and_nothing_dies(self):
         self.ready()
         stop = threading.Event()
 

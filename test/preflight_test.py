@@ -31,6 +31,11 @@ def preflight(*args):
 
 
 class PreflightTest(unittest.TestCase):
+    """Each test puts the drone in the state it needs (on the floor, or hovering), so they pass in
+    any order.  The rates are measured on the messages' stamps (the bridge's wall clock) and pass at
+    half the nominal rate: the bridge in real-driver mode needs about a quarter of a core to keep
+    real time, so only a machine more than four times oversubscribed would fail them."""
+
     @classmethod
     def setUpClass(cls):
         cls.state = None
@@ -40,33 +45,63 @@ class PreflightTest(unittest.TestCase):
         cls.drop_link = rospy.ServiceProxy("/pybullet_bridge/drop_link", SetBool)
         cls.hide_codes = rospy.ServiceProxy("/pybullet_bridge/hide_codes", SetBool)
         cls.set_battery = rospy.ServiceProxy("/pybullet_bridge/set_battery", SetBattery)
+        cls.takeoff = rospy.Publisher("/ardrone/takeoff", Empty, queue_size=1)
+        cls.land = rospy.Publisher("/ardrone/land", Empty, queue_size=1)
         rospy.wait_for_message("/odometry/filtered", rospy.AnyMsg, timeout=60)
+
+    def reach(self, states, command, what):
+        """Send ``command`` until navdata's state is one of ``states``, then let the estimate settle."""
+        deadline = time.monotonic() + 60
+        while self.state not in states:
+            self.assertLess(time.monotonic(), deadline, what)
+            command.publish(Empty())
+            time.sleep(0.5)
         time.sleep(2.0)
+
+    def on_the_floor(self):
+        self.reach((DroneState.LANDED,), self.land, "the drone did not land")
+
+    def in_the_air(self):
+        self.reach((DroneState.HOVERING, DroneState.FLYING), self.takeoff, "the drone did not take off")
 
     def failed(self, lines, name):
         return [line for line in lines if line.startswith(f"FAIL {name}:")]
 
-    def test_1_every_check_passes_on_the_floor(self):
+    def test_every_check_passes_on_the_floor(self):
+        self.on_the_floor()
         code, lines = preflight("_require_code:=false")
         self.assertEqual(code, 0, lines)
         self.assertEqual(len(lines), 8, lines)
         self.assertTrue(all(line.startswith("PASS") for line in lines), lines)
 
-    def test_2_each_broken_condition_fails_with_its_reason(self):
+    def test_other_limits_fail_with_the_values(self):
+        self.on_the_floor()
         code, lines = preflight("_require_code:=false", "_driver:=/other_driver")
         self.assertEqual(code, 1)
         self.assertIn("euler_angle_max 0.3 (ours 0.21)", self.failed(lines, "limits")[0])
         self.assertIn("altitude_max 3000.0 (ours 4000.0)", self.failed(lines, "limits")[0])
+
+    def test_no_camera_fails(self):
+        self.on_the_floor()
         _, lines = preflight("_require_code:=false", "_camera:=/ardrone/no_camera")
         self.assertIn("0 images/s", self.failed(lines, "bottom camera")[0])
+
+    def test_a_low_battery_fails(self):
+        self.on_the_floor()
         self.set_battery(20.0)
         try:
             _, lines = preflight("_require_code:=false")
             self.assertIn("20 % (at least 25 % to take off)", self.failed(lines, "battery")[0])
         finally:
             self.set_battery(100.0)
-        _, lines = preflight()  # a code is required, and the landed drone's camera sees none
+
+    def test_a_required_code_fails_on_the_floor(self):
+        self.on_the_floor()
+        _, lines = preflight()  # the landed drone's camera sees no whole code
         self.assertIn("0 code readings", (self.failed(lines, "floor code") or lines)[0], lines)
+
+    def test_no_navdata_fails(self):
+        self.on_the_floor()
         self.drop_link(True)
         try:
             _, lines = preflight("_require_code:=false")
@@ -74,17 +109,14 @@ class PreflightTest(unittest.TestCase):
         finally:
             self.drop_link(False)
 
-    def test_3_in_the_air_codes_are_read_and_hidden_codes_fail(self):
-        takeoff = rospy.Publisher("/ardrone/takeoff", Empty, queue_size=1)
-        deadline = time.monotonic() + 30
-        while self.state not in (DroneState.HOVERING, DroneState.FLYING):
-            self.assertLess(time.monotonic(), deadline, "no take-off")
-            takeoff.publish(Empty())
-            time.sleep(0.5)
-        time.sleep(2.0)
+    def test_in_the_air_codes_are_read_and_the_state_fails(self):
+        self.in_the_air()
         _, lines = preflight()
         self.assertTrue([line for line in lines if line.startswith("PASS floor code")], lines)
         self.assertIn("HOVERING (expected LANDED)", self.failed(lines, "state")[0])
+
+    def test_in_the_air_hidden_codes_fail(self):
+        self.in_the_air()
         self.hide_codes(True)
         try:
             time.sleep(1.0)

@@ -15,8 +15,9 @@ import pytest
 
 from dron_path.resources import share_dir
 
+pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("rospy", reason="no ROS")
-from dron_path.ros.mission_bench import free_port  # noqa: E402  (needs rospy)
+from dron_path.ros.launching import free_port  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 # a ROS user's shell: Debian's tools first, no venv, no devel space of ours

@@ -5,10 +5,11 @@ import shutil
 
 import pytest
 
+pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 
 from dron_path.mission.log import read_record  # noqa: E402
-from dron_path.ros.fault_bench import run_case  # noqa: E402
+from dron_path.ros.benches.fault_bench import run_case  # noqa: E402
 
 
 @pytest.fixture(autouse=True)

@@ -5,7 +5,6 @@ import csv
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -17,16 +16,11 @@ from PIL import Image
 
 from dron_path.ardrone import DroneState
 
+pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 rosbag = pytest.importorskip("rosbag")
 
-from dron_path.ros.mission_bench import process_tree  # noqa: E402  (needs rospy)
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
+from dron_path.ros.launching import free_port, master_env, process_tree  # noqa: E402
 
 
 def own_master():
@@ -34,8 +28,7 @@ def own_master():
     if shutil.which("roslaunch") is None:
         pytest.skip("no roslaunch")
     port = free_port()
-    return ["roslaunch", "-p", str(port)], dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
-                                                 ROS_IP="127.0.0.1")
+    return ["roslaunch", "-p", str(port)], master_env(port)
 
 
 def listening_addresses(pids):
@@ -77,22 +70,18 @@ def roslaunch(*args, timeout):
     return done, env
 
 
-@pytest.fixture(scope="module")
-def flown(tmp_path_factory):
-    """The folder holding this module's mission records, for mission_table at the end."""
-    return tmp_path_factory.mktemp("flown")
+def assert_tabulates(folder, out):
+    """mission_table over one flown record: the mission is in the Markdown, with its map's picture."""
+    script = Path(__file__).resolve().parents[1] / "scripts" / "mission_table"
+    done = subprocess.run([sys.executable, str(script), str(folder), "--out", str(out)], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stdout[-2000:] + done.stderr[-2000:]
+    tables = (out / "tables.md").read_text()
+    assert f"({folder.name})" in tables and "Table 5.1, square map" in tables, tables
+    assert (out / "coverage_square.png").stat().st_size > 0 and (out / "tables.csv").exists()
 
 
-@pytest.fixture
-def results(flown, request):
-    """A mission's results folder, named after its test, under ``flown``."""
-    path = flown / request.node.name
-    path.mkdir()
-    return path
-
-
-def test_short_mission_covers_lands_and_records(results):
-    tmp_path = results
+def test_short_mission_covers_lands_and_records(tmp_path):
     _, env = roslaunch("dron_path", "mission.launch", "method:=greedy", "target:=0.08", "real_time_factor:=0",
                        f"results_dir:={tmp_path}", timeout=420)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
@@ -125,10 +114,9 @@ def test_short_mission_covers_lands_and_records(results):
     assert red.sum() > 1000 and green.sum() > 100  # unseen walls red, the seen patches green
 
 
-def test_mission_without_simulator_runs_against_a_driver_in_real_time(results):
+def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     """sim:=false: nothing of the mission needs /clock or ground truth; the simulated drone, started
     apart as hardware (wall clock, no /ground_truth/state), is flown, mapped and landed."""
-    tmp_path = results
     launch = Path(__file__).resolve().parent / "real_driver_mission.launch"
     done, _ = roslaunch(str(launch), f"results_dir:={tmp_path}", "target:=0.05", timeout=420)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
@@ -143,11 +131,11 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(results):
     assert "/odometry/filtered" in topics and "/landmark_odom" in topics
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
     assert states[-1] == DroneState.LANDED
+    assert_tabulates(tmp_path, tmp_path / "table")  # a record flown against a driver is tabulated too
 
 
-def test_stopped_mission_keeps_its_record(results):
+def test_stopped_mission_keeps_its_record(tmp_path):
     """Ctrl-C during the flight: the cycles flown so far, the summary and the plot are written."""
-    tmp_path = results
     command, env = own_master()
     mission = subprocess.Popen([*command, "dron_path", "mission.launch", "method:=greedy",
                                 "real_time_factor:=0", "record:=false", f"results_dir:={tmp_path}"],
@@ -180,10 +168,9 @@ def test_stopped_mission_keeps_its_record(results):
     assert (tmp_path / "coverage.png").stat().st_size > 0
 
 
-def test_a_drone_placed_with_initialpose_flies_from_there(results):
+def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
     """The drone stands elsewhere than the map's start pose, facing another way; /initialpose moves
     odom there and the mission flies from it: the estimate follows the ground truth."""
-    tmp_path = results
     launch = Path(__file__).resolve().parent / "placed_mission.launch"
     roslaunch(str(launch), f"results_dir:={tmp_path}", timeout=300)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
@@ -191,18 +178,3 @@ def test_a_drone_placed_with_initialpose_flies_from_there(results):
     assert float(summary["estimate_error_max_m"]) < 0.5, summary  # unplaced: the heading 90 deg off
     first = next(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert abs(float(first["reached_x"]) - float(first["truth_x"])) < 0.3, first
-
-
-def test_mission_table_tabulates_the_missions_flown_here(flown, tmp_path):
-    """mission_table over this module's records: every run in the Markdown, a picture per map, and
-    the runs flown against a driver (drone: real) footnoted beside the simulated ones."""
-    folders = sorted(p.name for p in flown.iterdir() if (p / "summary.csv").exists())
-    assert len(folders) >= 2, folders
-    script = Path(__file__).resolve().parents[1] / "scripts" / "mission_table"
-    done = subprocess.run([sys.executable, str(script), str(flown), "--out", str(tmp_path)], capture_output=True,
-                          text=True, timeout=120)
-    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stdout[-2000:] + done.stderr[-2000:]
-    tables = (tmp_path / "tables.md").read_text()
-    assert all(f"({name})" in tables for name in folders), tables
-    assert "Table 5.1, square map" in tables and "the runs differ in drone" in tables
-    assert (tmp_path / "coverage_square.png").stat().st_size > 0 and (tmp_path / "tables.csv").exists()

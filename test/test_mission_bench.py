@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "mission_bench"

@@ -5,7 +5,6 @@ Each node runs as a real process against a private rosmaster on a free port.
 """
 import os
 import shutil
-import socket
 import subprocess
 import time
 from pathlib import Path
@@ -13,33 +12,19 @@ from pathlib import Path
 import pytest
 import rosgraph
 
+pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
+from dron_path.ros.launching import own_master  # noqa: E402
+
 DEVEL_BIN = Path(__file__).resolve().parents[1] / "build" / "devel" / "lib" / "dron_path"
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
 def master():
     if shutil.which("rosmaster") is None:
         pytest.skip("no rosmaster")
-    port = free_port()
-    process = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-    uri = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 20
-    while time.monotonic() < deadline:
-        with socket.socket() as probe:
-            if probe.connect_ex(("127.0.0.1", port)) == 0:
-                break
-        time.sleep(0.1)
-    yield uri
-    process.terminate()
-    process.wait(10)
+    with own_master() as port:
+        yield f"http://127.0.0.1:{port}"
 
 
 MAP_NODES = ["pybullet_bridge", "points_acomulador", "optimizer", "server_waypoint", "world_to_odom", "qr_marker",
@@ -106,19 +91,21 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
 
 
 @pytest.mark.parametrize("node, setting, named", [
-    ("server_waypoint", "_time_limt:=3", "~time_limt"),
+    ("server_waypoint", "_time_limt:=3", "server_waypoint: unknown parameter(s) time_limt"),
     ("server_waypoint", "_tolerances/position:=near", "tolerances/position must be a number"),
     ("optimizer", "_sonar/rnage:=3.0", "sonar: unknown parameter(s) rnage"),
     ("points_acomulador", "_recommend/dept:=3", "recommend: unknown parameter(s) dept"),
     ("simulador_odometry", "_noise/velocty:=0.1", "noise: unknown parameter(s) velocty"),
     ("qr_marker", "_sigma_at_1m:=big", "sigma_at_1m must be a number"),
-    ("world_to_odom", "_wrld_frame:=room", "~wrld_frame"),
+    ("world_to_odom", "_wrld_frame:=room", "world_to_odom: unknown parameter(s) wrld_frame"),
+    ("optimizer", "_target:=0.5", "optimizer: unknown parameter(s) target"),  # now ~optimizer/target
+    ("qr_marker", "_attitude_source:=compass", "~attitude_source must be one of 'imu', 'code'"),
     ("ekf_localization", "_odom0_confg:=[true]", "~odom0_confg"),
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
     ("visp_auto_tracker", "_roi_margn:=1.0", "roi_margn (see config/visp_auto_tracker.yaml)"),
     ("flight_guard", "_min_batery:=20", "flight_guard: unknown parameter(s) min_batery"),
-    ("flight_guard", "_foreign_commands:=shoot", "foreign_commands must be land or yield"),
+    ("flight_guard", "_foreign_commands:=shoot", "foreign_commands must be one of 'land', 'yield'"),
 ])
 def test_a_wrong_parameter_is_refused_by_name(master, node, setting, named):
     env = dict(os.environ, ROS_MASTER_URI=master)

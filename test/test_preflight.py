@@ -1,5 +1,6 @@
 """The preflight checks' verdicts (dron_path.mission.preflight), fed by hand."""
 import numpy as np
+import pytest
 
 from dron_path.ardrone import DroneState, driver_params
 from dron_path.mission import preflight
@@ -8,8 +9,8 @@ BOUNDS = np.array([[0.3, 4.7], [0.3, 4.7], [0.5, 2.7]])
 
 
 def test_each_check_passes_on_what_the_mission_assumes():
-    checks = [preflight.navdata_rate(600, 3.0, 200.0), preflight.drone_state(int(DroneState.LANDED)),
-              preflight.driver_limits(driver_params(), driver_params()), preflight.camera(180, 3.0, 60.0, True),
+    checks = [preflight.navdata_rate(200.0, 200.0), preflight.drone_state(int(DroneState.LANDED)),
+              preflight.driver_limits(driver_params(), driver_params()), preflight.camera(60.0, 60.0, True),
               preflight.landmark(5, 3), preflight.battery(80.0, 25.0), preflight.inside_bounds(np.array([2.5, 0.5, 0.0]),
                                                                                            BOUNDS),
               preflight.transforms([])]
@@ -20,12 +21,12 @@ def test_each_check_passes_on_what_the_mission_assumes():
 def test_each_check_fails_with_its_reason_and_fix():
     wrong = {**driver_params(), "control_yaw": 3.0}
     cases = {
-        preflight.navdata_rate(45, 3.0, 200.0): "15 Hz (expected 200 Hz)",       # demo navdata
+        preflight.navdata_rate(15.0, 200.0): "15 Hz (expected 200 Hz)",       # demo navdata
         preflight.drone_state(int(DroneState.EMERGENCY)): "EMERGENCY",
         preflight.drone_state(None): "no navdata",
         preflight.driver_limits(wrong, driver_params()): "control_yaw 3.0 (ours 1.75)",
         preflight.driver_limits({}, driver_params()): "euler_angle_max None",
-        preflight.camera(0, 3.0, 60.0, False): "camera_info missing",
+        preflight.camera(0.0, 60.0, False): "camera_info missing",
         preflight.landmark(0, 0): "0 code readings",
         preflight.battery(12.0, 25.0): "12 % (at least 25 %",
         preflight.inside_bounds(np.array([6.0, 1.0, 0.0]), BOUNDS): "(6.00, 1.00) m",
@@ -40,3 +41,11 @@ def test_each_check_fails_with_its_reason_and_fix():
 def test_a_code_not_required_passes_saying_so():
     check = preflight.landmark(0, 0, required=False)
     assert check.passed and "not required" in check.detail
+
+
+def test_a_rate_is_measured_on_the_stamps_whatever_the_arrival():
+    stamps = [10.0 + 0.005 * i for i in range(201)]  # 200 Hz over 1 s of the publisher's clock
+    assert preflight.stamped_rate(stamps) == pytest.approx(200.0)
+    assert preflight.stamped_rate(stamps[::-1]) == pytest.approx(200.0)  # the order they arrived in
+    assert preflight.stamped_rate(stamps[:1]) == 0.0 and preflight.stamped_rate([]) == 0.0
+    assert preflight.stamped_rate([3.0, 3.0, 3.0]) == 0.0  # no span: no rate, not a division by zero

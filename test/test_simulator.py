@@ -152,7 +152,7 @@ def test_noise_is_seeded_and_zero_noise_is_exact(square):
     assert np.abs(readings[0]).max() > 0.01
     with pytest.raises(ValueError, match="unknown noise"):
         Simulator(square, config(noise={"speed": {"sigma": 1}}))
-    with pytest.raises(ValueError, match=r"noise channel velocity: unknown key\(s\) \['sigm'\]"):
+    with pytest.raises(ValueError, match=r"noise channel velocity: unknown parameter\(s\) sigm"):
         Simulator(square, config(noise={"velocity": {"sigm": 1}}))
 
 

@@ -86,3 +86,57 @@ def _checked(default, value, where):
                     raise ConfigError(f"{where}[{index}] must be a number, got {item!r}")
         return list(value)
     return value  # a default of null: anything goes
+
+
+# Where a node's, a script's or a bench's parameters take their defaults from: one mechanism for
+# all of them (ros.node reads ``~`` through it; a bench hands it its own mapping).
+NODES_FILE = "nodes.yaml"
+
+
+class Parameters:
+    """The defaults of one program's parameters, assembled from config/ and read strictly.
+
+    own: the program's section of config/nodes.yaml (its own keys: map, frames, ...), or None;
+    files: (filename, sections) pairs whose top-level ``sections`` are read as the program's own
+    top-level keys (sections=None: every top-level key of the file);
+    nested: (key, filename) pairs: the whole file is read under ``key`` (``~ardrone``);
+    whole: keys whose given value replaces the default's whole, unchecked here (the simulator's
+    ``cameras`` and ``noise``: a camera set of one's own; its reader checks it).
+    """
+
+    def __init__(self, own=None, files=(), nested=(), whole=()):
+        self.own, self.files, self.nested, self.whole = own, tuple(files), tuple(nested), tuple(whole)
+
+    def defaults(self):
+        """A fresh dict of every default, each key from the one file that holds it."""
+        out = {}
+        if self.own is not None:
+            nodes = defaults(NODES_FILE)
+            if self.own not in nodes:
+                raise KeyError(f"config/{NODES_FILE} has no section {self.own!r}")
+            out.update(nodes[self.own])
+        for filename, sections in self.files:
+            values = defaults(filename)
+            for name in (values if sections is None else sections):
+                out[name] = values[name]
+        for key, filename in self.nested:
+            out[key] = defaults(filename)
+        return out
+
+    def read(self, given, where):
+        """``given`` (a node's ``~``, a bench's mapping) over the defaults; ConfigError names what is off."""
+        if isinstance(given, Mapping):
+            whole = {key: given[key] for key in self.whole if key in given}
+            given = {key: value for key, value in given.items() if key not in whole}
+        else:
+            whole = {}  # None reads as no parameters; anything else merged refuses
+        out = merged(self.defaults(), given, where)
+        out.update(whole)
+        return out
+
+
+def choice(value, allowed, where):
+    """``value`` if it is one of ``allowed`` (strings), else ConfigError saying what is allowed."""
+    if value not in allowed:
+        raise ConfigError(f"{where} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value

@@ -36,6 +36,7 @@ from dron_path.planning.experiment import (
     run_experiment,
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
+from dron_path.plots import coverage_plot
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
@@ -95,11 +96,6 @@ def print_tables(results, maps, methods, max_cycles):
 
 def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
     """cycles.csv, summary.csv and the PNGs under ``out``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "cycles.csv", "w", newline="") as stream:
         writer = csv.DictWriter(stream, CYCLE_FIELDS)
@@ -120,32 +116,21 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
                 writer.writerow([map_name, method, sonar, flight, r["points"], len(r["rows"]), coverage,
                                  round(r["seconds"], 2), *r["reached"], *thesis])
 
-    def plot(ax, rows, label):
-        ax.plot([0] + [r["cycle"] for r in rows], [0] + [100 * r["coverage"] for r in rows], label=label)
+    def curve(rows, label):
+        return label, [r["cycle"] for r in rows], [r["coverage"] for r in rows], "-"
 
     for (map_name, method), r in results.items():
-        fig, ax = plt.subplots(figsize=(6, 4))
-        plot(ax, r["rows"], method)
-        ax.set(title=f"{method} on the {map_name} map", xlabel="cycle", ylabel="points seen [%]", ylim=(0, 101))
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out / f"coverage_{map_name}_{method}.png", dpi=100)
-        plt.close(fig)
+        coverage_plot(out / f"coverage_{map_name}_{method}.png", [curve(r["rows"], method)],
+                      f"{method} on the {map_name} map")
     for method in methods:  # Figure 5.5: one method over every map
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for map_name in maps:
-            plot(ax, results[(map_name, method)]["rows"], f"{map_name} map")
-        ax.set(title=f"{method} on every map (thesis Figure 5.5)", xlabel="cycle", ylabel="points seen [%]", ylim=(0, 101))
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(out / f"figure_5_5_{method}.png", dpi=100)
-        plt.close(fig)
+        coverage_plot(out / f"figure_5_5_{method}.png",
+                      [curve(results[(map_name, method)]["rows"], f"{map_name} map") for map_name in maps],
+                      f"{method} on every map (thesis Figure 5.5)")
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--maps", nargs="+", default=["square", "L", "H"], help="map names or files")
+    parser.add_argument("--maps", nargs="+", default=list(THESIS_TABLES), help="map names or files (default: the thesis's)")
     parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS),
                         help=f"scipy methods or planners ({', '.join(METHODS)}), or 'all' for every scipy method")
     parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="experiment parameters (YAML)")

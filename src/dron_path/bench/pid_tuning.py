@@ -25,7 +25,7 @@ from dron_path.ardrone import Command, DroneState
 from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
 from dron_path.resources import config_path
 from dron_path.sim.simulator import Simulator
-from dron_path.world.maps import load_map
+from dron_path.world.maps import default_map, load_map
 
 CONFIG_DIR = config_path()
 TERMS = ("p", "i", "d")
@@ -86,13 +86,14 @@ def fly_once(coverage_map, sim_config, gains, tolerances, stage, move, seed, rat
         sim.close()
 
 
-def sweep(axis, term, repetitions=10, map_name="square"):
-    """Rows (gain, arrivals, time mean, sigma, iterations mean, sigma) for each swept gain."""
+def sweep(axis, term, repetitions=10, map_name=None):
+    """Rows (gain, arrivals, time mean, sigma, iterations mean, sigma) for each swept gain (on
+    ``map_name``, default the shared map)."""
     pid_config = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
     sim_config = yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text())
     tolerances = FlightTolerances.from_dict(pid_config.get("tolerances"))
     stage = VelocityStage.from_dict(pid_config.get("velocity_stage"))
-    coverage_map = load_map(map_name)
+    coverage_map = load_map(map_name or default_map())
     rows = []
     for k in EXPONENTS[term]:
         value = exp(k)

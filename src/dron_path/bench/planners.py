@@ -22,7 +22,7 @@ import numpy as np
 
 from dron_path.coverage.candidates import CandidateGrid, CandidateSet
 from dron_path.coverage.coverage import Coverage
-from dron_path.planning.experiment import DEFAULT_CONFIG, load_config, make_method
+from dron_path.planning.experiment import DEFAULT_CONFIG, THESIS_TABLES, load_config, make_method
 from dron_path.planning.optimization import cycles_to_reach
 from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
 from dron_path.planning.tour import path_length
@@ -99,7 +99,7 @@ def print_table(rows_by_map):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--maps", nargs="+", default=["square", "L", "H"])
+    parser.add_argument("--maps", nargs="+", default=list(THESIS_TABLES))
     parser.add_argument("--config", default=str(DEFAULT_CONFIG))
     parser.add_argument("--out", default="results/bench")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)

@@ -18,7 +18,7 @@ import yaml
 from dron_path.ardrone import Command
 from dron_path.resources import config_path
 from dron_path.sim.simulator import Periodic, Simulator
-from dron_path.world.maps import load_map
+from dron_path.world.maps import default_map, load_map
 
 CONFIG = config_path("simulator.yaml")
 # the flight: (seconds, command) legs after takeoff
@@ -58,7 +58,7 @@ def run_case(coverage_map, config, rates, renderer, seconds):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per case")
-    parser.add_argument("--map", default="square")
+    parser.add_argument("--map", default=default_map())
     args = parser.parse_args(argv)
     coverage_map = load_map(args.map)
     config = yaml.safe_load(CONFIG.read_text())

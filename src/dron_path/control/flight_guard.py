@@ -102,8 +102,7 @@ class GuardConfig:
         for field in fields(self):
             value = getattr(self, field.name)
             if field.name == "foreign_commands":
-                if value not in ("land", "yield"):
-                    raise settings.ConfigError(f"foreign_commands must be land or yield, got {value!r}")
+                settings.choice(value, ("land", "yield"), "foreign_commands")
             elif not (np.isfinite(value) and value >= 0):
                 raise settings.ConfigError(f"{field.name} must be finite and >= 0, got {value}")
         if not 0 < self.return_limit <= 1:

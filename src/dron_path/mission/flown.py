@@ -20,7 +20,7 @@ from dron_path.coverage.recommend import clip_pose
 from dron_path.mission.log import MissionCycle, MissionLog
 from dron_path.planning.experiment import make_method
 from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
-from dron_path.poses import inset_bounds
+from dron_path.world.maps import flight_bounds
 
 NO_POSE = np.full(4, np.nan)
 
@@ -45,7 +45,7 @@ class FlownMission:
                  clock=_nothing):
         margin = config["flight_margin"]
         self.coverage = coverage
-        self.flight_bounds = inset_bounds(coverage.map.bounds, margin["wall_clearance"], margin["min_height"])
+        self.flight_bounds = flight_bounds(coverage.map, margin)
         self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"],
                                     obstacles=coverage.map.obstacles)
         self.planning = Coverage(replace(coverage.map, bounds=self.flight_bounds),

@@ -19,6 +19,7 @@ import numpy as np
 from dron_path.localization.error_stats import position_errors
 from dron_path.planning.optimization import cycles_to_reach
 from dron_path.planning.tour import path_length
+from dron_path.plots import coverage_plot
 from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
@@ -125,19 +126,8 @@ class MissionLog:
         return folder
 
     def _plot(self, path):
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot([0] + [c.cycle for c in self.cycles], [0] + [100 * c.coverage for c in self.cycles])
-        ax.set(title=f"{self.method} on the {self.map_name} map, flown", xlabel="cycle", ylabel="points seen [%]",
-               ylim=(0, 101))
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        coverage_plot(path, [(self.method, [c.cycle for c in self.cycles], [c.coverage for c in self.cycles], "-")],
+                      f"{self.method} on the {self.map_name} map, flown")
 
 
 CYCLE_COLUMNS = ["cycle", "kind", "outcome", "planned_x", "planned_y", "planned_z", "planned_yaw", "reached_x",

@@ -1,7 +1,7 @@
 """The checks before a real drone takes off (``rosrun dron_path preflight``): each takes what was
 observed for a few seconds and says passed or failed, with the reason and the fix.
 
-Pure functions over observations; dron_path.ros.preflight_node gathers them from the running
+Pure functions over observations; dron_path.ros.nodes.preflight gathers them from the running
 driver, localization and tf.
 """
 
@@ -28,8 +28,18 @@ class Check:
         return text if self.passed or not self.fix else f"{text} -- fix: {self.fix}"
 
 
-def navdata_rate(count, seconds, expected_hz):
-    rate = count / seconds if seconds > 0 else 0.0
+def stamped_rate(stamps):
+    """Messages per second of a stream, measured on their own stamps [s] (the publisher's clock):
+    (n - 1) over the span from the first to the last.  The receiver's scheduling (a loaded machine
+    delaying callbacks, a window opened mid-burst) then does not enter; 0 with fewer than two."""
+    if len(stamps) < 2:
+        return 0.0
+    span = max(stamps) - min(stamps)
+    return (len(stamps) - 1) / span if span > 0 else 0.0
+
+
+def navdata_rate(rate, expected_hz):
+    """``rate`` [Hz] (stamped_rate) against the expected; half of it passes."""
     return Check("navdata", rate >= 0.5 * expected_hz, f"{rate:.0f} Hz (expected {expected_hz:g} Hz)",
                  "start the driver with roslaunch dron_path ardrone_driver.launch (navdata_demo 0, realtime_navdata); "
                  "check the Wi-Fi link to the drone")
@@ -56,8 +66,8 @@ def driver_limits(driver, ours):
                  "start the driver with roslaunch dron_path ardrone_driver.launch, which loads config/ardrone.yaml")
 
 
-def camera(images, seconds, expected_hz, info_ok):
-    rate = images / seconds if seconds > 0 else 0.0
+def camera(rate, expected_hz, info_ok):
+    """The bottom camera's ``rate`` [Hz] (stamped_rate) against the expected, and its camera_info."""
     passed = rate >= 0.25 * expected_hz and info_ok  # streaming (a loaded machine slows it, none stops it)
     detail = f"{rate:.0f} images/s (expected {expected_hz:g}), camera_info {'ok' if info_ok else 'missing or empty'}"
     return Check("bottom camera", passed, detail,

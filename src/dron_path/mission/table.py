@@ -12,12 +12,15 @@ that did not reach 100 % shows the coverage it reached, marked.  Runs of one map
 an offline figure computed with another sonar model than the flown runs'.
 """
 
+import argparse
 import csv
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from dron_path.mission.log import LEVELS, SETTINGS
 from dron_path.planning.experiment import TABLE_NUMBERS, THESIS_CAP, THESIS_TABLES
+from dron_path.plots import coverage_plot
 
 MAP_ORDER = ("square", "L", "H")  # the thesis's tables first, then any other map by name
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
@@ -268,19 +271,75 @@ def write_csv(tables, path):
 def plot(table, path):
     """Coverage against cycle, every flown run of the map solid and the offline runs dashed (the
     thesis's Figure 5.5, flown)."""
-    import matplotlib
+    coverage_plot(path, [(column.label, range(1, len(column.coverage) + 1), column.coverage,
+                          "-" if column.kind == "flown" else "--") for column in table.columns if column.coverage],
+                  f"{table.title}: points seen per cycle", size=(7, 4.5))
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for column in table.columns:
-        if column.coverage:
-            ax.plot(range(len(column.coverage) + 1), [0.0] + [100 * c for c in column.coverage],
-                    "-" if column.kind == "flown" else "--", label=column.label)
-    ax.set(title=f"{table.title}: points seen per cycle", xlabel="cycle", ylabel="points seen [%]", ylim=(0, 101))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+MAIN_DOC = "the thesis's Tables 5.1-5.3 of flown missions, their folders found under the paths given"
+
+
+def mission_folders(paths, problems):
+    """The mission folders named or held one level down, and the offline summaries found on the way."""
+    folders, offline = [], []
+    for path in map(Path, paths):
+        if not path.is_dir():
+            problems.append(f"{path}: no such folder")
+            continue
+        held = [path] if (path / "summary.csv").exists() else \
+            sorted(p for p in path.iterdir() if p.is_dir() and (p / "summary.csv").exists())
+        if not held:
+            problems.append(f"{path}: no summary.csv in it nor in its sub-folders")
+        for folder in held:
+            summary = folder / "summary.csv"
+            if is_offline_summary(summary):
+                offline.append(summary)
+            else:
+                folders.append(folder)
+    return folders, offline
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="mission_table", description=MAIN_DOC)
+    parser.add_argument("folders", nargs="+", help="mission results folders, or folders holding them")
+    parser.add_argument("--offline", nargs="+", default=[],
+                        help="offline experiments' summary.csv files (make bench, python -m dron_path.bench.coverage), "
+                             "a column each; default: those found among the folders")
+    parser.add_argument("--out", default="results/table", help="where tables.md, tables.csv and the PNGs go")
+    args = parser.parse_args(argv)
+    problems = []
+    folders, found = mission_folders(args.folders, problems)
+    runs = []
+    for folder in folders:
+        try:
+            runs.append(read_run(folder))
+        except TableInputError as error:
+            problems.append(str(error))
+    offline = []
+    for path in args.offline or found:
+        try:
+            offline.append(read_offline(path))
+        except TableInputError as error:
+            problems.append(str(error))
+    for problem in problems:
+        print(f"mission_table: {problem}", file=sys.stderr)
+    if not runs:
+        print("mission_table: no mission to tabulate", file=sys.stderr)
+        return 2
+    tables = build_tables(runs, offline)
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "tables.md").write_text(markdown(tables))
+        write_csv(tables, out / "tables.csv")
+        pictures = []
+        for table in tables:
+            pictures.append(out / f"coverage_{table.map_name}.png")
+            plot(table, pictures[-1])
+    except OSError as error:
+        print(f"mission_table: cannot write under {out}: {error}", file=sys.stderr)
+        return 1
+    print(text(tables))
+    print(f"mission_table: {len(runs)} runs in {len(tables)} tables; {out / 'tables.md'}, {out / 'tables.csv'}, "
+          + ", ".join(str(p) for p in pictures))
+    return 0

@@ -1,45 +1,25 @@
-"""(x, y, z, yaw) poses to and from geometry_msgs, and poses brought into a frame through tf2."""
+"""(x, y, z, yaw) poses read from geometry_msgs, and poses brought into a frame through tf2 (the
+messages are built in ros.messages)."""
 
 import threading
 
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Pose, PoseStamped, Transform
+from geometry_msgs.msg import PoseStamped, Transform
 from tf2_msgs.msg import TFMessage
 
-from dron_path.poses import pose_from_position_quaternion, quaternion_from_yaw, quaternion_product, rotation_matrix
+from dron_path.poses import pose_from_position_quaternion, quaternion_product, rotation_matrix
 
 # How long a tf2 look-up may wait for a transform [s]: the static world -> odom is there at once,
 # so a longer wait only hides a missing publisher.
 TF_TIMEOUT = 0.2
 
 
-def pose_msg(pose):
-    """geometry_msgs/Pose of an (x, y, z [m], yaw [rad]) pose."""
-    message = Pose()
-    message.position.x, message.position.y, message.position.z = (float(v) for v in pose[:3])
-    q = message.orientation
-    q.x, q.y, q.z, q.w = quaternion_from_yaw(float(pose[3]))
-    return message
-
-
-def pose_stamped(pose, frame_id, stamp=None):
-    """geometry_msgs/PoseStamped of a pose in ``frame_id``, stamped now unless ``stamp`` is given."""
-    stamped = PoseStamped(pose=pose_msg(pose))
-    stamped.header.frame_id = frame_id
-    stamped.header.stamp = rospy.Time.now() if stamp is None else stamp
-    return stamped
-
-
-def transform_msg(pose):
-    """geometry_msgs/Transform of a pose (the waypoint action's trajectory points)."""
-    message = pose_msg(pose)
-    transform = Transform()
-    transform.translation.x, transform.translation.y, transform.translation.z = (
-        message.position.x, message.position.y, message.position.z)
-    transform.rotation = message.orientation
-    return transform
+def lookup_transform(buffer, target, source, stamp):
+    """tf2's transform of ``source`` into ``target`` at ``stamp``, waiting at most TF_TIMEOUT (the
+    package's one tf timeout); tf2_ros.TransformException when there is none."""
+    return buffer.lookup_transform(target, source, stamp, rospy.Duration(TF_TIMEOUT))
 
 
 def pose_of(message):

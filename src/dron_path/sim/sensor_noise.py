@@ -12,6 +12,8 @@ from math import exp, sqrt
 
 import numpy as np
 
+from dron_path import settings
+
 
 @dataclass
 class NoisyChannel:
@@ -58,28 +60,24 @@ CHANNELS = {  # name: vector size; the units are those of the simulator's truth 
 }
 
 
-KEYS = ("sigma", "drift", "correlation_time")
-
-
 class SensorNoise:
     """All channels of CHANNELS from a mapping ``{name: {sigma, drift, correlation_time}}``, seeded
     for repeatability."""
 
-    def __init__(self, spec=None, seed=0):
+    def __init__(self, spec=None, seed=0, defaults=None):
+        """``defaults``: what a channel not in ``spec``, or a key it does not give, takes
+        (config/simulator.yaml's noise_channel_defaults: no noise)."""
         spec = dict(spec or {})
         unknown = set(spec) - set(CHANNELS)
         if unknown:
             raise ValueError(f"unknown noise channels {sorted(unknown)}; known: {sorted(CHANNELS)}")
-        for name, given in spec.items():
-            keys = set(given or {}) - set(KEYS)
-            if keys:
-                raise ValueError(f"noise channel {name}: unknown key(s) {sorted(keys)}; known: {list(KEYS)}")
+        defaults = settings.defaults("simulator.yaml")["noise_channel_defaults"] if defaults is None else defaults
         self.rng = np.random.default_rng(seed)
         self.channels = {}
         for name, size in CHANNELS.items():
-            given = spec.get(name) or {}
-            self.channels[name] = NoisyChannel(float(given.get("sigma", 0.0)), float(given.get("drift", 0.0)), size,
-                                               float(given.get("correlation_time", 0.0)))
+            given = settings.merged(defaults, spec.get(name) or {}, f"noise channel {name}")
+            self.channels[name] = NoisyChannel(float(given["sigma"]), float(given["drift"]), size,
+                                               float(given["correlation_time"]))
 
     def apply(self, name, value, dt):
         return self.channels[name].apply(value, dt, self.rng)

@@ -18,7 +18,7 @@ from PIL import Image
 
 from dron_path import settings
 from dron_path.angles import wrap_angle
-from dron_path.ardrone import GRAVITY, CommandLimits, DroneState, driver_params
+from dron_path.ardrone import GRAVITY, CommandLimits, DroneState
 from dron_path.poses import quaternion_from_rpy, rotation_matrix, rpy_from_quaternion
 from dron_path.resources import config_path
 from dron_path.sim.cameras import Calibration, MountedCamera
@@ -60,14 +60,15 @@ class DroneTruth:
         return self.rotation.T @ (self.acceleration + np.array([0.0, 0.0, GRAVITY]))
 
 
-def _camera(name, spec, calibration_dir):
-    renderer = spec.get("renderer", "planar")
-    if renderer not in RENDERERS:
-        raise ValueError(f"camera {name}: renderer must be one of {RENDERERS}, got {renderer!r}")
-    calibration_path = Path(calibration_dir) / spec.get("calibration", f"{name}.yaml")
-    camera = MountedCamera(name, spec.get("frame_id", f"ardrone_base_{name}cam"),
-                           Calibration.from_file(calibration_path), spec.get("xyz", [0, 0, 0]),
-                           spec.get("rpy", [0, 0, 0]), float(spec.get("rate", 15.0)), int(spec.get("pixel_step", 1)))
+def _camera(name, spec, calibration_dir, defaults=None):
+    """The MountedCamera ``name`` of a ``cameras:`` entry, its missing keys from ``camera_defaults``."""
+    defaults = settings.defaults("simulator.yaml")["camera_defaults"] if defaults is None else defaults
+    spec = settings.merged(defaults, spec, f"cameras/{name}")
+    renderer = settings.choice(spec["renderer"], RENDERERS, f"cameras/{name}/renderer")
+    calibration_path = Path(calibration_dir) / (spec["calibration"] or f"{name}.yaml")
+    camera = MountedCamera(name, spec["frame_id"] or f"ardrone_base_{name}cam",
+                           Calibration.from_file(calibration_path), spec["xyz"], spec["rpy"], spec["rate"],
+                           spec["pixel_step"])
     camera.renderer = renderer
     return camera
 
@@ -76,18 +77,17 @@ def _camera(name, spec, calibration_dir):
 _REPLACED_WHOLE = ("cameras", "noise")
 
 
+# config/simulator.yaml's keys and ~ardrone (config/ardrone.yaml: the drone's limits and drag)
+PARAMETERS = settings.Parameters(files=[("simulator.yaml", None)], nested=[("ardrone", "ardrone.yaml")],
+                                 whole=_REPLACED_WHOLE)
+
+
 def simulator_config(given):
     """``given`` (config/simulator.yaml's layout, any subset) over config/simulator.yaml, read strictly
     (settings.ConfigError names an unknown or mistyped key); ``cameras`` and ``noise``, when given,
     replace the defaults' whole.  ``ardrone`` (config/ardrone.yaml's keys, any subset) overrides the
     drone's limits and drag."""
-    given = dict(given or {})
-    whole = {key: given.pop(key) for key in _REPLACED_WHOLE if key in given}
-    config = settings.merged(settings.defaults("simulator.yaml"), {k: v for k, v in given.items() if k != "ardrone"},
-                             "simulator")
-    config.update(whole)
-    config["ardrone"] = driver_params(given.get("ardrone"))
-    return config
+    return PARAMETERS.read(given, "simulator")
 
 
 class Simulator:
@@ -110,7 +110,7 @@ class Simulator:
         response = FirmwareResponse.from_dict({**config["firmware"], "drag": config["ardrone"]["drag"]})
         self.firmware = ArDroneFirmware(self.mass, self.limits, response,
                                         yaw=float(coverage_map.start_pose[3]))
-        self.noise = SensorNoise(config["noise"], seed=int(config["seed"]))
+        self.noise = SensorNoise(config["noise"], seed=int(config["seed"]), defaults=config["noise_channel_defaults"])
         battery = config["battery"]
         self.battery = float(battery["start_percent"])
         self.battery_drain = 100.0 / (60.0 * float(battery["flight_minutes"])) if battery["drain"] else 0.0
@@ -118,12 +118,11 @@ class Simulator:
         # navdata's rotZ and the IMU read 0 at the start pose: the odom frame (world -> odom = the
         # start pose) then agrees with them.  "world" reports the world-frame heading instead.
         heading = config["heading_reference"]
-        if heading not in ("start", "world"):
-            raise ValueError(f"heading_reference must be 'start' or 'world', got {heading!r}")
+        settings.choice(heading, ("start", "world"), "heading_reference")
         self.heading_offset = float(coverage_map.start_pose[3]) if heading == "start" else 0.0
         sonar = config["sonar"]
         self.sonar_range = (float(sonar["min_range"]), float(sonar["max_range"]))
-        self.cameras = {name: _camera(name, spec, calibration_dir)
+        self.cameras = {name: _camera(name, spec, calibration_dir, config["camera_defaults"])
                         for name, spec in config["cameras"].items()}
         self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers,
                                  coverage_map.obstacles)
@@ -387,9 +386,7 @@ class CameraSelection:
     """Which camera /ardrone/image_raw carries: ``toggle`` (togglecam) and ``select`` (setcamchannel)."""
 
     def __init__(self, selected="front"):
-        if selected not in CAMERA_CHANNELS:
-            raise ValueError(f"selected camera must be one of {CAMERA_CHANNELS}, got {selected!r}")
-        self.selected = selected
+        self.selected = settings.choice(selected, CAMERA_CHANNELS, "selected_camera")
 
     def toggle(self):
         self.selected = CAMERA_CHANNELS[1 - CAMERA_CHANNELS.index(self.selected)]

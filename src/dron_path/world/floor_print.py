@@ -7,11 +7,15 @@ the obstacles and every code with its number, and a table of each code's offsets
 nearest walls, to measure on the floor).  Sizes in millimetres on paper, metres in the room.
 """
 
+import argparse
+import sys
 from dataclasses import dataclass
 from math import ceil
+from pathlib import Path
 
 import numpy as np
 
+from dron_path.world.maps import MapFileError, default_map, load_map
 from dron_path.world.qr_images import qr_modules
 
 PAPER_MM = {"A4": (210.0, 297.0), "A3": (297.0, 420.0), "A2": (420.0, 594.0), "A1": (594.0, 841.0),
@@ -160,3 +164,29 @@ def write(coverage_map, out, paper="A4"):
     plan.savefig(out / "plan.png", dpi=200)
     plan.savefig(out / "plan.pdf")
     return pages, smallest_paper(max(m.size for m in markers) * 1000.0)
+
+
+MAIN_DOC = ("the map's floor codes at their true size (markers.pdf) and the plan to lay them out "
+            "(plan.png, plan.pdf)")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="print_markers", description=MAIN_DOC)
+    parser.add_argument("--map", default=default_map(), help="a shipped map's name or a map file")
+    parser.add_argument("--out", required=True, help="the folder for markers.pdf, plan.png and plan.pdf")
+    parser.add_argument("--paper", default="A4", choices=sorted(PAPER_MM), help="the paper the printer takes")
+    args = parser.parse_args(argv)
+    try:
+        room = load_map(args.map)
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        pages, whole = write(room, out, args.paper)
+    except (MapFileError, ValueError, OSError) as error:
+        sys.exit(f"print_markers: {error}")
+    codes = len(room.qr_markers)
+    tiles = len(pages) // codes
+    print(f"print_markers: {codes} codes of map {room.name} on {len(pages)} {args.paper} pages in {out / 'markers.pdf'}")
+    if tiles > 1:
+        print(f"print_markers: a {room.qr_markers[0].size * 1000:.0f} mm code does not fit {args.paper}: "
+              f"each is split into {tiles} tiles" + (f" (whole on {whole}: --paper {whole})" if whole else ""))
+    print(f"print_markers: the layout in {out / 'plan.png'} and {out / 'plan.pdf'}")

@@ -22,6 +22,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from dron_path import settings
+from dron_path.poses import inset_bounds
 from dron_path.resources import config_path
 from dron_path.world import cloud_io
 from dron_path.world.geometry import Surfaces
@@ -98,6 +100,19 @@ class CoverageMap:
             cached = (self.walls, self.obstacles, Surfaces(self.walls, self.height, self.obstacles))
             self.__dict__["_surfaces"] = cached
         return cached[2]
+
+
+def default_map():
+    """The map every program takes when none is named (config/nodes.yaml's shared map)."""
+    return settings.defaults(settings.NODES_FILE)["shared"]["map"]
+
+
+def flight_bounds(room, flight_margin=None):
+    """Where a mission flies in ``room`` (a CoverageMap): its bounds inset by ``flight_margin``'s
+    wall_clearance and raised to its min_height (default: config/coverage.yaml's flight_margin).
+    The optimizer plans inside them, flight_guard's geofence is them, preflight checks them."""
+    margin = settings.defaults("coverage.yaml")["flight_margin"] if flight_margin is None else flight_margin
+    return inset_bounds(room.bounds, margin["wall_clearance"], margin["min_height"])
 
 
 def resolve_map_path(name_or_path):

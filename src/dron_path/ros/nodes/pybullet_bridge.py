@@ -31,19 +31,24 @@ from std_msgs.msg import Empty
 from std_srvs.srv import Empty as EmptyService
 from std_srvs.srv import EmptyResponse, SetBool, SetBoolResponse
 
+from dron_path import settings
 from dron_path.ardrone import HOVER, Command
 from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
+from dron_path.ros import node
 from dron_path.ros.latest_message import LatestMessage, header_stamp
+from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
-from dron_path.sim.cameras import CalibrationError
+from dron_path.sim import simulator
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
 from dron_path.srv import CamSelect, CamSelectResponse, SetBattery, SetBatteryResponse
-from dron_path.world.maps import MapFileError
 
 NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
-OWN = ("map", "calibration_dir", "resume")  # the node's parameters besides config/simulator.yaml's keys and ~ardrone
-BASE_FRAME = "ardrone_base_link"
+# the node's own keys (config/nodes.yaml), config/simulator.yaml's and ~ardrone (config/ardrone.yaml's)
+PARAMETERS = settings.Parameters("pybullet_bridge", files=simulator.PARAMETERS.files,
+                                 nested=simulator.PARAMETERS.nested, whole=simulator.PARAMETERS.whole)
+BASE_FRAME = "ardrone_base_link"  # ardrone_autonomy's (tum_simulator's) body frame
+WORLD_FRAME = "world"  # the ground truth's frame: the map's
 
 
 def camera_info(calibration, frame_id):
@@ -72,22 +77,19 @@ class Camera:
 
 
 class PyBulletBridge:
-    def __init__(self):
-        # the node's own parameters, then config/simulator.yaml's keys (and ~ardrone, config/ardrone.yaml's),
-        # which the simulator reads strictly over the package's files: plain rosrun flies the defaults
-        given = dict(rospy.get_param("~", {}))
-        own = {key: given.pop(key) for key in OWN if key in given}
-        self.sim = Simulator(start_map(own.get("map", "square"), own.get("resume", "")), given,
-                             own.get("calibration_dir", CALIBRATION_DIR))
+    def __init__(self, config):
+        simulated = {key: config[key] for key in simulator.PARAMETERS.defaults()}
+        self.sim = Simulator(start_map(config["map"], config["resume"]), simulated,
+                             config["calibration_dir"] or CALIBRATION_DIR)
         config = self.sim.config
+        # the limits flown, on the master as a real driver has them in its namespace (preflight checks them)
+        rospy.set_param("~ardrone", dict(config["ardrone"]))
         variance = self.sim.noise.variance  # fixed sigmas: the IMU message's covariances once
         self.imu_covariances = tuple(np.diag(v).ravel().tolist() for v in (
             np.concatenate([variance("attitude"), variance("yaw")]), variance("gyro"), variance("accel")))
         self.lock = threading.Lock()
         self.real_time_factor = float(config["real_time_factor"])
-        self.clock = config["clock"]
-        if self.clock not in ("sim", "wall"):
-            raise ValueError(f"~clock must be sim or wall, got {self.clock!r}")
+        self.clock = settings.choice(config["clock"], ("sim", "wall"), "~clock")
         if self.clock == "wall" and self.real_time_factor != 1.0:
             rospy.logwarn("pybullet_bridge: ~clock wall runs at real time; real_time_factor %g ignored",
                           self.real_time_factor)
@@ -107,9 +109,7 @@ class PyBulletBridge:
             self.estimate = LatestMessage("odometry/filtered", Odometry, on_raw=self._on_estimate)
         self.report_schedule = Periodic(1.0 / float(config["report_period"]))
         self.selection = CameraSelection(config["selected_camera"])
-        self.camera_streams = config["camera_streams"]
-        if self.camera_streams not in ("both", "selected"):
-            raise ValueError(f"~camera_streams must be both or selected, got {self.camera_streams!r}")
+        self.camera_streams = settings.choice(config["camera_streams"], ("both", "selected"), "~camera_streams")
         self.sonar_template = Range(radiation_type=Range.ULTRASOUND,
                                     field_of_view=float(config["sonar"]["field_of_view"]),
                                     min_range=self.sim.sonar_range[0], max_range=self.sim.sonar_range[1])
@@ -254,16 +254,10 @@ class PyBulletBridge:
 
     def _publish_truth(self, stamp):
         truth = self.sim.truth()
-        odometry = Odometry()
-        odometry.header.stamp, odometry.header.frame_id = stamp, "world"
-        odometry.child_frame_id = BASE_FRAME
-        pose, twist = odometry.pose.pose, odometry.twist.twist
-        pose.position.x, pose.position.y, pose.position.z = truth.position
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = truth.quaternion
-        # REP: the twist of an Odometry is in child_frame_id
-        twist.linear.x, twist.linear.y, twist.linear.z = truth.rotation.T @ truth.velocity
-        twist.angular.x, twist.angular.y, twist.angular.z = truth.angular_velocity
-        self.truth_pub.publish(odometry)
+        # REP 105: the twist of an Odometry is in child_frame_id
+        self.truth_pub.publish(odometry_msg(stamp, WORLD_FRAME, BASE_FRAME, truth.position, truth.quaternion,
+                                            linear=truth.rotation.T @ truth.velocity,
+                                            angular=truth.angular_velocity))
 
     def _publish_image(self, stamp, camera, selected):
         """The camera's image and camera_info; the image is rendered only when someone wants it."""
@@ -329,11 +323,4 @@ class PyBulletBridge:
 
 
 def main():
-    rospy.init_node("pybullet_bridge")
-    try:
-        bridge = PyBulletBridge()
-    except (MapFileError, CalibrationError, ValueError) as error:
-        rospy.logfatal("pybullet_bridge: %s", error)
-        raise SystemExit(1)
-    bridge.run()
-
+    node.run("pybullet_bridge", PyBulletBridge, PARAMETERS)

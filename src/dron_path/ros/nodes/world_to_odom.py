@@ -6,8 +6,8 @@ instead of the map's start pose: world -> odom moves to that pose (x, y and head
 the floor) and the EKF is put at odom's origin through its set_pose service, the pose's covariance
 with it.  Place the drone before it takes off.
 
-Parameters: ~map (a shipped map's name or a file), ~world_frame (world), ~odom_frame (odom), ~resume
-(a results folder: the drone starts where that mission's last cycle reached, and odom with it).
+Parameters (config/nodes.yaml): ~map (a shipped map's name or a file), ~world_frame, ~odom_frame,
+~resume (a results folder: the drone starts where that mission's last cycle reached, and odom with it).
 """
 import numpy as np
 import rospy
@@ -15,20 +15,23 @@ import tf2_ros
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, TransformStamped
 from scipy.spatial.transform import Rotation
 
+from dron_path import settings
 from dron_path.localization.measurements import rotate_covariance
 from dron_path.mission.log import start_map
 from dron_path.poses import quaternion_from_yaw
+from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame, pose_of
-from dron_path.ros.params import private_params
 from dron_path.srv import SetPose
-from dron_path.world.maps import MapFileError
 
+PARAMETERS = settings.Parameters("world_to_odom")
 SET_POSE_TIMEOUT = 5.0  # [s] for the EKF's set_pose service
 
 
 class WorldToOdom:
-    def __init__(self, start, world_frame, odom_frame):
-        self.world_frame, self.odom_frame = world_frame, odom_frame
+    def __init__(self, config):
+        start = start_map(config["map"], config["resume"]).start_pose  # MissionRecordError names the record
+        world_frame, self.odom_frame = config["world_frame"], config["odom_frame"]
+        self.world_frame = world_frame
         self.broadcaster = tf2_ros.StaticTransformBroadcaster()
         self.in_world = PoseInFrame(world_frame)
         self.set_pose = rospy.ServiceProxy("set_pose", SetPose)
@@ -71,12 +74,4 @@ class WorldToOdom:
 
 
 def main():
-    rospy.init_node("world_to_odom")
-    try:
-        params, _ = private_params(("map", "world_frame", "odom_frame", "resume"))
-        start = start_map(params.get("map", "square"), params.get("resume", "")).start_pose
-    except (MapFileError, ValueError) as error:  # MissionRecordError too  # settings.ConfigError too
-        rospy.logfatal("world_to_odom: %s", error)
-        raise SystemExit(1)
-    WorldToOdom(start, params.get("world_frame", "world"), params.get("odom_frame", "odom"))
-    rospy.spin()
+    node.run("world_to_odom", WorldToOdom, PARAMETERS)

@@ -2,7 +2,7 @@
 
 Parameters: ~frame_id (odom), ~child_frame_id (ardrone_base_link), ~noise/{velocity, altitude,
 attitude, yaw} (standard deviations behind the published covariances; config/odometry.yaml), ~map
-(default square), ~world_frame (world).  On a map with obstacles z is altd plus the height of what
+and ~world_frame (config/nodes.yaml).  On a map with obstacles z is altd plus the height of what
 is under the estimate (odometry/filtered, brought into ~world_frame): over a table the sonar reads
 its top, and the drone has not come down.
 A navdata message with NaN, values no AR.Drone reports, an old stamp or one from the future is
@@ -15,24 +15,25 @@ from dron_path import settings
 from dron_path.localization.dead_reckoning import DeadReckoning, DeadReckoningNoise
 from dron_path.msg import Navdata
 from dron_path.poses import quaternion_from_rpy
+from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
-from dron_path.ros.params import private_params
+from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import load_map
+
+PARAMETERS = settings.Parameters("simulador_odometry", files=[("odometry.yaml", None)])
 
 
 class SimuladorOdometry:
-    def __init__(self):
-        # config/odometry.yaml read strictly over the package's file (plain rosrun runs on it)
-        params, config = private_params(("map", "world_frame"), "odometry.yaml", tuple(settings.defaults("odometry.yaml")))
+    def __init__(self, config):
         self.frame_id, self.child_frame_id = config["frame_id"], config["child_frame_id"]
         self.dead_reckoning = DeadReckoning(DeadReckoningNoise(**config["noise"]))
         self.publisher = Publisher("ardrone/odometry", Odometry, synchronous=True)
-        room = load_map(params.get("map", "square"))
+        room = load_map(config["map"])
         self.surfaces = room.surfaces if room.obstacles else None
         self.below = 0.0  # [m] what is under the estimate: a table's top, else the floor
         if self.surfaces is not None:  # only then is the estimate needed
-            self.in_world = PoseInFrame(params.get("world_frame", "world"))
+            self.in_world = PoseInFrame(config["world_frame"])
             rospy.Subscriber("odometry/filtered", Odometry, self._on_estimate, queue_size=1)
         rospy.Subscriber("ardrone/navdata", Navdata, self.on_navdata, queue_size=50)
 
@@ -52,25 +53,12 @@ class SimuladorOdometry:
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"simulador_odometry: dropped: {error}")
             return
-        odometry = Odometry()
-        odometry.header.stamp, odometry.header.frame_id = navdata.header.stamp, self.frame_id
-        odometry.child_frame_id = self.child_frame_id
-        pose, twist = odometry.pose.pose, odometry.twist.twist
-        pose.position.x, pose.position.y, pose.position.z = estimate.position
-        q = pose.orientation
-        q.x, q.y, q.z, q.w = quaternion_from_rpy(*estimate.rpy)
-        twist.linear.x, twist.linear.y, twist.linear.z = estimate.velocity
-        odometry.pose.covariance = estimate.pose_covariance.ravel().tolist()
-        odometry.twist.covariance = estimate.twist_covariance.ravel().tolist()
-        self.publisher.publish(odometry)
+        self.publisher.publish(odometry_msg(navdata.header.stamp, self.frame_id, self.child_frame_id,
+                                            estimate.position, quaternion_from_rpy(*estimate.rpy),
+                                            linear=estimate.velocity, angular=(0.0, 0.0, 0.0),
+                                            pose_covariance=estimate.pose_covariance,
+                                            twist_covariance=estimate.twist_covariance))
 
 
 def main():
-    rospy.init_node("simulador_odometry")
-    try:
-        SimuladorOdometry()
-    except (TypeError, ValueError, MapFileError) as error:
-        rospy.logfatal("simulador_odometry: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
-
+    node.run("simulador_odometry", SimuladorOdometry, PARAMETERS)

@@ -8,14 +8,14 @@ _remove_gravitational_acceleration, gravitational_acceleration, and three of our
 max_future_stamp, max_stamp_lag [s]; initialpose: listen to rviz's /initialpose, default true),
 process_noise_covariance and initial_estimate_covariance (225 values, or 15 diagonal values under
 *_diagonal), initial_state (15 values; any other length is ignored with a warning, as
-robot_localization does).  Publishes odometry/filtered (pose in world_frame, twist in
+robot_localization does); their defaults are robot_localization's, in config/robot_localization.yaml
+(dron_path.localization.parameters reads them).  Publishes odometry/filtered (pose in world_frame, twist in
 base_link_frame) and TF world_frame -> base_link_frame (or map -> odom when world_frame is map),
 and diagnostics on /diagnostics.  Measurements in other frames are brought in through tf2.
 Placed like robot_localization by the ``set_pose`` topic (PoseWithCovarianceStamped) and service
 (dron_path/SetPose, robot_localization/SetPose's fields), and by rviz's ``/initialpose``: a pose in
 any frame tf2 can bring into world_frame; a zero stamp means now.
 """
-import re
 import threading
 from dataclasses import replace
 
@@ -28,6 +28,7 @@ from nav_msgs.msg import Odometry
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
+from dron_path.localization import parameters
 from dron_path.localization.ekf import STATE_SIZE, Ekf
 from dron_path.localization.measurements import (
     IDENTITY,
@@ -42,96 +43,66 @@ from dron_path.localization.measurements import (
 )
 from dron_path.localization.pipeline import LocalizationFilter
 from dron_path.poses import quaternion_from_rpy
+from dron_path.ros import node
+from dron_path.ros.conversions import lookup_transform
+from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
-from dron_path.settings import ConfigError
 from dron_path.srv import SetPose, SetPoseResponse
 
 KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
-# robot_localization's defaults, StateMembers order
-DEFAULT_PROCESS_NOISE = [0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015]
-DEFAULT_INITIAL_COVARIANCE = [1e-9] * STATE_SIZE
 
 
-# robot_localization's parameters this node reads: the filter's, and each sensor's (odomN, poseN,
-# twistN, imuN and their suffixes).  robot_localization ignores any other name; here a misspelt one
-# (odom0_confg) is refused by name instead of silently leaving a sensor unfused.
-FILTER_PARAMETERS = {"frequency", "sensor_timeout", "two_d_mode", "map_frame", "odom_frame", "base_link_frame",
-                     "world_frame", "publish_tf", "gravitational_acceleration", "initial_state",
-                     "process_noise_covariance", "process_noise_covariance_diagonal", "initial_estimate_covariance",
-                     "initial_estimate_covariance_diagonal", "max_future_stamp", "max_stamp_lag", "initialpose"}
-SENSOR_PARAMETER = re.compile(r"(odom|pose|twist|imu)[0-9]+(_config|_differential|_relative|_queue_size|"
-                              r"_pose_rejection_threshold|_twist_rejection_threshold|"
-                              r"_remove_gravitational_acceleration)?")
-
-
-def refuse_unknown(given):
-    """settings.ConfigError naming every private parameter robot_localization's EKF does not have."""
-    unknown = sorted(key for key in given if key not in FILTER_PARAMETERS and not SENSOR_PARAMETER.fullmatch(key))
-    if unknown:
-        raise ConfigError(f"unknown parameter(s) {', '.join('~' + key for key in unknown)} (robot_localization's "
-                          "ekf_localization_node has none of these names)")
-
-
-def matrix_param(name, default_diagonal):
+def matrix(config, name):
     """A 15x15 parameter given in full (225 values) or as ``<name>_diagonal`` (15 values)."""
-    if rospy.has_param(f"~{name}"):
-        return covariance_matrix(rospy.get_param(f"~{name}"), STATE_SIZE)
-    return covariance_matrix(rospy.get_param(f"~{name}_diagonal", default_diagonal), STATE_SIZE)
+    full = config[name]
+    return covariance_matrix(full if full is not None else config[f"{name}_diagonal"], STATE_SIZE)
 
 
 class Sensor:
     """One configured input: its topic, kind, update mask and options."""
 
-    def __init__(self, kind, index):
-        self.name = f"{kind}{index}"
-        self.kind = kind
-        self.topic = rospy.get_param(f"~{self.name}")
-        self.mask = parse_config(rospy.get_param(f"~{self.name}_config", [False] * STATE_SIZE))
-        self.differential = bool(rospy.get_param(f"~{self.name}_differential", False))
-        self.relative = bool(rospy.get_param(f"~{self.name}_relative", False))
-        self.queue_size = int(rospy.get_param(f"~{self.name}_queue_size", 1))
-        self.remove_gravity = bool(rospy.get_param(f"~{self.name}_remove_gravitational_acceleration", False))
-        inf = float("inf")
-        self.pose_rejection = float(rospy.get_param(f"~{self.name}_pose_rejection_threshold", inf))
-        self.twist_rejection = float(rospy.get_param(f"~{self.name}_twist_rejection_threshold", inf))
+    def __init__(self, given):
+        options = given.options
+        self.name, self.kind, self.topic = given.name, given.kind, given.topic
+        self.mask = parse_config(options["_config"])
+        self.differential = options["_differential"]
+        self.relative = options["_relative"]
+        self.queue_size = options["_queue_size"]
+        self.remove_gravity = options["_remove_gravitational_acceleration"]
+        self.pose_rejection = options["_pose_rejection_threshold"]
+        self.twist_rejection = options["_twist_rejection_threshold"]
         self.first_pose = None      # for _relative
         self.previous_pose = None   # for _differential
 
 
 class EkfLocalization:
     def __init__(self):
-        refuse_unknown(rospy.get_param("~", {}))
-        self.frequency = float(rospy.get_param("~frequency", 30.0))
-        self.map_frame = rospy.get_param("~map_frame", "map")
-        self.odom_frame = rospy.get_param("~odom_frame", "odom")
-        self.base_frame = rospy.get_param("~base_link_frame", "base_link")
-        self.world_frame = rospy.get_param("~world_frame", self.odom_frame)
-        self.publish_tf = bool(rospy.get_param("~publish_tf", True))
-        self.gravity = float(rospy.get_param("~gravitational_acceleration", 9.80665))
-        initial_state = np.asarray(rospy.get_param("~initial_state", [0.0] * STATE_SIZE), dtype=float)
+        # robot_localization's names over its defaults (config/robot_localization.yaml), strictly
+        config, inputs = parameters.read(rospy.get_param("~", {}))
+        self.frequency = config["frequency"]
+        self.map_frame, self.odom_frame = config["map_frame"], config["odom_frame"]
+        self.base_frame = config["base_link_frame"]
+        self.world_frame = config["world_frame"] if config["world_frame"] is not None else self.odom_frame
+        self.publish_tf = config["publish_tf"]
+        self.gravity = config["gravitational_acceleration"]
+        initial_state = np.asarray(config["initial_state"], dtype=float)
         if initial_state.shape != (STATE_SIZE,):
             rospy.logwarn("ekf_localization: initial_state must have 15 values, got %d; no initial state is "
                           "applied", initial_state.size)
             initial_state = np.zeros(STATE_SIZE)
-        ekf = Ekf(matrix_param("process_noise_covariance", DEFAULT_PROCESS_NOISE),
-                  matrix_param("initial_estimate_covariance", DEFAULT_INITIAL_COVARIANCE), initial_state)
-        self.filter = LocalizationFilter(ekf, float(rospy.get_param("~sensor_timeout", 1.0 / self.frequency)),
-                                         bool(rospy.get_param("~two_d_mode", False)),
-                                         float(rospy.get_param("~max_future_stamp", 0.25)),
-                                         float(rospy.get_param("~max_stamp_lag", 1.0)))
+        ekf = Ekf(matrix(config, "process_noise_covariance"), matrix(config, "initial_estimate_covariance"),
+                  initial_state)
+        sensor_timeout = config["sensor_timeout"]
+        self.filter = LocalizationFilter(ekf, 1.0 / self.frequency if sensor_timeout is None else sensor_timeout,
+                                         config["two_d_mode"], config["max_future_stamp"], config["max_stamp_lag"])
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
         self.odometry_pub = Publisher("odometry/filtered", Odometry, synchronous=True)
         self.diagnostics_pub = Publisher("/diagnostics", DiagnosticArray, queue_size=1)
-        self.sensors = []
-        for kind, message_type in KINDS.items():
-            index = 0
-            while rospy.has_param(f"~{kind}{index}"):
-                sensor = Sensor(kind, index)
-                rospy.Subscriber(sensor.topic, message_type, self._callback(sensor), queue_size=sensor.queue_size)
-                self.sensors.append(sensor)
-                index += 1
+        self.sensors = [Sensor(given) for given in inputs]
+        for sensor in self.sensors:
+            rospy.Subscriber(sensor.topic, KINDS[sensor.kind], self._callback(sensor), queue_size=sensor.queue_size)
         if not self.sensors:
             rospy.logwarn("ekf_localization: no sensors configured (odom0, imu0, pose0, twist0, ...)")
         rospy.loginfo("ekf_localization: %s at %g Hz in %s -> %s", ", ".join(f"{s.name} {s.topic}" for s in self.sensors),
@@ -139,7 +110,7 @@ class EkfLocalization:
         self.last_published = -float("inf")
         self.lock = threading.Lock()  # the filter, between the sensors' threads, set_pose and the cycle
         rospy.Subscriber("set_pose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
-        if rospy.get_param("~initialpose", True):  # false where world_to_odom moves odom to it instead
+        if config["initialpose"]:  # false where world_to_odom moves odom to it instead
             rospy.Subscriber("/initialpose", PoseWithCovarianceStamped, self.on_set_pose, queue_size=1)
         rospy.Service("set_pose", SetPose, self._set_pose_service)
         rospy.Timer(rospy.Duration(1.0 / self.frequency), self.cycle)
@@ -150,7 +121,7 @@ class EkfLocalization:
         """(R, t) of ``source_frame`` in ``target_frame``, identity when they are the same."""
         if source_frame in ("", target_frame):
             return IDENTITY, np.zeros(3)
-        transform = self.tf_buffer.lookup_transform(target_frame, source_frame, stamp, rospy.Duration(0.1)).transform
+        transform = lookup_transform(self.tf_buffer, target_frame, source_frame, stamp).transform
         q, t = transform.rotation, transform.translation
         return Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(), np.array([t.x, t.y, t.z])
 
@@ -272,17 +243,9 @@ class EkfLocalization:
             self.last_published = ekf.last_time
             x, covariance = ekf.state.copy(), ekf.covariance.copy()
         stamp = rospy.Time.from_sec(self.last_published)
-        odometry = Odometry()
-        odometry.header.stamp, odometry.header.frame_id = stamp, self.world_frame
-        odometry.child_frame_id = self.base_frame
-        pose, twist = odometry.pose.pose, odometry.twist.twist
-        pose.position.x, pose.position.y, pose.position.z = x[0:3]
-        q = quaternion_from_rpy(*x[3:6])
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = q
-        twist.linear.x, twist.linear.y, twist.linear.z = x[6:9]
-        twist.angular.x, twist.angular.y, twist.angular.z = x[9:12]
-        odometry.pose.covariance = covariance[0:6, 0:6].ravel().tolist()
-        odometry.twist.covariance = covariance[6:12, 6:12].ravel().tolist()
+        odometry = odometry_msg(stamp, self.world_frame, self.base_frame, x[0:3], quaternion_from_rpy(*x[3:6]),
+                                linear=x[6:9], angular=x[9:12], pose_covariance=covariance[0:6, 0:6],
+                                twist_covariance=covariance[6:12, 6:12])
         self.odometry_pub.publish(odometry)
         if self.publish_tf:
             self._publish_tf(odometry)
@@ -322,11 +285,4 @@ class EkfLocalization:
 
 
 def main():
-    rospy.init_node("ekf_localization")
-    try:
-        EkfLocalization()
-    except (ValueError, KeyError) as error:
-        rospy.logfatal("ekf_localization: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
-
+    node.run("ekf_localization", EkfLocalization)

@@ -22,26 +22,26 @@ from dron_path.coverage.coverage import Coverage, PoseInObstacle
 from dron_path.coverage.display import seen_colours, wall_faces, wall_outline
 from dron_path.coverage.sonar import sonar_cone_mesh
 from dron_path.poses import require_inside
-from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_of, pose_stamped
-from dron_path.ros.params import private_params
+from dron_path.ros import node
+from dron_path.ros.conversions import PoseInFrame, pose_of
+from dron_path.ros.messages import pose_msg, pose_stamped
 from dron_path.ros.publisher import Publisher
 from dron_path.srv import CheckPose, CheckPoseResponse, RecommendPose, RecommendPoseResponse, SetSeen, SetSeenResponse
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import load_map
 
 CLOUD_FIELDS = [PointField(name, offset, PointField.FLOAT32, 1) for name, offset in
                 (("x", 0), ("y", 4), ("z", 8), ("rgb", 12))]
 
 
-OWN = ("map", "frame_id", "cone_rate")  # the node's parameters besides config/coverage.yaml's sections
+# every section of config/coverage.yaml (the map node reads its sonar and recommend sections; a
+# user's coverage file, loaded whole, is taken as it is)
+PARAMETERS = settings.Parameters("points_acomulador", files=[("coverage.yaml", None)])
 
 
 class PointsAcomulador:
-    def __init__(self):
-        # config/coverage.yaml read strictly over the package's file (the launch loads all of it; the
-        # map node reads its sonar and recommend sections); plain rosrun runs on its defaults
-        params, config = private_params(OWN, "coverage.yaml", tuple(settings.defaults("coverage.yaml")))
-        self.frame_id = params.get("frame_id", "world")
-        coverage_map = load_map(params.get("map", "square"))
+    def __init__(self, config):
+        self.frame_id = config["frame_id"]
+        coverage_map = load_map(config["map"])
         self.coverage = Coverage.from_config(coverage_map, config)
         self.checked = []
         self.cloud_pub = Publisher("~cloud", PointCloud2, queue_size=1, latch=True)
@@ -53,7 +53,7 @@ class PointsAcomulador:
         rospy.Service("~set_seen", SetSeen, self.set_seen)
         self.in_frame = PoseInFrame(self.frame_id)
         self.cone_pub = Publisher("~drone_cone", Marker, queue_size=1)
-        self.cone_period = 1.0 / float(params.get("cone_rate", 5.0))
+        self.cone_period = 1.0 / config["cone_rate"]
         self.last_cone = -float("inf")
         rospy.Subscriber("odometry/filtered", Odometry, self.on_odometry, queue_size=1)
         rospy.loginfo("points_acomulador: map %s, %d points, frame %s", coverage_map.name, len(coverage_map),
@@ -168,11 +168,4 @@ class PointsAcomulador:
 
 
 def main():
-    rospy.init_node("points_acomulador")
-    try:
-        PointsAcomulador()
-    except (MapFileError, ValueError) as error:  # settings.ConfigError too
-        rospy.logfatal("points_acomulador: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
-
+    node.run("points_acomulador", PointsAcomulador, PARAMETERS)

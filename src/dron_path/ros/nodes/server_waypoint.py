@@ -7,7 +7,7 @@ odometry/filtered (nav_msgs/Odometry; twist in the child frame, REP 105) and dri
 Parameters (config/pid.yaml): ~pid, ~tolerances, ~velocity_stage, ~rate, ~command_period,
 ~time_limit, ~odometry_timeout, ~auto_takeoff, ~takeoff_timeout, read strictly over the file; ~ardrone
 (config/ardrone.yaml: the drone's limits and drag); ~map (its bounds limit the
-goals), ~frame_id (default world).
+goals) and ~frame_id (config/nodes.yaml).
 Outcomes (dron_path.control.outcome.GoalOutcome; the status text starts with the code, then the
 reason; dron_path.ros.waypoint maps them to actionlib's state and the result's error_code):
 succeeded (SUCCESSFUL); invalid_goal (INVALID_GOAL: empty, NaN, non-unit quaternion, unknown frame,
@@ -32,14 +32,15 @@ from dron_path.control.flight_phases import FlightTolerances, Phase, VelocitySta
 from dron_path.control.outcome import GoalOutcome
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryFeedback
 from dron_path.poses import require_inside
-from dron_path.ros.conversions import PoseInFrame, pose_of, transform_msg
+from dron_path.ros import node
+from dron_path.ros.conversions import PoseInFrame, pose_of
 from dron_path.ros.latest_message import LatestMessage
+from dron_path.ros.messages import transform_msg
 from dron_path.ros.navdata_state import NavdataState
-from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import end_goal
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import load_map
 
 
 class DroneController:
@@ -90,7 +91,8 @@ class DroneController:
             self.command_pub.publish(twist)
 
 
-OWN = ("map", "frame_id", "ardrone")  # the node's parameters besides config/pid.yaml's keys
+# config/pid.yaml's keys, ~ardrone (config/ardrone.yaml: the drone's limits and drag, shared with the bridge)
+PARAMETERS = settings.Parameters("server_waypoint", files=[("pid.yaml", None)], nested=[("ardrone", "ardrone.yaml")])
 
 
 class InvalidGoal(ValueError):
@@ -98,16 +100,13 @@ class InvalidGoal(ValueError):
 
 
 class ServerWaypoint:
-    def __init__(self):
-        # config/pid.yaml's keys read strictly over the package's file (plain rosrun flies its defaults),
-        # ~ardrone over config/ardrone.yaml (the drone's limits and drag, shared with the bridge)
-        params, config = private_params(OWN, "pid.yaml", tuple(settings.defaults("pid.yaml")))
-        self.frame_id = params.get("frame_id", "world")
-        room = load_map(params.get("map", "square"))
+    def __init__(self, config):
+        self.frame_id = config["frame_id"]
+        room = load_map(config["map"])
         self.bounds, self.surfaces = room.bounds, room.surfaces
         self.gains = gains_from_config(config["pid"])
         self.tolerances = FlightTolerances.from_dict(config["tolerances"])
-        self.stage = VelocityStage.from_dict(config["velocity_stage"], params.get("ardrone"))
+        self.stage = VelocityStage.from_dict(config["velocity_stage"], config["ardrone"])
         self.rate = config["rate"]
         self.time_limit = config["time_limit"]
         self.odometry_timeout = config["odometry_timeout"]
@@ -242,11 +241,4 @@ class ServerWaypoint:
 
 
 def main():
-    rospy.init_node("server_waypoint")
-    try:
-        ServerWaypoint()
-    except (MapFileError, ValueError, KeyError) as error:
-        rospy.logfatal("server_waypoint: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
-
+    node.run("server_waypoint", ServerWaypoint, PARAMETERS)

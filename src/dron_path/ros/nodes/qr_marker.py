@@ -24,10 +24,12 @@ from std_msgs.msg import String
 
 from dron_path import settings
 from dron_path.localization.landmarks import MapCodes, attitude_from_code, base_position, position_variance
+from dron_path.ros import node
+from dron_path.ros.conversions import lookup_transform
 from dron_path.ros.latest_message import LatestMessage
-from dron_path.ros.params import private_params
+from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import load_map
 from dron_path.world.qr_markers import parse_payload
 
 
@@ -35,17 +37,16 @@ def rotation_of(q):
     return Rotation.from_quat([q.x, q.y, q.z, q.w])
 
 
+PARAMETERS = settings.Parameters("qr_marker", files=[("qr_marker.yaml", None)])
+
+
 class QrMarker:
-    def __init__(self):
-        # config/qr_marker.yaml read strictly over the package's file (plain rosrun runs on it)
-        params, config = private_params(("map",), "qr_marker.yaml", tuple(settings.defaults("qr_marker.yaml")))
-        floor = load_map(params.get("map", "square"))
+    def __init__(self, config):
+        floor = load_map(config["map"])
         self.codes = MapCodes([marker.position for marker in floor.qr_markers], config["payload_tolerance"], floor.name)
         self.world_frame, self.odom_frame = config["world_frame"], config["odom_frame"]
         self.base_frame = config["base_frame"]
-        self.attitude_source = config["attitude_source"]
-        if self.attitude_source not in ("imu", "code"):
-            raise ValueError(f"~attitude_source must be imu or code, got {self.attitude_source!r}")
+        self.attitude_source = settings.choice(config["attitude_source"], ("imu", "code"), "~attitude_source")
         self.sigma_at_1m = config["sigma_at_1m"]
         self.max_message_age = config["max_message_age"]
         self.tf_buffer = tf2_ros.Buffer()
@@ -87,7 +88,7 @@ class QrMarker:
         self._fix(stamped, payload)
 
     def _lookup(self, target, source, stamp):
-        transform = self.tf_buffer.lookup_transform(target, source, stamp, rospy.Duration(0.1)).transform
+        transform = lookup_transform(self.tf_buffer, target, source, stamp).transform
         t = transform.translation
         return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
 
@@ -112,25 +113,12 @@ class QrMarker:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
         base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
-        odometry = Odometry()
-        odometry.header.stamp, odometry.header.frame_id = stamped.header.stamp, self.world_frame
-        odometry.child_frame_id = self.base_frame
-        pose = odometry.pose.pose
-        pose.position.x, pose.position.y, pose.position.z = base
-        q = pose.orientation
-        q.x, q.y, q.z, q.w = Rotation.from_matrix(attitude).as_quat()
         variance = position_variance(float(np.linalg.norm(t_co)), self.sigma_at_1m)
-        odometry.pose.covariance = np.diag([variance] * 3 + [0.01] * 3).ravel().tolist()
-        odometry.twist.covariance = np.diag([1e6] * 6).ravel().tolist()
-        self.publisher.publish(odometry)
+        self.publisher.publish(odometry_msg(stamped.header.stamp, self.world_frame, self.base_frame, base,
+                                            Rotation.from_matrix(attitude).as_quat(),
+                                            pose_covariance=np.diag([variance] * 3 + [0.01] * 3),
+                                            twist_covariance=np.diag([1e6] * 6)))
 
 
 def main():
-    rospy.init_node("qr_marker")
-    try:
-        QrMarker()
-    except (MapFileError, ValueError) as error:
-        rospy.logfatal("qr_marker: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
-
+    node.run("qr_marker", QrMarker, PARAMETERS)

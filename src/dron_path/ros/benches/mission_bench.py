@@ -13,10 +13,6 @@ side.
 
 import argparse
 import csv
-import os
-import signal
-import socket
-import subprocess
 import sys
 import tempfile
 import time
@@ -29,52 +25,8 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 
 from dron_path.ros.latest_message import LatestMessage, header_stamp
-
-TICKS = os.sysconf("SC_CLK_TCK")
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
-def process_tree(pid):
-    """``pid`` and every process below it."""
-    tree, todo = [], [pid]
-    while todo:
-        current = todo.pop()
-        tree.append(current)
-        for children in Path(f"/proc/{current}/task").glob("*/children"):
-            try:
-                todo += [int(child) for child in children.read_text().split()]
-            except OSError:
-                pass
-    return tree
-
-
-def cpu_seconds(pid):
-    """User + system CPU seconds of ``pid`` so far (None once it is gone)."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except OSError:
-        return None
-    return (int(fields[11]) + int(fields[12])) / TICKS  # utime, stime (fields 14 and 15)
-
-
-def process_name(pid):
-    """A ROS node's name (its __name:= argument), or the program's."""
-    try:
-        argv = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace").split("\0")
-    except OSError:
-        return None
-    for argument in argv:
-        if argument.startswith("__name:="):
-            return argument[len("__name:="):]
-    for program in ("rosmaster", "roslaunch"):
-        if any(Path(argument).name == program for argument in argv[:2]):
-            return program
-    return Path(argv[0]).name if argv and argv[0] else None
+from dron_path.ros.launching import cpu_seconds, free_port, port_open, process_name, process_tree, start_launch, stop_launch
+from dron_path.world.maps import default_map
 
 
 class ClockSpan:
@@ -138,36 +90,6 @@ class FixLag:
         return f"{len(self.lags)} fixes, late by {median:.3f} s median, {p95:.3f} s 95 %, {worst:.3f} s max"
 
 
-def start_launch(port, arguments, log):
-    """roslaunch dron_path mission.launch ``arguments`` on its own master at ``port`` (loopback), its
-    output copied to ``log``; this process's ROS environment points at that master too.
-    Returns (launch, the copier); stop them with ``stop_launch``."""
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
-    launch = subprocess.Popen(["roslaunch", "-p", str(port), "dron_path", "mission.launch", *arguments], env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    os.environ["ROS_MASTER_URI"], os.environ["ROS_IP"] = env["ROS_MASTER_URI"], env["ROS_IP"]
-    return launch, subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
-
-
-def stop_launch(launch, copier):
-    """Ctrl-C the launch if it still runs (SIGKILL to its process group after 30 s), then SIGKILL
-    whatever it started that outlived it (a master left behind by a launch that died starting),
-    then its copier."""
-    started = process_tree(launch.pid)[1:]
-    if launch.poll() is None:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(30)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
-    for pid in started:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    copier.wait(10)
-
-
 def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     """Fly one mission; returns (rows: name, cpu_s, cpu_per_sim_s; sim seconds; wall seconds; ended)."""
     port = free_port()
@@ -180,7 +102,7 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     cpu, names, clock, drops, lag = {}, {}, None, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
-            if clock is None and _master_up(port):
+            if clock is None and port_open(port):
                 rospy.init_node("mission_bench", anonymous=True, disable_signals=True)
                 clock, drops, lag = ClockSpan(), EkfDrops(), FixLag()
             for pid in process_tree(launch.pid):
@@ -207,11 +129,6 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
             "no fixes" if lag is None else lag.summary())
 
 
-def _master_up(port):
-    with socket.socket() as probe:
-        return probe.connect_ex(("127.0.0.1", port)) == 0
-
-
 def write_csv(path, rows, sim, wall, running, method, map_name, target):
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as stream:
@@ -229,7 +146,7 @@ def write_csv(path, rows, sim, wall, running, method, map_name, target):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--method", default="setcover")
-    parser.add_argument("--map", default="square")
+    parser.add_argument("--map", default=default_map())
     parser.add_argument("--target", type=float, default=0.15)
     parser.add_argument("--record", action="store_true", help="record the mission's bag too")
     parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")

@@ -31,15 +31,8 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import SetBool
 
 from dron_path.mission.log import MissionRecordError, read_record
-from dron_path.ros.mission_bench import (
-    ClockSpan,
-    _master_up,
-    free_port,
-    process_name,
-    process_tree,
-    start_launch,
-    stop_launch,
-)
+from dron_path.ros.benches.mission_bench import ClockSpan
+from dron_path.ros.launching import free_port, port_open, process_name, process_tree, start_launch, stop_launch
 from dron_path.srv import SetBattery
 
 # the node killed in each case ("none": the mission without a fault, the reference)
@@ -176,7 +169,7 @@ def _fly(extra_args, results, kill, at, timeout, record):
     clock, killed_at, injector = None, None, None
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
-            if clock is None and _master_up(port):
+            if clock is None and port_open(port):
                 rospy.init_node("fault_bench", anonymous=True, disable_signals=True)
                 clock = ClockSpan()
                 injector = Injector() if kill in INJECTED else None

@@ -1,11 +1,10 @@
 """optimizer (§3.7, §4.3): each cycle plans the next pose, flies there, marks what the sonar saw.
 
-Parameters: ~map, ~method (default Powell; any scipy method or greedy / setcover), ~target
-(coverage fraction to stop at) and ~max_cycles (defaults: config/coverage.yaml's optimizer
-section), ~frame_id (world), ~results_dir (if set, the mission's cycles.csv, summary.csv and
+Parameters: ~map, ~frame_id, ~results_dir (if set, the mission's cycles.csv, summary.csv and
 coverage.png are written there), ~resume (a results folder: the mission goes on from its record),
-~preflight (take off only once /preflight/passed is true: a real drone),
-and config/coverage.yaml's sections (sonar, optimizer, recommend, candidates, setcover,
+~preflight (take off only once /preflight/passed is true: a real drone), in config/nodes.yaml;
+~optimizer/method (any scipy method or greedy / setcover), ~optimizer/target (coverage fraction to
+stop at) and ~optimizer/max_cycles, and the rest of config/coverage.yaml's sections (sonar, optimizer, recommend, candidates, setcover,
 flight_margin, mission: the goal, take-off and landing timeouts [s of ROS time], the fault
 timeouts [s of wall time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
 odometry/filtered (the estimate the map is marked from), ground_truth/state (logged when present),
@@ -32,6 +31,7 @@ from std_msgs.msg import Bool, ColorRGBA, Empty
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
 
+from dron_path import settings
 from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
@@ -39,32 +39,33 @@ from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.mission.log import read_record
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.resources import source_commit
-from dron_path.ros.conversions import PoseInFrame, pose_msg, pose_stamped, transform_msg
+from dron_path.ros import node
+from dron_path.ros.conversions import PoseInFrame
+from dron_path.ros.messages import pose_msg, pose_stamped, transform_msg
 from dron_path.ros.mission_watch import SERVER_SILENCE, MissionWatch
 from dron_path.ros.navdata_state import NavdataState
-from dron_path.ros.params import private_params
 from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
-OWN = ("map", "method", "target", "max_cycles", "frame_id", "results_dir", "resume", "preflight")
+PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
 
 
 class Optimizer:
-    def __init__(self):
-        params, config = private_params(OWN, "coverage.yaml", SECTIONS)
-        self.map = load_map(params.get("map", "square"))
-        self.method_name = params.get("method", "Powell")
-        self.target = float(params.get("target", config["optimizer"]["target"]))
-        self.max_cycles = int(params.get("max_cycles", config["optimizer"]["max_cycles"]))
-        self.frame_id = params.get("frame_id", "world")
+    def __init__(self, params):
+        config = {section: params[section] for section in SECTIONS}
+        self.map = load_map(params["map"])
+        self.method_name = config["optimizer"]["method"]
+        self.target = config["optimizer"]["target"]
+        self.max_cycles = config["optimizer"]["max_cycles"]
+        self.frame_id = params["frame_id"]
         timeouts = config["mission"]
         self.goal_timeout, self.takeoff_timeout = timeouts["goal_timeout"], timeouts["takeoff_timeout"]
         self.land_timeout = timeouts["land_timeout"]
-        self.results_dir = params.get("results_dir", "")
+        self.results_dir = params["results_dir"]
         self.in_frame = PoseInFrame(self.frame_id)
         self.odometry = self.truth = None
         self.navdata = None  # the drone's state, listened to only while taking off and landing
@@ -90,8 +91,8 @@ class Optimizer:
         self.log = self.mission.log
         self.log.settings.update(target=self.target, commit=source_commit(),
                                  drone="simulated" if rospy.get_param("/use_sim_time", False) else "real")
-        self.preflight = bool(params.get("preflight", False))
-        self.resume_from = params.get("resume", "")
+        self.preflight = params["preflight"]
+        self.resume_from = params["resume"]
         if self.resume_from:  # MissionRecordError (a ValueError) names the file when it cannot be used
             self.mission.resume(read_record(self.resume_from))
             rospy.loginfo("optimizer: resuming %s: %d cycles, coverage %.1f %%", self.resume_from,
@@ -229,6 +230,16 @@ class Optimizer:
             self.navdata = None
 
     def run(self):
+        """Fly the mission; 0 when it ended, 1 when it failed (logged as FATAL, the drone landed)."""
+        try:
+            self.fly_mission()
+        except MissionError as error:
+            rospy.logfatal("optimizer: %s; ending the mission", error)
+            self.land()
+            return 1
+        return 0
+
+    def fly_mission(self):
         self.client.wait_for_server()
         self.check_pose.wait_for_service()
         self.navdata = NavdataState()
@@ -292,17 +303,4 @@ class Optimizer:
 
 
 def main():
-    rospy.init_node("optimizer")
-    try:
-        optimizer = Optimizer()
-    except (MapFileError, ValueError) as error:  # settings.ConfigError too
-        rospy.logfatal("optimizer: %s", error)
-        raise SystemExit(1)
-    try:
-        optimizer.run()
-    except rospy.ROSInterruptException:
-        return
-    except MissionError as error:
-        rospy.logfatal("optimizer: %s; ending the mission", error)
-        optimizer.land()
-        raise SystemExit(1)
+    node.run("optimizer", Optimizer, PARAMETERS)

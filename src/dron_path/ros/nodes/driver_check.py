@@ -8,7 +8,11 @@ the driver is there it stays (idle) so that its exit does not end the launch.
 import rospkg
 import rospy
 
+from dron_path import settings
+from dron_path.ros import node
+
 DRIVER = "ardrone_autonomy"
+PARAMETERS = settings.Parameters("driver_check")  # none: a parameter given is a typo
 HOW = ("ardrone_autonomy is not installed: the real AR.Drone needs it.  It is not a Debian package; "
        "clone https://github.com/AutonomyLab/ardrone_autonomy into your catkin workspace's src/ and "
        "catkin_make (on ROS Noetic: apt install ros-noetic-ardrone-autonomy).  Without a drone, "
@@ -23,11 +27,13 @@ def driver_path():
         return None
 
 
+class DriverCheck:
+    def __init__(self, _config):
+        path = driver_path()
+        if path is None:
+            raise LookupError(HOW)
+        rospy.loginfo("driver_check: %s found in %s", DRIVER, path)
+
+
 def main():
-    rospy.init_node("driver_check")
-    path = driver_path()
-    if path is None:
-        rospy.logfatal("driver_check: %s", HOW)
-        raise SystemExit(1)
-    rospy.loginfo("driver_check: %s found in %s", DRIVER, path)
-    rospy.spin()
+    node.run("driver_check", DriverCheck, PARAMETERS)

@@ -9,8 +9,8 @@ is a fault).  Publishes ~status (diagnostic_msgs/DiagnosticStatus, latched: leve
 overriding / ERROR once the mission must end; values ``mode`` and ``final``) on each change and
 every second, and ardrone/land when landing.  The geofence is the mission's flight bounds: the map's
 bounds inset by config/coverage.yaml's flight_margin (wall_clearance, min_height).  Service ~reset (std_srvs/Trigger): re-arm after a
-final mode, with the drone landed.  Parameters: config/flight_guard.yaml's keys, ~map
-(its flight bounds are the geofence), ~frame_id (world), ~ardrone (config/ardrone.yaml: control_vz_max).
+final mode, with the drone landed.  Parameters: config/flight_guard.yaml's keys, ~map (its flight
+bounds are the geofence) and ~frame_id (config/nodes.yaml), ~ardrone (config/ardrone.yaml: control_vz_max).
 """
 import threading
 
@@ -25,14 +25,15 @@ from std_srvs.srv import Trigger, TriggerResponse
 from dron_path import settings
 from dron_path.ardrone import DroneState, driver_params
 from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig
-from dron_path.poses import inset_bounds
+from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
 from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.navdata_state import NavdataState
 from dron_path.ros.publisher import Publisher
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import flight_bounds, load_map
 
-OWN = ("map", "frame_id", "ardrone")
+PARAMETERS = settings.Parameters("flight_guard", files=[("flight_guard.yaml", None)],
+                                 nested=[("ardrone", "ardrone.yaml")])
 LAND_REPEAT = 1.0  # [s] a landing request is repeated this often until the drone is landing
 
 
@@ -43,17 +44,13 @@ def position_std(covariance):
 
 
 class FlightGuardNode:
-    def __init__(self):
-        given = dict(rospy.get_param("~", {}))
-        own = {key: given.pop(key) for key in OWN if key in given}
-        config = settings.merged(settings.defaults("flight_guard.yaml"), given, "flight_guard")
-        self.map = load_map(own.get("map", "square"))
-        vz_max = driver_params(own.get("ardrone"))["control_vz_max"] / 1000.0
-        margin = settings.load("coverage.yaml", sections=("flight_margin",))["flight_margin"]
-        self.bounds = inset_bounds(self.map.bounds, margin["wall_clearance"], margin["min_height"])
-        self.guard = FlightGuard(GuardConfig.from_dict({k: v for k, v in config.items() if k != "rate"}),
-                                 self.bounds, vz_max)
-        self.in_frame = PoseInFrame(own.get("frame_id", "world"))
+    def __init__(self, config):
+        self.map = load_map(config["map"])
+        vz_max = driver_params(config["ardrone"])["control_vz_max"] / 1000.0
+        self.bounds = flight_bounds(self.map)
+        guard_keys = set(settings.defaults("flight_guard.yaml")) - {"rate"}
+        self.guard = FlightGuard(GuardConfig.from_dict({k: config[k] for k in guard_keys}), self.bounds, vz_max)
+        self.in_frame = PoseInFrame(config["frame_id"])
         self.lock = threading.Lock()
         self.name = rospy.get_name()
         self.odometry = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read at the guard's rate
@@ -151,10 +148,4 @@ class FlightGuardNode:
 
 
 def main():
-    rospy.init_node("flight_guard")
-    try:
-        FlightGuardNode()
-    except (MapFileError, ValueError) as error:  # settings.ConfigError too
-        rospy.logfatal("flight_guard: %s", error)
-        raise SystemExit(1)
-    rospy.spin()
+    node.run("flight_guard", FlightGuardNode, PARAMETERS)
