@@ -86,10 +86,13 @@ unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
 	$(ROS) python -m pytest test -q --junitxml=$(TEST_OUT)/pytest.xml
 
-# The unit tier alone, in a random order (its seed printed: --random-order-seed=<seed> repeats it):
-# every test passes alone and in any order.
+# The unit tier alone, its modules and the tests in each shuffled (make check SEED=<n> repeats the
+# order printed): every test passes alone and in any order.
+SEED ?= $(shell echo $$RANDOM)
 check: $(STAMPS)/build
-	$(ROS) python -m pytest test -q -m "not system" --random-order -p no:cacheprovider
+	@echo "make check: the unit tier in random order, seed $(SEED) (make check SEED=$(SEED) repeats it)"
+	$(ROS) python -m pytest test -q -m "not system" --random-order-bucket=module --random-order-seed=$(SEED) \
+	  -p no:cacheprovider
 
 # Every .test file runs, whatever the one before it did; the failing ones are named at the end.
 rostest: $(STAMPS)/build

@@ -125,13 +125,14 @@ class PoseOptimization(CycleLoop):
     """Runs §4.3's loop for one scipy ``method`` over a Coverage.
 
     maxiter: the method's iteration cap (thesis 4000); margin: a cycle gaining less than this fraction
-    of the map counts as stalled and makes the next cycle start from recommend_pose (both default
-    to config/coverage.yaml's optimizer section).
+    of the map counts as stalled and makes the next cycle start from recommend_pose (method, maxiter
+    and margin default to config/coverage.yaml's optimizer section).
     """
 
-    def __init__(self, coverage, method="Powell", maxiter=None, margin=None, start_poses=None):
+    def __init__(self, coverage, method=None, maxiter=None, margin=None, start_poses=None):
         # defaults: config/coverage.yaml's optimizer section
         optimizer = settings.defaults("coverage.yaml")["optimizer"]
+        method = optimizer["method"] if method is None else method
         maxiter = optimizer["maxiter"] if maxiter is None else maxiter
         margin = optimizer["margin"] if margin is None else margin
         if method not in ALL_METHODS:

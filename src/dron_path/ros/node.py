@@ -28,7 +28,7 @@ def private_params(parameters, where):
 def fatal(name, error):
     """Log ``error`` as the node's FATAL line (prefixed with ``name`` unless it names it first) and exit 1."""
     message = str(error)
-    rospy.logfatal("%s", message if message.startswith(f"{name}") else f"{name}: {message}")
+    rospy.logfatal("%s", message if message.startswith(name) else f"{name}: {message}")
     raise SystemExit(1)
 
 

@@ -121,14 +121,11 @@ class Injector:
         self.publishers["/ardrone/imu"].publish(message)
 
     def _landmark(self, position):
-        message = self.Odometry()
-        message.header.stamp, message.header.frame_id = rospy.Time.now(), "world"
-        message.child_frame_id = "ardrone_base_link"
-        p = message.pose.pose.position
-        p.x, p.y, p.z = position
-        message.pose.pose.orientation.w = 1.0
-        message.pose.covariance = [1e-4 if i in (0, 7, 14) else 0.0 for i in range(36)]
-        self.publishers["/landmark_odom"].publish(message)
+        from dron_path.ros.messages import odometry_msg
+
+        self.publishers["/landmark_odom"].publish(odometry_msg(
+            rospy.Time.now(), "world", "ardrone_base_link", position, (0.0, 0.0, 0.0, 1.0),
+            pose_covariance=[1e-4 if i in (0, 7, 14) else 0.0 for i in range(36)]))
 
     def bad_landmarks(self, count):
         nan = float("nan")

@@ -1,1 +1,1 @@
-"""The nodes\x27 bodies: each a thin adapter from topics and services to the core, run by ros.node.run."""
+"""The nodes' bodies: each a thin adapter from topics and services to the core, run by ros.node.run."""
