@@ -18,7 +18,8 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES Navdata.msg)
-add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetBattery.srv SetPose.srv SetSeen.srv)
+add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetBattery.srv SetPose.srv SetSeen.srv
+  ToggleFilterProcessing.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
 
