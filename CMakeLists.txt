@@ -55,6 +55,7 @@ catkin_install_python(PROGRAMS
   scripts/print_markers
   scripts/render_mission
   scripts/mission_table
+  scripts/ekf_replay
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -39,5 +39,7 @@
   <!-- a restarted EKF starts at odom's origin: the optimizer places it at the last estimate (set_pose) -->
   <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true" respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg ekf_config)" />
+    <!-- the velocity server_waypoint asks for: the control input, when the configuration's use_control is on -->
+    <remap from="cmd_vel" to="/server_waypoint/velocity_setpoint" />
   </node>
 </launch>

@@ -55,7 +55,8 @@
         args="--lz4 -O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry
               /landmark_odom /odometry/filtered /ground_truth/state /cmd_vel /points_acomulador/cloud
               /points_acomulador/coverage /points_acomulador/markers /points_acomulador/drone_cone /optimizer/poses
-              /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /visp_auto_tracker/code_message
+              /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /server_waypoint/velocity_setpoint
+              /visp_auto_tracker/code_message
               /visp_auto_tracker/status" />
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find dron_path)/config/mission.rviz" />
 </launch>

@@ -24,3 +24,16 @@ def test_follow_trajectory_action_has_the_error_codes():
     assert goal.trajectory._type == "trajectory_msgs/MultiDOFJointTrajectory"
     feedback = msg.MultiDofFollowJointTrajectoryFeedback()
     assert feedback.desired._type == "trajectory_msgs/MultiDOFJointTrajectoryPoint"
+
+
+def test_toggle_filter_processing_has_robot_localizations_md5():
+    """robot_localization/ToggleFilterProcessing is "bool on --- bool status": the same definition
+    gives the same md5 whatever the package, so a client written for theirs calls ours."""
+    genmsg = pytest.importorskip("genmsg")
+    from genmsg import msg_loader
+
+    context = msg_loader.MsgContext.create_default()
+    spec = msg_loader.load_srv_from_string(context, "bool on\n---\nbool status\n",
+                                           "robot_localization/ToggleFilterProcessing")
+    assert srv.ToggleFilterProcessing._md5sum == genmsg.compute_md5(context, spec)
+    assert srv.ToggleFilterProcessingRequest().on is False and srv.ToggleFilterProcessingResponse().status is False

@@ -113,6 +113,14 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     green = (pixels[..., 1] > 120) & (pixels[..., 0] < 80) & (pixels[..., 2] < 80)
     assert red.sum() > 1000 and green.sum() > 100  # unseen walls red, the seen patches green
 
+    # the EKF's settings replayed on this mission's sensors: every setting measured, in finite figures
+    script = Path(__file__).resolve().parents[1] / "scripts" / "ekf_replay"
+    replayed = subprocess.run([sys.executable, str(script), str(tmp_path / "mission.bag"), "--settings", "none",
+                               "both"], env=env, capture_output=True, text=True, timeout=300)
+    assert replayed.returncode == 0, replayed.stdout[-2000:] + replayed.stderr[-2000:]
+    rows = [line.split() for line in replayed.stdout.splitlines() if line.strip().startswith(("none", "both"))]
+    assert [row[0] for row in rows] == ["none", "both"] and all(np.isfinite(float(v)) for row in rows for v in row[1:])
+
 
 def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     """sim:=false: nothing of the mission needs /clock or ground truth; the simulated drone, started

@@ -67,7 +67,10 @@ class FlightTolerances:
 
 @dataclass
 class Control:
-    """One step's SetCommand arguments, the phase, and the error (dx, dy, dz [m], dyaw [rad])."""
+    """One step's SetCommand arguments, the phase, the error (dx, dy, dz [m], dyaw [rad]) and the
+    velocity the drone is asked for: forward, left, up [m/s] in its own frame and the yaw rate
+    [rad/s] (the set-points behind the tilts, the vertical speed and yaw commands; what
+    robot_localization's control term takes)."""
 
     roll: float
     pitch: float
@@ -75,6 +78,7 @@ class Control:
     z_velocity: float
     phase: Phase
     error: np.ndarray
+    setpoint: tuple = (0.0, 0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -183,9 +187,10 @@ class WaypointFollower:
         return np.array([dx, dy, dz, wrap_angle(self.target[3] - pose[3])])
 
     def _hold(self, axis, error, velocity, stamp):
-        """Tilt fraction driving ``error`` [m] (in the drone's frame) to zero through the velocity stage."""
+        """(tilt fraction, velocity set-point [m/s]) driving ``error`` [m] (in the drone's frame) to
+        zero through the velocity stage."""
         setpoint = self.stage.limit(self.pids[axis].update(error, stamp), abs(error))
-        return self.stage.tilt(setpoint, velocity)
+        return self.stage.tilt(setpoint, velocity), setpoint
 
     def _turn(self, error, stamp):
         """Yaw-rate fraction turning the heading ``error`` [rad] to zero."""
@@ -220,7 +225,7 @@ class WaypointFollower:
 
         yaw_velocity = 0.0
         # with no x or y set-point the stage brakes, as tum_simulator's zero velocity command does
-        pitch, roll = self.stage.tilt(0.0, v_forward), self.stage.tilt(0.0, v_left)
+        (pitch, v_x), (roll, v_y) = (self.stage.tilt(0.0, v_forward), 0.0), (self.stage.tilt(0.0, v_left), 0.0)
         if distance > tol.advance_distance:
             if abs(bearing) > tol.turn:
                 self._enter(Phase.TURN_TO_TARGET)
@@ -228,16 +233,17 @@ class WaypointFollower:
                     yaw_velocity = self._turn(bearing, stamp)
             else:
                 self._enter(Phase.ADVANCE)
-                pitch = self._hold("x", forward, v_forward, stamp)
+                pitch, v_x = self._hold("x", forward, v_forward, stamp)
                 yaw_velocity = self._turn(bearing, stamp)
         elif distance > tol.position or speed >= tol.slow_speed or abs(dyaw) <= tol.yaw:
             self._enter(Phase.APPROACH)
-            pitch = self._hold("x", forward, v_forward, stamp)
-            roll = self._hold("y", left, v_left, stamp)
+            pitch, v_x = self._hold("x", forward, v_forward, stamp)
+            roll, v_y = self._hold("y", left, v_left, stamp)
         else:
             self._enter(Phase.REORIENT)
             yaw_velocity = self._turn(dyaw, stamp)
-            pitch = self._hold("x", forward, v_forward, stamp)
-            roll = self._hold("y", left, v_left, stamp)
+            pitch, v_x = self._hold("x", forward, v_forward, stamp)
+            roll, v_y = self._hold("y", left, v_left, stamp)
         z_velocity = self.stage.limit_vertical(self.pids["z"].update(dz, stamp), dz)
-        return Control(roll, pitch, yaw_velocity, z_velocity, self.phase, error)
+        setpoint = (v_x, v_y, z_velocity * self.stage.control_vz_max, yaw_velocity * self.stage.control_yaw)
+        return Control(roll, pitch, yaw_velocity, z_velocity, self.phase, error, setpoint)

@@ -9,6 +9,9 @@ acceleration; the process noise is added scaled by the time step.  Measurements 
 of the state; as robot_localization does, a non-finite value is dropped element by element, a
 negative variance is made positive and one below 1e-9 floored, angle innovations are wrapped and
 the covariance is updated in Joseph form.  The first measurement initialises the state it measures.
+robot_localization's two options of the prediction are here too: ``control`` (a control.ControlInput:
+a commanded velocity turned into accelerations before the state is advanced) and
+``dynamic_process_noise`` (the pose's process noise scaled by the speed, none standing still).
 """
 
 from dataclasses import dataclass
@@ -58,6 +61,8 @@ class Ekf:
             raise ValueError(f"initial_state must have 15 values, got {self.state.shape}")
         self.initialized = False
         self.last_time = None
+        self.control = None                 # a control.ControlInput, or None: no control term
+        self.dynamic_process_noise = False  # robot_localization's dynamic_process_noise_covariance
 
     # --- prediction --------------------------------------------------------------------------
     def transfer(self, dt):
@@ -100,14 +105,25 @@ class Ekf:
         J[3:6, PITCH] += d_rates_pitch @ w * dt
         return F, J
 
-    def predict(self, dt):
-        """Advance the state and covariance by ``dt`` [s] (> 0)."""
+    def predict(self, dt, time=None):
+        """Advance the state and covariance by ``dt`` [s] (> 0), to ``time`` [s] (the control
+        term's reference: a command older than its timeout then counts as zero)."""
         if not dt > 0:
             return
-        F, J = self.transfer(dt)
+        F, J = self.transfer(dt)  # at the state before the control term, as robot_localization
+        noise = self.process_noise
+        if self.dynamic_process_noise:  # the pose block scaled by |twist| on both sides
+            noise = noise.copy()
+            noise[:6, :6] *= float(np.linalg.norm(self.state[6:12])) ** 2
+        if self.control is not None:
+            reference = self.last_time + dt if time is None else time
+            acceleration = self.control.accelerations(self.state[6:12], reference)
+            self.state[VROLL:VYAW + 1] += acceleration[3:6] * dt
+            linear = self.control.update[:3]
+            self.state[AX:AZ + 1][linear] = acceleration[:3][linear]
         self.state = F @ self.state
         self.state[ANGLE_INDEX] = wrap_angle(self.state[ANGLE_INDEX])
-        self.covariance = J @ self.covariance @ J.T + self.process_noise * dt
+        self.covariance = J @ self.covariance @ J.T + noise * dt
 
     # --- correction --------------------------------------------------------------------------
     def correct(self, measurement):
@@ -152,7 +168,7 @@ class Ekf:
             return int(update.sum())
         dt = measurement.time - self.last_time
         if dt > 0:
-            self.predict(dt)
+            self.predict(dt, measurement.time)
         used = self.correct(measurement)
         if dt >= 0:
             self.last_time = measurement.time

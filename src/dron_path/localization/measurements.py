@@ -5,6 +5,8 @@ Poses go into the filter's world frame, twists and IMU data into its base frame;
 Covariances are rotated with the values.  Orientation is roll, pitch, yaw about fixed x, y, z.
 """
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -158,3 +160,21 @@ def map_to_odom(map_base_position, map_base_quaternion, odom_base_position, odom
     map_odom = Rotation.from_quat(map_base_quaternion) * Rotation.from_quat(odom_base_quaternion).inv()
     translation = np.asarray(map_base_position, float) - map_odom.apply(np.asarray(odom_base_position, float))
     return translation, map_odom.as_quat()
+
+
+# an IMU's parts, each gated by its own rejection threshold as robot_localization gates them:
+# the orientation (_pose), the angular velocity (_twist) and the linear acceleration
+IMU_PARTS = (("_pose", slice(3, 6)), ("_twist", slice(9, 12)), ("_acceleration", slice(12, 15)))
+
+
+def imu_parts(whole, thresholds):
+    """The (part name, Measurement) pieces of an IMU measurement that update something, each with
+    ``thresholds[part]`` (robot_localization's _pose_, _twist_ and _linear_acceleration_rejection_threshold)."""
+    parts = []
+    for part, members in IMU_PARTS:
+        update = np.zeros_like(whole.update)
+        update[members] = whole.update[members]
+        if update.any():
+            parts.append((part, replace(whole, update=update, source=whole.source + part,
+                                        rejection_threshold=thresholds[part])))
+    return parts

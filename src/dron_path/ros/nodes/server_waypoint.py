@@ -13,7 +13,9 @@ reason; dron_path.ros.waypoint maps them to actionlib's state and the result's e
 succeeded (SUCCESSFUL); invalid_goal (INVALID_GOAL: empty, NaN, non-unit quaternion, unknown frame,
 outside the map or inside an obstacle; the drone does not move); time_limit (GOAL_TOLERANCE_VIOLATED: not reached within
 the time limit); odometry_silent and takeoff_failed (both PATH_TOLERANCE_VIOLATED); preempted.
-Preempt and cancel hover the drone where it is.
+Preempt and cancel hover the drone where it is.  While a goal is flown, ~velocity_setpoint
+(geometry_msgs/Twist) carries the velocity each step asks for (forward, left, up [m/s] in the
+drone's frame, the yaw rate [rad/s]): the EKF's control input when its use_control is on.
 """
 import threading
 
@@ -101,6 +103,8 @@ class InvalidGoal(ValueError):
 
 class ServerWaypoint:
     def __init__(self, config):
+        # the velocity asked of the drone each step, for the EKF's control term (use_control)
+        self.setpoint_pub = Publisher("~velocity_setpoint", Twist, queue_size=1)
         self.frame_id = config["frame_id"]
         room = load_map(config["map"])
         self.bounds, self.surfaces = room.bounds, room.surfaces
@@ -227,6 +231,7 @@ class ServerWaypoint:
                 pose, velocity, stamp = state
                 control = follower.update(pose, velocity, stamp)
                 self.controller.set_command(control.roll, control.pitch, control.yaw_velocity, control.z_velocity)
+                self._publish_setpoint(control.setpoint)
                 feedback.header.stamp = rospy.Time.now()
                 feedback.desired = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(target)])
                 feedback.actual = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)])
@@ -238,6 +243,14 @@ class ServerWaypoint:
                     break
                 rate.sleep()
         self._finish(GoalOutcome.SUCCEEDED, f"{len(poses)} pose(s) reached")
+
+    def _publish_setpoint(self, setpoint):
+        """~velocity_setpoint (geometry_msgs/Twist): forward, left, up [m/s] in the drone's frame and
+        the yaw rate [rad/s], the velocity each step asks for (robot_localization's control input)."""
+        twist = Twist()
+        twist.linear.x, twist.linear.y, twist.linear.z = (float(v) for v in setpoint[:3])
+        twist.angular.z = float(setpoint[3])
+        self.setpoint_pub.publish(twist)
 
 
 def main():
