@@ -318,11 +318,7 @@ class InterfacesTest(unittest.TestCase):
         self.assertLess(abs(out.pose.pose.position.x - 20.0), 2.0)  # theirs: 100 m +- 2 after 20 s
 
     def test_imu_pose_basic_io(self):
-        imu = Imu()
-        imu.header.frame_id = "interfaces_base"
-        q = Rotation.from_euler("xyz", [np.pi / 4, -np.pi / 4, np.pi / 2]).as_quat()
-        imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
-        imu.orientation_covariance = [1e-6 if i % 4 == 0 else 0.0 for i in range(9)]
+        imu = turned_imu()
         out = self.publish("imu_input0", Imu, imu, 50, 50)
         np.testing.assert_allclose(self.rpy(out), [np.pi / 4, -np.pi / 4, np.pi / 2], atol=0.1)
         self.assertLess(out.pose.covariance[21], 0.5)
@@ -330,11 +326,7 @@ class InterfacesTest(unittest.TestCase):
         self.assertLess(out.pose.covariance[35], 0.5)
 
     def test_imu_differential_fuses_no_absolute_orientation(self):
-        imu = Imu()
-        imu.header.frame_id = "interfaces_base"
-        q = Rotation.from_euler("xyz", [np.pi / 4, -np.pi / 4, np.pi / 2]).as_quat()
-        imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
-        imu.orientation_covariance = [1e-6 if i % 4 == 0 else 0.0 for i in range(9)]
+        imu = turned_imu()
         out = self.publish("imu_input3", Imu, imu, 50, 50)  # a constant orientation: no turn at all
         np.testing.assert_allclose(self.rpy(out), [0.0, 0.0, 0.0], atol=1e-3)
 
@@ -349,6 +341,16 @@ class InterfacesTest(unittest.TestCase):
         self.assertLess(abs(pitch), 0.1)
         self.assertLess(abs(yaw), 0.1)
         self.assertLess(out.twist.covariance[21], 1e-3)
+
+
+def turned_imu():
+    """theirs: an IMU message turned (pi/4, -pi/4, pi/2), its orientation variance 1e-6."""
+    imu = Imu()
+    imu.header.frame_id = "interfaces_base"
+    q = Rotation.from_euler("xyz", [np.pi / 4, -np.pi / 4, np.pi / 2]).as_quat()
+    imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = q
+    imu.orientation_covariance = [1e-6 if i % 4 == 0 else 0.0 for i in range(9)]
+    return imu
 
 
 def all_tests():
