@@ -12,9 +12,16 @@ import rospy
 import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import AccelWithCovarianceStamped, PoseWithCovarianceStamped, Twist, TwistWithCovarianceStamped
+from geometry_msgs.msg import (
+    AccelWithCovarianceStamped,
+    PoseWithCovarianceStamped,
+    TransformStamped,
+    Twist,
+    TwistStamped,
+    TwistWithCovarianceStamped,
+)
 from nav_msgs.msg import Odometry
-from rosgraph_msgs.msg import Clock
+from rosgraph_msgs.msg import Clock, Log
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from std_srvs.srv import Empty
@@ -343,6 +350,78 @@ class InterfacesTest(unittest.TestCase):
         self.assertLess(out.twist.covariance[21], 1e-3)
 
 
+class MoreKeysTest(unittest.TestCase):
+    """permit_corrected_publication, stamped_control, transform_timeout and silent_tf_failure."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.clock = sim_clock()
+        for ns in ("permit", "stamped", "tf_wait"):
+            rospy.wait_for_service(f"/{ns}/set_pose", timeout=60)
+        cls.rosout = Latest("/rosout", Log)
+
+    def odom_publisher(self, ns):
+        publisher = rospy.Publisher(f"/{ns}/odom", Odometry, queue_size=10)
+        time.sleep(1.0)
+        return publisher
+
+    def test_permit_corrected_publication_publishes_a_state_corrected_by_a_lagged_measurement(self):
+        permit, every = Latest("/permit/odometry/filtered", Odometry), Latest("/every/odometry/filtered", Odometry)
+        publishers = {ns: self.odom_publisher(ns) for ns in ("permit", "every")}
+        for step in range(20):
+            for ns, publisher in publishers.items():
+                publisher.publish(odometry(1.0, frame=f"{ns}_odom"))
+            self.clock.wait(0.05)
+        late = rospy.Time.from_sec(self.clock.now - 0.3)  # a fix computed while the others went on
+        for ns, publisher in publishers.items():
+            publisher.publish(odometry(1.0, frame=f"{ns}_odom", stamp=late))
+        self.clock.wait(0.5)
+
+        def repeated(latest):
+            stamps = [m.header.stamp.to_sec() for m in latest.messages]
+            return sum(1 for a, b in zip(stamps, stamps[1:]) if b <= a)
+
+        self.assertGreater(repeated(permit), 0)  # the corrected state, its stamp not newer
+        self.assertEqual(repeated(every), 0)     # smoothing without it: never an older stamp again
+
+    def test_stamped_control_takes_a_twist_stamped(self):
+        filtered = Latest("/stamped/odometry/filtered", Odometry)
+        publisher, command = self.odom_publisher("stamped"), rospy.Publisher("/stamped/cmd_vel", TwistStamped,
+                                                                              queue_size=1)
+        time.sleep(0.5)
+        forward = TwistStamped()
+        forward.twist.linear.x = 1.0
+        end = self.clock.now + 2.0
+        while self.clock.now < end:
+            forward.header.stamp = rospy.Time.now()
+            command.publish(forward)
+            publisher.publish(odometry(0.0, frame="stamped_odom", variance=1e3))
+            self.clock.wait(0.1)
+        self.assertGreater(filtered.wait("/stamped/odometry/filtered").twist.twist.linear.x, 0.5)
+
+    def test_transform_timeout_waits_for_a_late_transform_and_silent_tf_failure_says_nothing(self):
+        waited, not_waited = Latest("/tf_wait/odometry/filtered", Odometry), \
+            Latest("/tf_wait/odometry/filtered_no_wait", Odometry)
+        publisher = self.odom_publisher("tf_wait")
+        broadcaster = tf2_ros.TransformBroadcaster()
+        stamp = rospy.Time.now()
+        publisher.publish(odometry(1.0, frame="late_frame", stamp=stamp))  # its frame not yet known
+        self.clock.wait(0.3)
+        transform = TransformStamped()
+        transform.header.stamp, transform.header.frame_id = stamp, "wait_odom"
+        transform.child_frame_id, transform.transform.rotation.w = "late_frame", 1.0
+        transform.transform.translation.x = 2.0
+        broadcaster.sendTransform(transform)  # 0.3 s late: within transform_timeout's 1 s
+        self.assertAlmostEqual(waited.wait("/tf_wait/odometry/filtered").pose.pose.position.x, 3.0, delta=0.05)
+        self.assertEqual(not_waited.messages, [])  # transform_timeout 0: the frame was not there, dropped
+        # a frame that never comes: the silent one waits its second and says nothing, the other warns
+        publisher.publish(odometry(1.0, frame="never_frame"))
+        self.clock.wait(2.0)
+        said = {m.name for m in self.rosout.messages if "never_frame" in m.msg}
+        self.assertIn("/tf_wait/ekf_no_wait", said)
+        self.assertNotIn("/tf_wait/ekf", said)
+
+
 def turned_imu():
     """theirs: an IMU message turned (pi/4, -pi/4, pi/2), its orientation variance 1e-6."""
     imu = Imu()
@@ -356,7 +435,7 @@ def turned_imu():
 def all_tests():
     """Both cases, in one run on one /clock."""
     return unittest.TestSuite([unittest.defaultTestLoader.loadTestsFromTestCase(case)
-                               for case in (InterfacesTest, EkfOptionsTest)])  # the time jump last
+                               for case in (InterfacesTest, MoreKeysTest, EkfOptionsTest)])  # the time jump last
 
 
 def nodelay(publisher):
