@@ -417,7 +417,8 @@ class MoreKeysTest(unittest.TestCase):
         # a frame that never comes: the silent one waits its second and says nothing, the other warns
         publisher.publish(odometry(1.0, frame="never_frame"))
         self.clock.wait(2.0)
-        said = {m.name for m in self.rosout.messages if "never_frame" in m.msg}
+        # (a node warns once per 5 s: the first frame's warning may be the one said)
+        said = {m.name for m in self.rosout.messages if "no transform" in m.msg}
         self.assertIn("/tf_wait/ekf_no_wait", said)
         self.assertNotIn("/tf_wait/ekf", said)
 

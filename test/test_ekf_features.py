@@ -148,3 +148,21 @@ def test_reset_forgets_everything_and_the_debug_log_tells_each_step():
     assert not pipeline.ekf.initialized and pipeline.ekf.last_time is None and pipeline.ekf.state[X] == 0.0
     assert lines[-1] == "reset: time jumped back"
     assert pipeline.enqueue(pose_measurement(0.5, 1.0))[0]  # an earlier stamp is good again after a reset
+
+
+def test_an_imus_orientation_rates_and_acceleration_are_gated_apart():
+    """robot_localization's imuN_pose_, _twist_ and _linear_acceleration_rejection_threshold: an
+    absurd acceleration is refused while the orientation and the rates of the same message are used."""
+    from dron_path.localization.measurements import imu_measurement, imu_parts, parse_config
+
+    mask = parse_config([False] * 3 + [True] * 3 + [False] * 3 + [True] * 6)
+    covariance = [1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-4]
+    whole = imu_measurement(1.0, (0.0, 0.0, 0.0, 1.0), covariance, (0.0, 0.0, 0.1), covariance, (50.0, 0.0, 0.0),
+                            covariance, mask, source="imu0")
+    parts = dict(imu_parts(whole, {"_pose": 5.0, "_twist": 5.0, "_acceleration": 5.0}))
+    assert sorted(parts) == ["_acceleration", "_pose", "_twist"]
+    assert [parts[p].source for p in ("_pose", "_twist", "_acceleration")] == ["imu0_pose", "imu0_twist",
+                                                                             "imu0_acceleration"]
+    filter_ = ekf()
+    used = {part: filter_.correct(measurement) for part, measurement in parts.items()}
+    assert used == {"_pose": 3, "_twist": 3, "_acceleration": 0}  # 50 m/s^2 against 0: refused alone
