@@ -1,7 +1,8 @@
 """points_acomulador (§3.8, §4.4): holds the map, marks what the sonar sees, serves poses.
 
-Parameters: ~map (a shipped map's name or a file), ~frame_id (the map's frame, default world),
-~sonar/{half_angle,range,max_incidence} [rad, m], ~recommend/{depth,standoff} [hops, m].
+Parameters: ~map (a shipped map's name or a file), ~frame_id (the map's frame) and ~cone_rate [Hz]
+(config/nodes.yaml); config/coverage.yaml's sections, among them ~sonar/{half_angle,range,
+max_incidence} [rad, m] and ~recommend/{depth,standoff} [hops, m].
 Publishes (latched): ~cloud (PointCloud2, rgb green = seen, red = unseen), ~coverage (Float32,
 fraction seen), ~markers (MarkerArray: walls, obstacles, checked poses, the sonar cone at the last one).
 Services: ~check_pose (dron_path/CheckPose), ~recommend_pose (dron_path/RecommendPose),

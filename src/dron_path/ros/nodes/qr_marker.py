@@ -3,11 +3,11 @@
 Subscribes /visp_auto_tracker/object_position (the code's pose in the camera frame),
 /visp_auto_tracker/code_message (its payload "x,y,z", the code's position in world) and
 ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  Publishes
-/landmark_odom (nav_msgs/Odometry in ~world_frame, child ~base_frame).  Parameters: ~world_frame
-(world), ~odom_frame (odom), ~base_frame (ardrone_base_link), ~attitude_source (imu, as the thesis
-uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m], ~max_message_age [s]
-(a payload and a pose are paired when they arrive within it, in either order), ~payload_tolerance
-[m] and ~map (a shipped map's name or a file; default square): a payload that names no code of the
+/landmark_odom (nav_msgs/Odometry in ~world_frame, child ~base_frame).  Parameters
+(config/qr_marker.yaml): ~world_frame, ~odom_frame, ~base_frame, ~attitude_source (imu, as the
+thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m],
+~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
+order), ~payload_tolerance [m]; and ~map (config/nodes.yaml): a payload that names no code of the
 map is refused.  An unparsable or refused payload is dropped with a throttled warning and changes
 nothing.
 """

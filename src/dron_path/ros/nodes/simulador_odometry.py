@@ -1,6 +1,6 @@
 """simulador_odometry (§4.1.1): dead-reckoning from /ardrone/navdata into /ardrone/odometry.
 
-Parameters: ~frame_id (odom), ~child_frame_id (ardrone_base_link), ~noise/{velocity, altitude,
+Parameters: ~frame_id, ~child_frame_id, ~noise/{velocity, altitude,
 attitude, yaw} (standard deviations behind the published covariances; config/odometry.yaml), ~map
 and ~world_frame (config/nodes.yaml).  On a map with obstacles z is altd plus the height of what
 is under the estimate (odometry/filtered, brought into ~world_frame): over a table the sonar reads
