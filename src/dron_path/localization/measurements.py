@@ -162,6 +162,19 @@ def map_to_odom(map_base_position, map_base_quaternion, odom_base_position, odom
     return translation, map_odom.as_quat()
 
 
+POSE_MEMBERS, TWIST_MEMBERS = slice(0, 6), slice(6, 12)
+
+
+def restricted(measurement, members, threshold):
+    """``measurement`` updating only the state ``members`` (a slice: POSE_MEMBERS, TWIST_MEMBERS),
+    refused beyond ``threshold`` (robot_localization's part of a message and its rejection threshold)."""
+    keep = np.zeros_like(measurement.update)
+    keep[members] = True
+    measurement.update &= keep
+    measurement.rejection_threshold = threshold
+    return measurement
+
+
 # an IMU's parts, each gated by its own rejection threshold as robot_localization gates them:
 # the orientation (_pose), the angular velocity (_twist) and the linear acceleration
 IMU_PARTS = (("_pose", slice(3, 6)), ("_twist", slice(9, 12)), ("_acceleration", slice(12, 15)))

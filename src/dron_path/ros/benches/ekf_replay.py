@@ -26,10 +26,13 @@ from dron_path.localization.ekf import STATE_SIZE, Ekf
 from dron_path.localization.error_stats import position_errors, summary
 from dron_path.localization.measurements import (
     IDENTITY,
+    POSE_MEMBERS,
+    TWIST_MEMBERS,
     covariance_matrix,
     imu_measurement,
     imu_parts,
     pose_measurement,
+    restricted,
     twist_measurement,
 )
 from dron_path.localization.pipeline import LocalizationFilter
@@ -94,17 +97,12 @@ def measurements(message, sensor, world_in_odom, state, gravity):
         p, q = message.pose.pose.position, message.pose.pose.orientation
         pose = pose_measurement(time, (p.x, p.y, p.z), (q.x, q.y, q.z, q.w), np.reshape(message.pose.covariance, (6, 6)),
                                 mask, rotation, translation, name + "_pose")
-        pose.update[6:] = False
-        pose.rejection_threshold = sensor.options["_pose_rejection_threshold"]
-        out.append(pose)
+        out.append(restricted(pose, POSE_MEMBERS, sensor.options["_pose_rejection_threshold"]))
     if mask[6:12].any():
         v, w = message.twist.twist.linear, message.twist.twist.angular
         twist = twist_measurement(time, (v.x, v.y, v.z), (w.x, w.y, w.z), np.reshape(message.twist.covariance, (6, 6)),
                                   mask, IDENTITY, name + "_twist")
-        twist.update[:6] = False
-        twist.update[12:] = False
-        twist.rejection_threshold = sensor.options["_twist_rejection_threshold"]
-        out.append(twist)
+        out.append(restricted(twist, TWIST_MEMBERS, sensor.options["_twist_rejection_threshold"]))
     return out
 
 

@@ -41,6 +41,8 @@ from dron_path.localization.control import ControlInput
 from dron_path.localization.ekf import STATE_SIZE, Ekf
 from dron_path.localization.measurements import (
     IDENTITY,
+    POSE_MEMBERS,
+    TWIST_MEMBERS,
     covariance_matrix,
     differential_twist,
     imu_measurement,
@@ -48,6 +50,7 @@ from dron_path.localization.measurements import (
     map_to_odom,
     pose_measurement,
     relative_to,
+    restricted,
     twist_measurement,
 )
 from dron_path.localization.pipeline import LocalizationFilter
@@ -310,9 +313,7 @@ class EkfLocalization:
                 position, quaternion = self._child_to_base(position, quaternion, message.child_frame_id, stamp)
             measurement = pose_measurement(time, position, quaternion, np.reshape(pose.covariance, (6, 6)),
                                            sensor.mask, rotation, translation, source + "_pose")
-            measurement.update[6:] = False
-            measurement.rejection_threshold = sensor.thresholds["_pose"]
-            yield from self._pose_modes(sensor, measurement)
+            yield from self._pose_modes(sensor, restricted(measurement, POSE_MEMBERS, sensor.thresholds["_pose"]))
         if sensor.kind in ("odom", "twist") and sensor.mask[6:12].any():
             twist = message.twist
             # an Odometry's twist is in its child frame, a twist message's in its header's; none
@@ -322,10 +323,7 @@ class EkfLocalization:
             v, w = twist.twist.linear, twist.twist.angular
             measurement = twist_measurement(time, (v.x, v.y, v.z), (w.x, w.y, w.z), np.reshape(twist.covariance, (6, 6)),
                                             sensor.mask, rotation, source + "_twist")
-            measurement.update[:6] = False
-            measurement.update[12:] = False
-            measurement.rejection_threshold = sensor.thresholds["_twist"]
-            yield measurement
+            yield restricted(measurement, TWIST_MEMBERS, sensor.thresholds["_twist"])
 
     def _child_to_base(self, position, quaternion, child_frame, stamp):
         """_pose_use_child_frame: the pose given is the child frame's; the base's follows through tf
