@@ -18,7 +18,8 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES Navdata.msg)
-add_service_files(FILES CamSelect.srv CheckPose.srv RecommendPose.srv SetBattery.srv SetPose.srv SetSeen.srv
+add_service_files(FILES CamSelect.srv CheckPose.srv FlightAnim.srv LedAnim.srv RecommendPose.srv RecordEnable.srv SetBattery.srv
+  SetPose.srv SetSeen.srv
   ToggleFilterProcessing.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs trajectory_msgs)
@@ -83,4 +84,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/preflight.test)
   add_rostest(test/initial_pose.test)
   add_rostest(test/tracker_code_size.test)
+  add_rostest(test/ekf_options.test)
+  add_rostest(test/ardrone_driver_parity.test)
 endif()

@@ -30,6 +30,11 @@ pybullet_bridge:
   map: *map
   resume: *resume          # a results folder: the drone starts where that mission's last cycle reached
   calibration_dir: ""      # the cameras' calibration files ("" = the package's config/cameras)
+  interface: tum_simulator # the driver stood in for: tum_simulator (Gazebo's: no ardrone/odometry, static camera
+                           # frames) or ardrone_autonomy (the real driver's: ardrone/odometry and tf odom ->
+                           # ardrone_base_link from its own dead-reckoning, camera frames on /tf; docs/design.md, Frames)
+  drone_frame_id: ardrone_base  # ardrone_autonomy: the frames' stem (<stem>_link, _frontcam, _bottomcam), the driver's key
+  tf_prefix: ""            # ardrone_autonomy: the frames' prefix, the driver's key ("" here: searched up the namespace)
 qr_marker:
   map: *map                # the map whose codes the payloads must name
 simulador_odometry:

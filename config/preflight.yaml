@@ -10,3 +10,14 @@ driver: /ardrone_driver    # the driver node's parameter namespace (the simulate
 camera: /ardrone/bottom    # the bottom camera's namespace (image_raw, camera_info)
 require_code: true         # a code read and a landmark fix during the check (hold the landed drone over a code:
                            # its camera on the floor sees none); false: the first fix comes after take-off
+frames: [world, odom_start, odom, ardrone_base_link, ardrone_base_bottomcam]  # the tf chain the mission needs,
+                           # parent first (beside a real driver: docs/design.md, Frames)
+publishers:                # [nodes] how many publish each topic the mission reads; another count fails, by name
+  /ardrone/navdata: 1
+  /ardrone/imu: 1
+  /ardrone/odometry: 1     # the driver's own dead-reckoning: nothing of ours beside it
+  /ardrone/bottom/image_raw: 1
+  /simulador_odometry/odometry: 1  # ours, beside the driver's (localization.launch real_driver:=true)
+  /visp_auto_tracker/code_message: 1
+  /landmark_odom: 1
+  /odometry/filtered: 1

@@ -25,6 +25,7 @@
   <include file="$(find dron_path)/launch/localization.launch">
     <arg name="map" value="$(arg map)" />
     <arg name="resume" value="$(arg resume)" />
+    <arg name="real_driver" value="$(eval not sim)" />
   </include>
   <include file="$(find dron_path)/launch/server_waypoint.launch">
     <arg name="map" value="$(arg map)" />
@@ -52,7 +53,7 @@
   <!-- the bag: everything but the camera images (a 60 fps stream would dominate it) and /clock
        (the bag is stamped in sim time, and rosbag play's clock option publishes it from those stamps) -->
   <node if="$(eval record and results_dir != '')" pkg="rosbag" type="record" name="record"
-        args="--lz4 -O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry
+        args="--lz4 -O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry /simulador_odometry/odometry
               /landmark_odom /odometry/filtered /ground_truth/state /cmd_vel /points_acomulador/cloud
               /points_acomulador/coverage /points_acomulador/markers /points_acomulador/drone_cone /optimizer/poses
               /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /server_waypoint/velocity_setpoint

@@ -9,6 +9,7 @@
     <arg name="clock" value="wall" />
     <arg name="ground_truth" value="false" />
     <arg name="camera_streams" value="selected" />
+    <arg name="interface" value="ardrone_autonomy" />
   </include>
   <include file="$(find dron_path)/launch/mission.launch">
     <arg name="sim" value="false" />

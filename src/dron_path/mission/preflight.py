@@ -114,5 +114,37 @@ def transforms(missing):
                  "start world_to_odom and the EKF (localization.launch) and the driver (its camera frames)")
 
 
+def publishers(found, expected):
+    """Each topic of ``expected`` ({topic: how many publish it}) against ``found`` ({topic: [node, ...]},
+    the master's): two dead-reckonings interleaved on one topic, or a stray publisher, fail by name."""
+    wrong = {topic: sorted(found.get(topic, [])) for topic, count in expected.items()
+             if len(found.get(topic, [])) != count}
+    if not wrong:
+        return Check("publishers", True, f"one each on {len(expected)} topics" if set(expected.values()) == {1}
+                     else f"as expected on {len(expected)} topics")
+    detail = "; ".join(f"{topic} has {len(nodes)} ({', '.join(nodes) or 'none'}), expected {expected[topic]}"
+                       for topic, nodes in wrong.items())
+    return Check("publishers", False, detail,
+                 "stop the extra node or remap its topic (beside a real driver run mission.launch sim:=false: "
+                 "no simulador_odometry on /ardrone/odometry); start what is missing")
+
+
+def frame_parents(edges):
+    """``edges``: the (parent, child, publisher) seen on /tf and /tf_static.  A frame with two parents,
+    or one parent sent by two nodes (the driver's and the EKF's odom -> ardrone_base_link), jumps
+    between them; each such frame fails with who sends it."""
+    by_child = {}
+    for parent, child, node in edges:
+        by_child.setdefault(child, set()).add((parent, node))
+    clashes = {child: sorted(sent) for child, sent in by_child.items() if len(sent) > 1}
+    if not clashes:
+        return Check("tf parents", True, f"one parent, one broadcaster for each of {len(by_child)} frames")
+    detail = "; ".join(f"{child} from " + ", ".join(f"{parent} ({node})" for parent, node in sent)
+                       for child, sent in sorted(clashes.items()))
+    return Check("tf parents", False, detail,
+                 "keep one broadcaster of each frame (beside a real driver, which owns odom -> ardrone_base_link, "
+                 "run mission.launch sim:=false: the EKF then publishes odom_start -> odom above it)")
+
+
 def all_passed(checks):
     return all(check.passed for check in checks)

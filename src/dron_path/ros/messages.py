@@ -1,7 +1,7 @@
 """The messages the package sends, built in one place: poses, transforms and odometry."""
 
 import rospy
-from geometry_msgs.msg import Pose, PoseStamped, Transform
+from geometry_msgs.msg import Pose, PoseStamped, Transform, TransformStamped
 from nav_msgs.msg import Odometry
 
 from dron_path.poses import quaternion_from_yaw
@@ -32,6 +32,17 @@ def transform_msg(pose):
         message.position.x, message.position.y, message.position.z)
     transform.rotation = message.orientation
     return transform
+
+
+def transform_stamped(stamp, frame_id, child_frame_id, translation, quaternion):
+    """geometry_msgs/TransformStamped: ``child_frame_id`` at ``translation`` [m] and ``quaternion``
+    (x, y, z, w) in ``frame_id``."""
+    stamped = TransformStamped()
+    stamped.header.stamp, stamped.header.frame_id, stamped.child_frame_id = stamp, frame_id, child_frame_id
+    t, q = stamped.transform.translation, stamped.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in translation)
+    q.x, q.y, q.z, q.w = (float(v) for v in quaternion)
+    return stamped
 
 
 def odometry_msg(stamp, frame_id, child_frame_id, position, quaternion, linear=None, angular=None,

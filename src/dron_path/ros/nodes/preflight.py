@@ -4,8 +4,10 @@ reason and the fix (dron_path.mission.preflight); exit 0 when every check passes
 Watches, for ~listen seconds of wall time: ardrone/navdata (rate, state, battery), the bottom
 camera (~camera/image_raw and camera_info), /visp_auto_tracker/code_message and /landmark_odom (a
 code read and a fix where the drone stands), odometry/filtered (inside the flight bounds of ~map)
-and tf (world -> odom -> ardrone_base_link -> ardrone_base_bottomcam); reads the driver's limits
-from ~driver.  Publishes ~passed (std_msgs/Bool, latched): mission.launch sim:=false runs it, and
+tf (~frames, the chain the mission needs: world -> odom_start -> odom -> ardrone_base_link ->
+ardrone_base_bottomcam beside a real driver), the graph (each topic of ~publishers published by as
+many nodes as expected, each frame on /tf and /tf_static with one parent and one broadcaster); reads
+the driver's limits from ~driver.  Publishes ~passed (std_msgs/Bool, latched): mission.launch sim:=false runs it, and
 the optimizer takes off only on true.  Parameters: config/preflight.yaml's keys; ~map, ~min_battery
 (null: config/flight_guard.yaml's, plus battery_margin) and ~stay (keep the node, and so its latched
 answer, until ROS shuts down: a latched message goes with its publisher; mission.launch sets it), in
@@ -15,8 +17,10 @@ import threading
 import time
 
 import numpy as np
+import rosgraph
 import rospy
 import tf2_ros
+from tf2_msgs.msg import TFMessage
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo
 from std_msgs.msg import Bool, String
@@ -32,7 +36,6 @@ from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import flight_bounds, load_map
 
 PARAMETERS = settings.Parameters("preflight", files=[("preflight.yaml", None)])
-FRAMES = (("world", "odom"), ("odom", "ardrone_base_link"), ("ardrone_base_link", "ardrone_base_bottomcam"))
 
 
 class Counter:
@@ -48,6 +51,27 @@ class Counter:
             if self.keep is None or self.keep(message):
                 self.count += 1
                 self.kept = message
+
+
+class FrameEdges:
+    """Every (parent, child, broadcasting node) seen on /tf and /tf_static while it lives."""
+
+    def __init__(self):
+        self.edges, self.lock = set(), threading.Lock()
+        for topic in ("/tf", "/tf_static"):
+            rospy.Subscriber(topic, TFMessage, self._on, queue_size=200)
+
+    def _on(self, message):
+        node = message._connection_header.get("callerid", "?")
+        with self.lock:
+            self.edges.update((t.header.frame_id.lstrip("/"), t.child_frame_id.lstrip("/"), node)
+                              for t in message.transforms)
+
+
+def topic_publishers():
+    """{topic: [node, ...]} of every published topic, from the master."""
+    published, _, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+    return {topic: nodes for topic, nodes in published}
 
 
 class Stamps:
@@ -82,6 +106,7 @@ def gather(config, bounds, threshold):
     in_world = PoseInFrame("world")
     tf_buffer = tf2_ros.Buffer()  # every frame the mission needs, the EKF's dynamic one too
     tf_listener = tf2_ros.TransformListener(tf_buffer)  # noqa: F841  (listens while it lives)
+    frame_edges = FrameEdges()
     time.sleep(0.5 + float(config["settle"]))  # the subscriptions connect (and the nodes beside it start)
     navdata_stamps.listening = image_stamps.listening = True
     time.sleep(float(config["listen"]))
@@ -92,8 +117,10 @@ def gather(config, bounds, threshold):
             position = np.array(in_world.odometry(estimate.kept)[:3])
         except ValueError as error:  # FrameError too
             rospy.logwarn("preflight: the estimate cannot be brought into world: %s", error)
-    missing = [f"{parent} -> {child}" for parent, child in FRAMES
+    chain = list(config["frames"])
+    missing = [f"{parent} -> {child}" for parent, child in zip(chain, chain[1:])
                if not tf_buffer.can_transform(parent, child, rospy.Time(0), rospy.Duration(TF_TIMEOUT))]
+    expected = {rospy.resolve_name(topic): int(count) for topic, count in config["publishers"].items()}
     # the driver's own namespace: none there fails the limits check, naming them
     driver = rospy.get_param(config["driver"]) if rospy.has_param(config["driver"]) else {}
     return [
@@ -105,6 +132,8 @@ def gather(config, bounds, threshold):
         preflight.battery(navdata.battery, threshold),
         preflight.inside_bounds(position, bounds),
         preflight.transforms(missing),
+        preflight.frame_parents(frame_edges.edges),
+        preflight.publishers(topic_publishers(), expected),
     ]
 
 

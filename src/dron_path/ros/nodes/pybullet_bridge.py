@@ -10,8 +10,16 @@ drone), ~max_lead and ~lead_wait (flat out, stepping waits for odometry/filtered
 cmd_vel, ardrone/{takeoff,land,reset} and, with ~clock sim, odometry/filtered (only to pace itself).
 Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
 ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
-camera), static TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
-ardrone/setcamchannel, ardrone/flattrim.  As ardrone_autonomy, the last /cmd_vel holds until the next.
+camera), TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
+ardrone/setcamchannel, ardrone/flattrim, ardrone/setledanimation, ardrone/setflightanimation and
+ardrone/setrecord (the driver's types: LEDs and recording answer true and change nothing a
+simulation has; a flight animation answers true, as the driver does, and is not flown).  As
+ardrone_autonomy, the last /cmd_vel holds until the next.
+~interface: tum_simulator (Gazebo's plugins: no odometry of its own, static camera frames, the
+frames named ardrone_base_*) or ardrone_autonomy (the real driver, as its ardrone_driver.cpp:
+ardrone/odometry from its own dead-reckoning (dron_path.sim.ardrone_driver) and tf odom ->
+ardrone_base_link at every navdata, the camera frames on /tf at 10 Hz, every frame named from
+~drone_frame_id and ~tf_prefix (searched up the namespace), setcamchannel's channel taken modulo 2).
 Fault injection (tests, fault_bench), what a real drone does to its user: ~drop_link (std_srvs/SetBool:
 no navdata, IMU, sonar or images out and no command in; the firmware's watchdog hovers the drone),
 ~hide_codes (SetBool: the bottom camera sees a bare floor; planar renderer), ~set_battery
@@ -23,7 +31,7 @@ import time
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped, Twist, Vector3Stamped
+from geometry_msgs.msg import Twist, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, Imu, Range
@@ -37,17 +45,21 @@ from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
 from dron_path.ros import node
 from dron_path.ros.latest_message import LatestMessage, header_stamp
-from dron_path.ros.messages import odometry_msg
+from dron_path.ros.messages import odometry_msg, transform_stamped
 from dron_path.ros.publisher import Publisher
 from dron_path.sim import simulator
+from dron_path.sim.ardrone_driver import CAMERA_TF_RATE, FLIGHT_ANIMATIONS, LED_ANIMATIONS, ODOMETRY_FRAME, \
+    DriverFrames, DriverOdometry
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
-from dron_path.srv import CamSelect, CamSelectResponse, SetBattery, SetBatteryResponse
+from dron_path.srv import CamSelect, CamSelectResponse, FlightAnim, FlightAnimResponse, LedAnim, LedAnimResponse, \
+    RecordEnable, RecordEnableResponse, SetBattery, SetBatteryResponse
 
 NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
 # the node's own keys (config/nodes.yaml), config/simulator.yaml's and ~ardrone (config/ardrone.yaml's)
 PARAMETERS = settings.Parameters("pybullet_bridge", files=simulator.PARAMETERS.files,
                                  nested=simulator.PARAMETERS.nested, whole=simulator.PARAMETERS.whole)
-BASE_FRAME = "ardrone_base_link"  # ardrone_autonomy's (tum_simulator's) body frame
+BASE_FRAME = "ardrone_base_link"  # tum_simulator's body frame (the driver's, under its default names)
+INTERFACES = ("tum_simulator", "ardrone_autonomy")
 WORLD_FRAME = "world"  # the ground truth's frame: the map's
 
 
@@ -68,9 +80,9 @@ def listened(*publishers):
 class Camera:
     """One camera's publishers; renders only when the image is due and someone listens."""
 
-    def __init__(self, name, mounted):
-        self.name, self.mounted = name, mounted
-        self.info = camera_info(mounted.calibration, mounted.frame_id)
+    def __init__(self, name, mounted, frame_id):
+        self.name, self.mounted, self.frame_id = name, mounted, frame_id
+        self.info = camera_info(mounted.calibration, frame_id)
         self.image_pub = Publisher(f"ardrone/{name}/image_raw", Image, synchronous=True)
         self.info_pub = Publisher(f"ardrone/{name}/camera_info", CameraInfo, synchronous=True)
         self.schedule = Periodic(mounted.rate)
@@ -81,7 +93,7 @@ class PyBulletBridge:
         simulated = {key: config[key] for key in simulator.PARAMETERS.defaults()}
         self.sim = Simulator(start_map(config["map"], config["resume"]), simulated,
                              config["calibration_dir"] or CALIBRATION_DIR)
-        config = self.sim.config
+        own, config = config, self.sim.config  # the node's keys, and the simulator's as it completed them
         # the limits flown, on the master as a real driver has them in its namespace (preflight checks them)
         rospy.set_param("~ardrone", dict(config["ardrone"]))
         variance = self.sim.noise.variance  # fixed sigmas: the IMU message's covariances once
@@ -113,7 +125,10 @@ class PyBulletBridge:
         self.sonar_template = Range(radiation_type=Range.ULTRASOUND,
                                     field_of_view=float(config["sonar"]["field_of_view"]),
                                     min_range=self.sim.sonar_range[0], max_range=self.sim.sonar_range[1])
-        self.sonar_template.header.frame_id = BASE_FRAME
+        self.interface = settings.choice(own["interface"], INTERFACES, "~interface")
+        self.driver = self.interface == "ardrone_autonomy"
+        self.frames = self._frames(own)
+        self.sonar_template.header.frame_id = self.frames.base
 
         self.clock_pub = Publisher("/clock", Clock, synchronous=True)
         self.navdata_pub = Publisher("ardrone/navdata", Navdata, synchronous=True)
@@ -121,10 +136,19 @@ class PyBulletBridge:
         self.mag_pub = Publisher("ardrone/mag", Vector3Stamped, synchronous=True)
         self.sonar_pub = Publisher("sonar_height", Range, synchronous=True)
         self.truth_pub = Publisher("ground_truth/state", Odometry, synchronous=True)
-        self.cameras = {name: Camera(name, mounted) for name, mounted in self.sim.cameras.items()}
+        camera_frames = {"front": self.frames.front_camera, "bottom": self.frames.bottom_camera}
+        self.cameras = {name: Camera(name, mounted, camera_frames.get(name, mounted.frame_id))
+                        for name, mounted in self.sim.cameras.items()}
         self.selected_image_pub = Publisher("ardrone/image_raw", Image, synchronous=True)
         self.selected_info_pub = Publisher("ardrone/camera_info", CameraInfo, synchronous=True)
-        self._publish_camera_frames()
+        if self.driver:  # what the real driver adds: its odometry, its odom frame, camera frames on /tf
+            self.odometry = DriverOdometry()
+            self.odometry_pub = Publisher("ardrone/odometry", Odometry, synchronous=True)
+            self.tf = tf2_ros.TransformBroadcaster()
+            self.camera_tf_schedule = Periodic(CAMERA_TF_RATE)
+        else:  # tum_simulator's URDF: the cameras fixed on the body, once
+            self.static_tf = tf2_ros.StaticTransformBroadcaster()
+            self.static_tf.sendTransform(self._camera_transforms(rospy.Time.now()))
 
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
         rospy.Subscriber("ardrone/takeoff", Empty, lambda _: self._event("takeoff"), queue_size=1)
@@ -133,12 +157,29 @@ class PyBulletBridge:
         rospy.Service("ardrone/togglecam", EmptyService, self.on_togglecam)
         rospy.Service("ardrone/setcamchannel", CamSelect, self.on_setcamchannel)
         rospy.Service("ardrone/flattrim", EmptyService, lambda _: EmptyResponse())  # level by construction
+        rospy.Service("ardrone/setledanimation", LedAnim, self.on_led_animation)
+        rospy.Service("ardrone/setflightanimation", FlightAnim, self.on_flight_animation)
+        rospy.Service("ardrone/setrecord", RecordEnable, self.on_record)
         rospy.Service("~drop_link", SetBool, self.on_drop_link)
         rospy.Service("~hide_codes", SetBool, self.on_hide_codes)
         rospy.Service("~set_battery", SetBattery, self.on_set_battery)
-        rospy.loginfo("pybullet_bridge: map %s, %d QR codes, start %s, real_time_factor %g, %s clock",
+        rospy.loginfo("pybullet_bridge: map %s, %d QR codes, start %s, real_time_factor %g, %s clock, %s interface",
                       self.sim.map.name, len(self.sim.map.qr_markers), self.sim.map.start_pose.round(2).tolist(),
-                      self.real_time_factor, self.clock)
+                      self.real_time_factor, self.clock, self.interface)
+
+    def _frames(self, config):
+        """The frames the drone's messages and transforms name: tum_simulator's fixed ones, or the
+        driver's from ~drone_frame_id and ~tf_prefix (private, else searched up the namespace, as the
+        driver's searchParam does)."""
+        if not self.driver:
+            named = {name: camera.frame_id for name, camera in self.sim.cameras.items()}
+            return DriverFrames(BASE_FRAME, named.get("front", "ardrone_base_frontcam"),
+                                named.get("bottom", "ardrone_base_bottomcam"), ODOMETRY_FRAME)
+        prefix = config["tf_prefix"]
+        if not rospy.has_param("~tf_prefix"):
+            found = rospy.search_param("tf_prefix")
+            prefix = str(rospy.get_param(found)) if found else prefix
+        return DriverFrames.of(prefix, config["drone_frame_id"])
 
     # --- inputs ----------------------------------------------------------------------------
     def on_cmd_vel(self, twist):
@@ -166,12 +207,31 @@ class PyBulletBridge:
         return EmptyResponse()
 
     def on_setcamchannel(self, request):
+        if self.driver:  # the driver takes any channel, modulo the drone's two cameras
+            rospy.loginfo("pybullet_bridge: camera %s", self.selection.select(request.channel % 2))
+            return CamSelectResponse(result=True)
         try:
             rospy.loginfo("pybullet_bridge: camera %s", self.selection.select(request.channel))
             return CamSelectResponse(result=True)
         except ValueError as error:
             rospy.logwarn("pybullet_bridge: %s", error)
             return CamSelectResponse(result=False)
+
+    def on_led_animation(self, request):
+        rospy.loginfo("pybullet_bridge: LED animation %d at %.1f Hz for %d s (the simulated drone has no LEDs)",
+                      request.type % LED_ANIMATIONS, abs(request.freq), request.duration)
+        return LedAnimResponse(result=True)
+
+    def on_flight_animation(self, request):
+        """The driver answers true and leaves the animation to the firmware; the simulated firmware flies none."""
+        rospy.logwarn("pybullet_bridge: flight animation %s not flown: the simulated drone flies none (answered "
+                      "true, as the driver does)", FLIGHT_ANIMATIONS[request.type % len(FLIGHT_ANIMATIONS)])
+        return FlightAnimResponse(result=True)
+
+    def on_record(self, request):
+        rospy.loginfo("pybullet_bridge: USB recording %s (the simulated drone has no USB stick)",
+                      "started" if request.enable else "stopped")
+        return RecordEnableResponse(result=True)
 
     def on_drop_link(self, request):
         with self.lock:
@@ -193,18 +253,20 @@ class PyBulletBridge:
         return SetBatteryResponse(success=True, message=f"battery {request.percent:.0f} %")
 
     # --- outputs ---------------------------------------------------------------------------
-    def _publish_camera_frames(self):
-        self.static_tf = tf2_ros.StaticTransformBroadcaster()
-        transforms = []
-        for camera in self.sim.cameras.values():
-            transform = TransformStamped()
-            transform.header.frame_id, transform.child_frame_id = BASE_FRAME, camera.frame_id
-            transform.transform.translation.x, transform.transform.translation.y, \
-                transform.transform.translation.z = camera.xyz
-            q = transform.transform.rotation
-            q.x, q.y, q.z, q.w = camera.mount_quaternion
-            transforms.append(transform)
-        self.static_tf.sendTransform(transforms)
+    def _camera_transforms(self, stamp):
+        """The body -> camera transforms, at the mounts the images are rendered from."""
+        return [transform_stamped(stamp, self.frames.base, camera.frame_id, camera.mounted.xyz,
+                                  camera.mounted.mount_quaternion) for camera in self.cameras.values()]
+
+    def _publish_driver_odometry(self, stamp, fields):
+        """ardrone/odometry (only while someone listens, as the driver) and tf odom -> base, at every navdata."""
+        position, quaternion, linear = self.odometry.update(
+            stamp.to_sec(), fields["rotX"], fields["rotY"], fields["rotZ"], fields["vx"], fields["vy"], fields["vz"],
+            fields["altd"])
+        if self.odometry_pub.get_num_connections() > 0:
+            self.odometry_pub.publish(odometry_msg(stamp, ODOMETRY_FRAME, self.frames.base, position, quaternion,
+                                                   linear=linear))
+        self.tf.sendTransform(transform_stamped(stamp, self.frames.odom, self.frames.base, position, quaternion))
 
     def publish(self, stamp):
         sim = self.sim
@@ -216,9 +278,12 @@ class PyBulletBridge:
             return
         if self.navdata_schedule.due(sim.time):
             sensors = sim.sensors()
-            navdata = Navdata(**sim.navdata_fields(sensors))
-            navdata.header.stamp, navdata.header.frame_id = stamp, BASE_FRAME
+            fields = sim.navdata_fields(sensors)
+            navdata = Navdata(**fields)
+            navdata.header.stamp, navdata.header.frame_id = stamp, self.frames.base
             self.navdata_pub.publish(navdata)
+            if self.driver:
+                self._publish_driver_odometry(stamp, fields)
             self._publish_imu(stamp, sensors)
             if self.sonar_schedule.due(sim.time):
                 sonar = self.sonar_template
@@ -226,6 +291,8 @@ class PyBulletBridge:
                 self.sonar_pub.publish(sonar)
         if self.truth_schedule is not None and self.truth_schedule.due(sim.time):
             self._publish_truth(stamp)
+        if self.driver and self.camera_tf_schedule.due(sim.time):
+            self.tf.sendTransform(self._camera_transforms(stamp))
         for name, camera in self.cameras.items():
             if not camera.schedule.due(sim.time):
                 continue
@@ -238,7 +305,7 @@ class PyBulletBridge:
 
     def _publish_imu(self, stamp, sensors):
         imu = Imu()
-        imu.header.stamp, imu.header.frame_id = stamp, BASE_FRAME
+        imu.header.stamp, imu.header.frame_id = stamp, self.frames.base
         q = imu.orientation
         q.x, q.y, q.z, q.w = sensors["quaternion"]
         w, a = imu.angular_velocity, imu.linear_acceleration
@@ -255,7 +322,7 @@ class PyBulletBridge:
     def _publish_truth(self, stamp):
         truth = self.sim.truth()
         # REP 105: the twist of an Odometry is in child_frame_id
-        self.truth_pub.publish(odometry_msg(stamp, WORLD_FRAME, BASE_FRAME, truth.position, truth.quaternion,
+        self.truth_pub.publish(odometry_msg(stamp, WORLD_FRAME, self.frames.base, truth.position, truth.quaternion,
                                             linear=truth.rotation.T @ truth.velocity,
                                             angular=truth.angular_velocity))
 
@@ -268,7 +335,7 @@ class PyBulletBridge:
             height, width = pixels.shape[:2]
             image = Image(height=height, width=width, encoding="rgb8", is_bigendian=0, step=3 * width,
                           data=pixels.tobytes())
-            image.header.stamp, image.header.frame_id = stamp, camera.mounted.frame_id
+            image.header.stamp, image.header.frame_id = stamp, camera.frame_id
             for publisher in image_pubs:
                 publisher.publish(image)
         camera.info_pub.publish(camera.info)
