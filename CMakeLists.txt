@@ -17,7 +17,7 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 
 catkin_python_setup()
 
-add_message_files(FILES Navdata.msg)
+add_message_files(FILES MissionEvent.msg Navdata.msg)
 add_service_files(FILES CamSelect.srv CheckPose.srv FlightAnim.srv LedAnim.srv RecommendPose.srv RecordEnable.srv SetBattery.srv
   SetPose.srv SetSeen.srv
   ToggleFilterProcessing.srv)
@@ -57,6 +57,8 @@ catkin_install_python(PROGRAMS
   scripts/render_mission
   scripts/mission_table
   scripts/ekf_replay
+  scripts/planners
+  scripts/record_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -26,7 +26,7 @@ SYSTEM_PY := /usr/bin/python3
 export PATH := $(VENV)/bin:$(PATH)
 export ROS_TEST_RESULTS_DIR := $(TEST_OUT)/rostest
 # Nodes advertise and bind to this address: loopback unless a user opens the graph
-# (make mission ROS_IP=<this machine's LAN address>, README "The ROS graph").
+# (make mission ROS_IP=<this machine's LAN address>, docs/missions.md, "The ROS graph").
 ROS_IP ?= 127.0.0.1
 export ROS_IP
 ROS := source $(DEVEL)/setup.bash &&
@@ -127,7 +127,7 @@ bench: $(STAMPS)/build
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.
 # The graph is closed: a master of its own on a free port, and every node (rospy and roscpp) bound
 # to the loopback interface, so neither another shell's `rosnode kill -a` nor a host on the network
-# reaches the flying drone.  ROS 1 has no authentication; the README says how to open it for a LAN.
+# reaches the flying drone.  ROS 1 has no authentication; docs/missions.md says how to open it for a LAN.
 mission: $(STAMPS)/build
 	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
 	  port=$$($(ROS) python -m dron_path.ros.launching) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \

@@ -38,6 +38,8 @@ candidates:            # the candidate poses of the greedy and setcover planners
   z_levels: [0.5, 1.0, 1.5, 2.0, 2.5]   # heights [m]
   yaw_steps: 16        # headings per full turn (22.5 deg apart)
   standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
+planner: null          # an outside planner's own keys (method:=module:Class or an entry point's name; docs/planners.md),
+                       # read strictly against its class's defaults; null: it takes them all
 setcover:
   time_limit: 60.0     # the integer program's time limit [s]; greedy is the fallback
   yaw_weight: 0.3      # tour cost of a turn [m/rad]: a leg costs its length plus this times its turn

@@ -30,6 +30,7 @@ odom0_config: [true,  true,  true,
 odom0_pose_rejection_threshold: 5.0   # not in the thesis: a fix this many sigmas off is refused, as when
                                       # the tracker slides onto a neighbouring code (0.4 m away)
 odom1: /ardrone/odometry       # simulador_odometry: height, attitude and velocities from navdata (§4.1.1)
+                               # (beside a real driver: /simulador_odometry/odometry, localization.launch)
 odom1_pose_rejection_threshold: 10.0   # not in the thesis: a height or attitude this many sigmas off is a
 odom1_twist_rejection_threshold: 10.0  # glitch (a burst of absurd navdata), refused whole; normal flight
                                        # stays well inside (fault_bench's bad-data cases measure it)

@@ -4,9 +4,10 @@
        mission ends (and every node with it) when the optimizer lands the drone.  An argument left
        empty takes the nodes' default (config/nodes.yaml, config/coverage.yaml, config/simulator.yaml). -->
   <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
-  <arg name="method" default="" doc="a scipy method (Powell, COBYLA, Nelder-Mead, ...) or greedy / setcover" />
+  <arg name="method" default="" doc="a planner: a scipy method (Powell, COBYLA, Nelder-Mead, ...), greedy, setcover, an entry point's name or module:Class (rosrun dron_path planners; docs/planners.md)" />
   <arg name="target" default="" doc="coverage fraction at which the drone lands" />
   <arg name="max_cycles" default="" doc="cycles before giving up" />
+  <arg name="config" default="" doc="a coverage YAML of your own for the optimizer (config/coverage.yaml's layout; planner: holds an outside planner's keys)" />
   <arg name="real_time_factor" default="" doc="simulated seconds per wall second; 0 = as fast as possible" />
   <arg name="sim" default="true" doc="start pybullet_bridge; false: a real ardrone_autonomy driver is running" />
   <arg name="rviz" default="false" doc="open rviz with config/mission.rviz" />
@@ -47,13 +48,14 @@
     <arg name="method" value="$(arg method)" />
     <arg name="target" value="$(arg target)" />
     <arg name="max_cycles" value="$(arg max_cycles)" />
+    <arg name="config" value="$(arg config)" />
     <arg name="results_dir" value="$(arg results_dir)" />
     <arg name="resume" value="$(arg resume)" />
   </include>
   <!-- the bag: everything but the camera images (a 60 fps stream would dominate it) and /clock
        (the bag is stamped in sim time, and rosbag play's clock option publishes it from those stamps) -->
-  <node if="$(eval record and results_dir != '')" pkg="rosbag" type="record" name="record"
-        args="--lz4 -O $(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry /simulador_odometry/odometry
+  <node if="$(eval record and results_dir != '')" pkg="dron_path" type="record_mission" name="record"
+        args="$(arg results_dir)/mission.bag /tf /tf_static /ardrone/navdata /ardrone/imu /ardrone/odometry /simulador_odometry/odometry
               /landmark_odom /odometry/filtered /ground_truth/state /cmd_vel /points_acomulador/cloud
               /points_acomulador/coverage /points_acomulador/markers /points_acomulador/drone_cone /optimizer/poses
               /server_waypoint/goal /server_waypoint/result /server_waypoint/feedback /server_waypoint/velocity_setpoint

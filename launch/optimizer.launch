@@ -2,7 +2,7 @@
   <!-- optimizer (§3.7, §4.3): plans each pose, flies it through server_waypoint, marks the map.  An
        argument left empty takes the node's default (config/nodes.yaml, config/coverage.yaml). -->
   <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
-  <arg name="method" default="" doc="a scipy method (Powell, COBYLA, Nelder-Mead, ...) or greedy / setcover" />
+  <arg name="method" default="" doc="a planner: a scipy method (Powell, COBYLA, Nelder-Mead, ...), greedy, setcover, an entry point's name or module:Class (rosrun dron_path planners; docs/planners.md)" />
   <arg name="target" default="" doc="coverage fraction at which the drone lands" />
   <arg name="max_cycles" default="" doc="cycles before giving up" />
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate the map is marked from" />

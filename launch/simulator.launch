@@ -1,7 +1,8 @@
 <launch>
   <!-- pybullet_bridge: the simulated AR.Drone 2.0 on the ardrone_autonomy interface, on simulated time
-       (or, with clock:=wall interface:=ardrone_autonomy, in real time as the drone and driver it stands in for).  An argument left empty
-       takes the node's default (config/nodes.yaml, config/simulator.yaml, config/ardrone.yaml). -->
+       (or, with clock:=wall interface:=ardrone_autonomy, in real time as the drone and the driver it
+       stands in for).  An argument left empty takes the node's default (config/nodes.yaml,
+       config/simulator.yaml, config/ardrone.yaml). -->
   <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
   <arg name="real_time_factor" default="" doc="simulated seconds per wall second; 0 = as fast as possible" />
   <arg name="navdata_demo" default="" doc="true: navdata at 15 Hz; false: 200 Hz" />

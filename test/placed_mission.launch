@@ -5,6 +5,7 @@
        the drone stands before the optimizer takes off (it waits for the "preflight" answer, which
        this launch gives once the placement is sent). -->
   <arg name="results_dir" />
+  <arg name="method" default="greedy" doc="any planner method:= names (test_mission flies test/outside_planner.py's)" />
   <param name="/use_sim_time" value="true" />
   <include file="$(find dron_path)/launch/simulator.launch">
     <arg name="map" value="$(find dron_path)/test/data/square_elsewhere.yaml" />
@@ -14,7 +15,7 @@
   <include file="$(find dron_path)/launch/server_waypoint.launch" />
   <include file="$(find dron_path)/launch/points_acomulador.launch" />
   <include file="$(find dron_path)/launch/optimizer.launch">
-    <arg name="method" value="greedy" />
+    <arg name="method" value="$(arg method)" />
     <arg name="target" value="0.03" />
     <arg name="preflight" value="true" />
     <arg name="results_dir" value="$(arg results_dir)" />

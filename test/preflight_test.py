@@ -2,16 +2,20 @@
 """rostest: rosrun dron_path preflight against the simulated drone in real-driver mode."""
 import os
 import subprocess
+import threading
 import time
 import unittest
 
 import rospy
 import rostest
+import tf2_ros
+from nav_msgs.msg import Odometry
 from std_msgs.msg import Empty
 from std_srvs.srv import SetBool
 
 from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
+from dron_path.ros.messages import transform_stamped
 from dron_path.srv import SetBattery
 
 SIM = ["_driver:=/pybullet_bridge/ardrone", "_listen:=1.5"]
@@ -71,7 +75,7 @@ class PreflightTest(unittest.TestCase):
         self.on_the_floor()
         code, lines = preflight("_require_code:=false")
         self.assertEqual(code, 0, lines)
-        self.assertEqual(len(lines), 8, lines)
+        self.assertEqual(len(lines), 10, lines)
         self.assertTrue(all(line.startswith("PASS") for line in lines), lines)
 
     def test_other_limits_fail_with_the_values(self):
@@ -114,6 +118,40 @@ class PreflightTest(unittest.TestCase):
         _, lines = preflight()
         self.assertTrue([line for line in lines if line.startswith("PASS floor code")], lines)
         self.assertIn("HOVERING (expected LANDED)", self.failed(lines, "state")[0])
+
+    def test_a_second_odometry_publisher_fails_by_name(self):
+        """A dead-reckoning of ours beside the driver's, on its topic: both named."""
+        self.on_the_floor()
+        publisher = rospy.Publisher("/ardrone/odometry", Odometry, queue_size=1)
+        try:
+            _, lines = preflight("_require_code:=false")
+            failed = self.failed(lines, "publishers")
+            self.assertTrue(failed, lines)
+            self.assertIn(f"/ardrone/odometry has 2 ({', '.join(sorted([rospy.get_name(), '/pybullet_bridge']))})",
+                          failed[0])
+        finally:
+            publisher.unregister()
+
+    def test_a_second_parent_of_the_body_fails_by_name(self):
+        """The EKF's odom -> ardrone_base_link beside the driver's: the frame and both broadcasters named."""
+        self.on_the_floor()
+        broadcaster, stop = tf2_ros.TransformBroadcaster(), threading.Event()
+
+        def send():
+            while not stop.wait(0.05):
+                broadcaster.sendTransform(transform_stamped(rospy.Time.now(), "odom", "ardrone_base_link",
+                                                            (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)))
+        sender = threading.Thread(target=send, daemon=True)
+        sender.start()
+        try:
+            _, lines = preflight("_require_code:=false")
+        finally:
+            stop.set()
+            sender.join()
+        failed = self.failed(lines, "tf parents")
+        self.assertTrue(failed, lines)
+        senders = ", ".join(f"odom ({node})" for node in sorted([rospy.get_name(), "/pybullet_bridge"]))
+        self.assertIn(f"ardrone_base_link from {senders}", failed[0])
 
     def test_in_the_air_hidden_codes_fail(self):
         self.in_the_air()

@@ -37,3 +37,18 @@ def test_toggle_filter_processing_has_robot_localizations_md5():
                                            "robot_localization/ToggleFilterProcessing")
     assert srv.ToggleFilterProcessing._md5sum == genmsg.compute_md5(context, spec)
     assert srv.ToggleFilterProcessingRequest().on is False and srv.ToggleFilterProcessingResponse().status is False
+
+
+@pytest.mark.parametrize("name, md5", [("FlightAnim", "b67c0059d7339761bcde13f61a58763f"),
+                                       ("LedAnim", "0447d1620f8ba70a5b1fc2d89e406549"),
+                                       ("RecordEnable", "29d58f387352c15c4e4f5763022ae875")])
+def test_the_drivers_other_services_have_its_md5s(name, md5):
+    """ardrone_autonomy's setflightanimation, setledanimation and setrecord: a client built against the
+    driver's srv calls the simulated drone's."""
+    assert getattr(srv, name)._md5sum == md5
+
+
+def test_mission_event_kinds_are_the_cores():
+    from dron_path.mission.events import KINDS
+
+    assert [getattr(msg.MissionEvent, kind.upper()) for kind in KINDS] == list(KINDS)

@@ -15,6 +15,7 @@ import pytest
 from PIL import Image
 
 from dron_path.ardrone import DroneState
+from dron_path.mission.events import read_events
 
 pytestmark = pytest.mark.system  # a master, a launch or a mission: the system tier (make test)
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
@@ -54,9 +55,12 @@ def listening_addresses(pids):
 LOOPBACK = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1 in /proc/net's hex
 
 
-def roslaunch(*args, timeout):
-    """Run roslaunch with ``args`` against a master of its own; returns (completed process, env)."""
+def roslaunch(*args, timeout, python_path=None):
+    """Run roslaunch with ``args`` against a master of its own (``python_path`` before the nodes'
+    PYTHONPATH); returns (completed process, env)."""
     command, env = own_master()
+    if python_path is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(python_path), env.get("PYTHONPATH", "")])
     launch = subprocess.Popen([*command, *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True, start_new_session=True)
     try:
@@ -92,6 +96,10 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     rows = list(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert all(row["truth_x"] != "nan" for row in rows)
     assert (tmp_path / "coverage.png").stat().st_size > 0
+    # what the mission decided, as data: flight_guard's modes and the optimizer's end, in events.csv
+    events = read_events(tmp_path)
+    assert (events[-1].source, events[-1].kind) == ("optimizer", "done"), events
+    assert ("flight_guard", "guarded", "nominal") in {(e.source, e.kind, e.subject) for e in events}, events
     bag = rosbag.Bag(str(tmp_path / "mission.bag"))
     topics = set(bag.get_type_and_topic_info().topics)
     for topic in ("/odometry/filtered", "/ground_truth/state", "/ardrone/navdata", "/points_acomulador/coverage",
@@ -122,6 +130,12 @@ def test_short_mission_covers_lands_and_records(tmp_path):
     assert [row[0] for row in rows] == ["none", "both"] and all(np.isfinite(float(v)) for row in rows for v in row[1:])
 
 
+def callerid(header):
+    """The publishing node of a bag connection's header (bytes in the bag's index, str as read)."""
+    node = header["callerid"]
+    return node.decode() if isinstance(node, bytes) else node
+
+
 def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     """sim:=false: nothing of the mission needs /clock or ground truth; the simulated drone, started
     apart as hardware (wall clock, no /ground_truth/state), is flown, mapped and landed."""
@@ -139,6 +153,22 @@ def test_mission_without_simulator_runs_against_a_driver_in_real_time(tmp_path):
     assert "/odometry/filtered" in topics and "/landmark_odom" in topics
     states = [message.state for _, message, _ in bag.read_messages(topics=["/ardrone/navdata"])]
     assert states[-1] == DroneState.LANDED
+    # beside the driver's odometry and odom frame: one publisher per topic, one parent per frame, all along
+    publishers = {}
+    for connection in bag._get_connections():
+        publishers.setdefault(connection.topic, set()).add(callerid(connection.header))
+    assert publishers["/ardrone/odometry"] == {"/pybullet_bridge"}
+    assert publishers["/simulador_odometry/odometry"] == {"/simulador_odometry"}
+    shared = {topic: nodes for topic, nodes in publishers.items() if len(nodes) > 1 and topic not in ("/tf", "/tf_static")}
+    assert not shared, shared
+    parents = {}
+    for _, message, _, header in bag.read_messages(topics=["/tf", "/tf_static"], return_connection_header=True):
+        for transform in message.transforms:
+            parents.setdefault(transform.child_frame_id, set()).add((transform.header.frame_id, callerid(header)))
+    assert parents["ardrone_base_link"] == {("odom", "/pybullet_bridge")}, parents
+    assert parents["odom"] == {("odom_start", "/ekf_localization")}, parents
+    assert parents["odom_start"] == {("world", "/world_to_odom")}, parents
+    assert all(len(sent) == 1 for sent in parents.values()), parents
     assert_tabulates(tmp_path, tmp_path / "table")  # a record flown against a driver is tabulated too
 
 
@@ -158,7 +188,7 @@ def test_stopped_mission_keeps_its_record(tmp_path):
             time.sleep(1.0)
         assert mission.poll() is None, "the mission ended before it was stopped"
         # a closed graph: the master and the Python nodes listen on loopback only (roscpp's XML-RPC
-        # server binds every interface whatever ROS_IP says: README, "The ROS graph")
+        # server binds every interface whatever ROS_IP says: docs/missions.md, "The ROS graph")
         addresses = listening_addresses(process_tree(mission.pid))
         python = {pid: found for pid, found in addresses.items()
                   if "python" in Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[0].decode()}
@@ -178,10 +208,14 @@ def test_stopped_mission_keeps_its_record(tmp_path):
 
 def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
     """The drone stands elsewhere than the map's start pose, facing another way; /initialpose moves
-    odom there and the mission flies from it: the estimate follows the ground truth."""
+    odom there and the mission flies from it: the estimate follows the ground truth.  The planner is
+    one from outside the package (test/outside_planner.py, on the nodes' PYTHONPATH), as a
+    researcher's own would be (docs/planners.md)."""
     launch = Path(__file__).resolve().parent / "placed_mission.launch"
-    roslaunch(str(launch), f"results_dir:={tmp_path}", timeout=300)
+    roslaunch(str(launch), f"results_dir:={tmp_path}", "method:=outside_planner:SampledFacing", timeout=300,
+              python_path=Path(__file__).resolve().parent)
     summary = next(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert summary["method"] == "outside_planner:SampledFacing"
     assert float(summary["coverage"]) >= 0.03 and summary["ended"] == "done", summary
     assert float(summary["estimate_error_max_m"]) < 0.5, summary  # unplaced: the heading 90 deg off
     first = next(csv.DictReader(open(tmp_path / "cycles.csv")))

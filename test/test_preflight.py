@@ -49,3 +49,30 @@ def test_a_rate_is_measured_on_the_stamps_whatever_the_arrival():
     assert preflight.stamped_rate(stamps[::-1]) == pytest.approx(200.0)  # the order they arrived in
     assert preflight.stamped_rate(stamps[:1]) == 0.0 and preflight.stamped_rate([]) == 0.0
     assert preflight.stamped_rate([3.0, 3.0, 3.0]) == 0.0  # no span: no rate, not a division by zero
+
+
+def test_the_graph_passes_with_one_publisher_and_one_parent_each():
+    found = {"/ardrone/odometry": ["/ardrone_driver"], "/landmark_odom": ["/qr_marker"], "/rosout": ["/a", "/b"]}
+    assert preflight.publishers(found, {"/ardrone/odometry": 1, "/landmark_odom": 1}).passed
+    edges = {("world", "odom_start", "/world_to_odom"), ("odom_start", "odom", "/ekf_localization"),
+             ("odom", "ardrone_base_link", "/ardrone_driver"), ("odom", "ardrone_base_link", "/ardrone_driver")}
+    assert preflight.frame_parents(edges).passed
+
+
+def test_a_second_publisher_fails_naming_both_and_a_missing_one_fails_too():
+    found = {"/ardrone/odometry": ["/simulador_odometry", "/ardrone_driver"]}
+    check = preflight.publishers(found, {"/ardrone/odometry": 1, "/landmark_odom": 1})
+    assert not check.passed
+    assert "/ardrone/odometry has 2 (/ardrone_driver, /simulador_odometry), expected 1" in check.detail
+    assert "/landmark_odom has 0 (none), expected 1" in check.detail
+    assert "sim:=false" in check.line()
+
+
+def test_a_frame_with_two_parents_or_two_broadcasters_fails_naming_them():
+    two_broadcasters = {("odom", "ardrone_base_link", "/ardrone_driver"),
+                        ("odom", "ardrone_base_link", "/ekf_localization")}
+    check = preflight.frame_parents(two_broadcasters)
+    assert not check.passed
+    assert "ardrone_base_link from odom (/ardrone_driver), odom (/ekf_localization)" in check.detail
+    two_parents = {("odom", "ardrone_base_link", "/a"), ("map", "ardrone_base_link", "/a")}
+    assert "ardrone_base_link from map (/a), odom (/a)" in preflight.frame_parents(two_parents).detail

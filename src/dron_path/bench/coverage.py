@@ -27,7 +27,6 @@ import numpy as np
 from dron_path.mission.flown import fly_ideally
 from dron_path.planning.experiment import (
     DEFAULT_CONFIG,
-    METHODS,
     TABLE_NUMBERS,
     THESIS_CAP,
     THESIS_TABLES,
@@ -35,6 +34,7 @@ from dron_path.planning.experiment import (
     make_coverage,
     run_experiment,
 )
+from dron_path.planning import registry
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 from dron_path.plots import coverage_plot
 
@@ -132,7 +132,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--maps", nargs="+", default=list(THESIS_TABLES), help="map names or files (default: the thesis's)")
     parser.add_argument("--methods", nargs="+", default=list(THESIS_METHODS),
-                        help=f"scipy methods or planners ({', '.join(METHODS)}), or 'all' for every scipy method")
+                        help="registered planners (rosrun dron_path planners: scipy's methods, greedy, setcover, "
+                             "an entry point's name) or module:Class, or 'all' for every scipy method")
     parser.add_argument("--config", default=str(DEFAULT_CONFIG), help="experiment parameters (YAML)")
     parser.add_argument("--out", default="results/bench", help="folder for the CSVs and PNGs")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
@@ -143,9 +144,11 @@ def main(argv=None):
                              "cycle (flight margin, bounds, routes) with a drone that flies every route perfectly")
     args = parser.parse_args(argv)
     methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
-    unknown = [m for m in methods if m not in METHODS]
-    if unknown:
-        parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(METHODS)}")
+    for method in methods:
+        try:
+            registry.find(method)
+        except ValueError as error:
+            parser.error(str(error))
     config = load_config(args.config)
     max_cycles = config["optimizer"]["max_cycles"]
 

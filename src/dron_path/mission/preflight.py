@@ -72,7 +72,7 @@ def camera(rate, expected_hz, info_ok):
     detail = f"{rate:.0f} images/s (expected {expected_hz:g}), camera_info {'ok' if info_ok else 'missing or empty'}"
     return Check("bottom camera", passed, detail,
                  "rosservice call /ardrone/setcamchannel 1 (the bottom camera), or video_channel: 1 in "
-                 "config/ardrone_driver.yaml; a camera_info needs a calibration (README, 'The camera')")
+                 "config/ardrone_driver.yaml; a camera_info needs a calibration (docs/real-drone.md, 'The camera')")
 
 
 def landmark(codes_read, fixes, required=True):

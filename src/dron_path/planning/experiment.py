@@ -1,21 +1,18 @@
 """One run of the offline coverage experiment (chapter 5): a map, a method, the §4.3 loop.
 
-A method is one of scipy's (dron_path.planning.optimization.ALL_METHODS) or a planner over a candidate set
-(dron_path.planning.planners.PLANNERS: greedy, setcover); all of them run the same cycle loop.
+A method is any planner the registry names (dron_path.planning.registry: scipy's methods, greedy,
+setcover, an outside planner's module:Class or entry point); all of them run the same cycle loop.
 """
 
 
 import yaml
 
 from dron_path import settings
-from dron_path.coverage.candidates import CandidateGrid, CandidateSet
 from dron_path.coverage.coverage import Coverage
-from dron_path.planning.optimization import ALL_METHODS, PoseOptimization
-from dron_path.planning.planners import PLANNERS, GreedyPlanner, SetCoverPlanner
+from dron_path.planning import registry
 from dron_path.resources import config_path
 from dron_path.world.maps import load_map
 
-METHODS = ALL_METHODS + PLANNERS
 THESIS_CAP = 500  # cycles the thesis's runs had
 # Tables 5.1-5.3: cycles to reach 25/50/75/100 % (None: not reached in THESIS_CAP cycles).
 THESIS_TABLES = {
@@ -38,20 +35,9 @@ def load_config(path=DEFAULT_CONFIG):
 
 
 def make_method(coverage, method, config):
-    """The cycle loop running ``method`` over ``coverage``: a PoseOptimization or a planner.
-
-    A planner's candidate set is computed here (seconds for a 10,000-point map).
-    """
-    if method in PLANNERS:
-        candidates = CandidateSet(coverage, CandidateGrid.from_dict(config["candidates"]))
-        if method == "greedy":
-            return GreedyPlanner(coverage, candidates)
-        setcover = config["setcover"]
-        return SetCoverPlanner(coverage, candidates, time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"])
-    if method not in ALL_METHODS:
-        raise ValueError(f"unknown method {method!r}; choose from {', '.join(METHODS)}")
-    optimizer = config["optimizer"]
-    return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"])
+    """The cycle loop running ``method`` over ``coverage`` (registry.make: a candidate planner's
+    candidate set is computed here, seconds for a 10,000-point map); ValueError names what exists."""
+    return registry.make(coverage, method, config)
 
 
 def make_coverage(map_name, config):

@@ -19,7 +19,6 @@ from dron_path import settings
 from dron_path.planning.optimization import CycleLoop, Proposal
 from dron_path.planning.tour import tour_order
 
-PLANNERS = ("greedy", "setcover")
 
 
 # A flown view lands within the flight tolerance of its candidate, not on it, and marks from the

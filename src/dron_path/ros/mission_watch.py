@@ -25,6 +25,7 @@ from actionlib_msgs.msg import GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
 
+from dron_path.mission.events import PLACED, WAITED
 from dron_path.srv import SetPose
 
 SERVER_SILENCE = 2.0  # [s wall] server_waypoint publishes its status at 5 Hz: this long without is gone
@@ -38,7 +39,9 @@ class MissionWatch:
     ``on_estimate(odometry)`` is called with every estimate that may be used (not while a restarted
     EKF is being placed)."""
 
-    def __init__(self, config, on_estimate, on_clock_stopped, on_guard_final=lambda reason: None, node_name=None):
+    def __init__(self, config, on_estimate, on_clock_stopped, on_guard_final=lambda reason: None, node_name=None,
+                 events=None):
+        self.events = events  # a ros.events.MissionEvents the watch's decisions go to, or None
         self.server_timeout = float(config["server_timeout"])
         self.estimate_gap = float(config["estimate_gap"])
         self.clock_timeout = float(config["clock_timeout"])
@@ -106,12 +109,18 @@ class MissionWatch:
             self._set_pose.wait_for_service(timeout=self.server_timeout)
             self._set_pose(placement)
             p = last.pose.pose.position
-            rospy.logwarn("optimizer: %s restarted; placed at its last estimate (%.2f, %.2f, %.2f) in %s, "
-                          "%.1f s old", node, p.x, p.y, p.z, placement.header.frame_id, gone)
+            reason = (f"{node} restarted; placed at its last estimate ({p.x:.2f}, {p.y:.2f}, {p.z:.2f}) in "
+                      f"{placement.header.frame_id}, {gone:.1f} s old")
+            rospy.logwarn("optimizer: %s", reason)
+            self._send(PLACED, node, reason)
         except (rospy.ROSException, rospy.ServiceException) as error:
             rospy.logerr("optimizer: could not place the restarted %s: %s", node, error)
         finally:
             self.placing = False
+
+    def _send(self, kind, subject, reason):
+        if self.events is not None:
+            self.events.send(kind, subject, reason)
 
     # --- waiting for the servers --------------------------------------------------------------------
     def missing(self, check_pose):
@@ -134,6 +143,7 @@ class MissionWatch:
         if not missing:
             return
         rospy.logwarn("optimizer: waiting for %s", ", ".join(missing))
+        self._send(WAITED, ", ".join(missing), f"waiting for {', '.join(missing)}")
         while missing and not rospy.is_shutdown() and self.guard_final is None:
             if time.monotonic() - waited_since > self.server_timeout:
                 raise RuntimeError(f"{', '.join(missing)} gone for {self.server_timeout:g} s")

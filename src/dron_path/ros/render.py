@@ -92,6 +92,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     bag = Path(args.bag).resolve()
     out = Path(args.out) if args.out else bag.with_suffix(".png")
+    if not bag.is_file():  # rosbag play would play nothing, and the grab show an empty room
+        raise SystemExit(f"render_mission: no bag at {bag}")
     try:
         render(bag, out, args.rate, args.settle)
     except (RuntimeError, OSError, subprocess.CalledProcessError) as error:

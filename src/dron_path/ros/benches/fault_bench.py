@@ -18,7 +18,6 @@ import argparse
 import csv
 import multiprocessing
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -30,6 +29,7 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_srvs.srv import SetBool
 
+from dron_path.mission.events import account, read_events
 from dron_path.mission.log import MissionRecordError, read_record
 from dron_path.ros.benches.mission_bench import ClockSpan
 from dron_path.ros.launching import free_port, port_open, process_name, process_tree, start_launch, stop_launch
@@ -149,7 +149,8 @@ class Injector:
 def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
     """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``
     (or, for a case of INJECTED, the Injector injects it then).
-    Returns (launch log text, wall seconds, simulated time of the kill or None).  Runs in a child
+    Returns (wall seconds, simulated time of the kill or None, how many times the
+    killed node came back (new processes of its name), whether it was running at the end).  Runs in a child
     process: rospy joins one master per process, and each mission has its own (forked: this
     process never starts rospy, and has no threads)."""
     with multiprocessing.get_context("fork").Pool(1) as pool:
@@ -164,6 +165,7 @@ def _fly(extra_args, results, kill, at, timeout, record):
     launch, reader = start_launch(port, ["method:=setcover", "map:=square", "target:=0.2", "real_time_factor:=0",
                                          f"record:={str(record).lower()}", f"results_dir:={results}", *extra_args], log)
     clock, killed_at, injector = None, None, None
+    victims, comebacks = set(), set()  # the killed processes, and the ones of its name started after
     try:
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and port_open(port):
@@ -175,14 +177,18 @@ def _fly(extra_args, results, kill, at, timeout, record):
                 killed_at = clock.last
                 injector.run(kill)
             elif due and kill and kill not in INJECTED:
-                victims = [pid for pid in process_tree(launch.pid) if process_name(pid) == kill]
+                victims = {pid for pid in process_tree(launch.pid) if process_name(pid) == kill}
                 for pid in victims:
                     os.kill(pid, signal.SIGKILL)
                 killed_at = clock.last if victims else None
+            if victims:
+                running = {pid for pid in process_tree(launch.pid) if process_name(pid) == kill} - victims
+                comebacks |= running
             time.sleep(0.2)
+        alive = bool(running) if victims else True
     finally:
         stop_launch(launch, reader)
-    return log.read_text(errors="replace"), time.monotonic() - began, killed_at
+    return time.monotonic() - began, killed_at, len(comebacks), alive
 
 
 def summary_of(results):
@@ -212,43 +218,20 @@ def record_intact(results, summary):
     return "yes" + (" (bag opens)" if bags else "")
 
 
-def what_happened(log, kill):
-    """A short account from the launch's output: respawns, placements, waits, the end."""
-    notes = []
-    respawns = len(re.findall(rf"\[{kill}-\d+\] restarting process", log)) if kill else 0
-    if respawns:
-        notes.append(f"respawned x{respawns}")
-    if "restarted; placed at its last estimate" in log:
-        notes.append("EKF placed at the last estimate")
-    waits = len(re.findall(r"optimizer: waiting for", log))
-    if waits:
-        notes.append(f"optimizer waited x{waits}")
-    if "restoring its copy" in log:
-        notes.append("seen set restored")
-    guarded = []  # what flight_guard did, in order (its mode changes other than back to nominal)
-    for mode in re.findall(r"flight_guard: ([a-z_]+): ", log):
-        if mode not in guarded and mode != "reset":
-            guarded.append(mode)
-    if guarded:
-        notes.append("flight_guard " + ", ".join(guarded))
-    if kill and f"[{kill}-" in log and "process has died" in log and not respawns and kill != "optimizer":
-        notes.append("not respawned")
-    return ", ".join(notes) or "-"
-
-
 def run_case(case, at, out, timeout):
     """One row of the table (a dict)."""
     results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
     kill = None if case == "none" else case  # a node to kill, or a case to inject
-    log, wall, killed_at = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
+    wall, killed_at, respawns, alive = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
     summary = summary_of(results)
-    happened = what_happened(log, kill)
+    # what the mission decided, from its events (mission.events), and what the process tree showed
+    happened = account(read_events(results), respawns, respawned=alive or case == "optimizer")
     first = results
     if case == "optimizer":
         intact = record_intact(results, summary)
         before = summary.get("cycles", "?")
         results = Path(tempfile.mkdtemp(prefix="fault_resumed_", dir=out))
-        log, more_wall, _ = fly([f"resume:={first}"], results, timeout=timeout)
+        more_wall, _, _, _ = fly([f"resume:={first}"], results, timeout=timeout)
         wall += more_wall
         summary = summary_of(results)
         happened = f"record left at cycle {before} ({summary_of(first).get('ended', '?')}); resumed"

@@ -29,6 +29,8 @@ from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
 from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.navdata_state import NavdataState
+from dron_path.mission.events import GUARDED
+from dron_path.ros.events import MissionEvents
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import flight_bounds, load_map
 
@@ -60,6 +62,7 @@ class FlightGuardNode:
         self.cmd_pub = Publisher("cmd_vel", Twist, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.status_pub = Publisher("~status", DiagnosticStatus, queue_size=1, latch=True)
+        self.events = MissionEvents("flight_guard")  # its mode changes, on /mission_events
         self.navdata = NavdataState(on_state=self._on_navdata)
         rospy.Subscriber("~cmd_vel", Twist, self._on_command, queue_size=1)
         rospy.Subscriber("cmd_vel", rospy.AnyMsg, self._on_driver_command, queue_size=10)
@@ -107,6 +110,7 @@ class FlightGuardNode:
         with self.lock:
             done, why = self.guard.reset()
         (rospy.loginfo if done else rospy.logwarn)("flight_guard: reset: %s", why)
+        self.events.send(GUARDED, "reset", why)
         return TriggerResponse(success=done, message=why)
 
     # --- the decision -----------------------------------------------------------------------------
@@ -115,6 +119,7 @@ class FlightGuardNode:
         if self.last is None or decision.mode != self.last.mode:
             log = rospy.loginfo if decision.action == Action.FORWARD else rospy.logwarn
             log("flight_guard: %s%s", decision.mode.value, f": {decision.reason}" if decision.reason else "")
+            self.events.send(GUARDED, decision.mode.value, decision.reason or decision.mode.value)
             self.status_at = -np.inf  # published on the next tick
         self.last = decision
         return decision

@@ -35,12 +35,14 @@ from dron_path import settings
 from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
+from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile
 from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.mission.log import read_record
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.resources import source_commit
 from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
+from dron_path.ros.events import MissionEvents, record_others
 from dron_path.ros.messages import pose_msg, pose_stamped, transform_msg
 from dron_path.ros.mission_watch import SERVER_SILENCE, MissionWatch
 from dron_path.ros.navdata_state import NavdataState
@@ -50,7 +52,7 @@ from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
 from dron_path.world.maps import load_map
 
-SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "flight_margin", "mission")
+SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "planner", "flight_margin", "mission")
 PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
 
 
@@ -71,8 +73,14 @@ class Optimizer:
         self.navdata = None  # the drone's state, listened to only while taking off and landing
         self.clock_offset = 0.0  # [s] added to ROS time in the log: a resumed mission's clock goes on
         self.stop_reason = None
+        # what the mission decides, on /mission_events and (everyone's) in results_dir/events.csv
+        record = EventsFile(self.results_dir).append if self.results_dir else None
+        self.events = MissionEvents("optimizer", record)
+        if record is not None:
+            record_others(record, "optimizer")
         self.watch = MissionWatch(timeouts, on_estimate=lambda m: setattr(self, "odometry", m),
-                                  on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended)
+                                  on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended,
+                                  events=self.events)
         rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
         # typed, not a LatestMessage: a test flies on the ground truth as odometry/filtered, and rospy
         # gives one topic's subscriptions in a node one type (the first's)
@@ -118,8 +126,10 @@ class Optimizer:
         try:
             answer = self.check_pose(pose_stamped(pose, self.frame_id))
             if answer.seen_points != np.count_nonzero(seen):
-                rospy.logwarn("optimizer: points_acomulador has %d points seen, the mission %d: restoring its copy",
-                              answer.seen_points, np.count_nonzero(seen))
+                reason = (f"points_acomulador has {answer.seen_points} points seen, the mission "
+                          f"{np.count_nonzero(seen)}: restoring its copy")
+                rospy.logwarn("optimizer: %s", reason)
+                self.events.send(RESTORED, "points_acomulador", reason)
                 self.set_seen(seen=seen.astype(np.uint8).tobytes())
         except rospy.ServiceException as error:
             rospy.logwarn("optimizer: points_acomulador did not take the pose: %s", error)
@@ -147,6 +157,7 @@ class Optimizer:
         if not outcome.succeeded:
             rospy.logwarn("optimizer: goal %s %s (%s); marking from where the drone is",
                           np.round(poses[-1], 2).tolist(), outcome.value, reason)
+            self.events.send(GOAL, outcome.value, f"goal {np.round(poses[-1], 2).tolist()} {outcome.value} ({reason})")
         return outcome, reason
 
     def _wait_done(self, handle, timeout):
@@ -211,6 +222,7 @@ class Optimizer:
         if not self.preflight:
             return
         rospy.loginfo("optimizer: waiting for the preflight checks")
+        self.events.send(WAITED, "preflight", "waiting for the preflight checks")
         try:
             answer = rospy.wait_for_message("/preflight/passed", Bool, timeout=self.watch.server_timeout)
         except rospy.ROSException:
@@ -283,8 +295,10 @@ class Optimizer:
         self.stop_reason = f"flight_guard: {reason}"
 
     def finish(self):
-        """Log the summary and write the mission's record."""
+        """Log the summary, send how the mission ended, and write the mission's record."""
         summary = self.log.summary()
+        ended = summary["ended"]
+        self.events.send(DONE if ended == "done" else STOPPED, ended.split(":")[0], ended)
         rospy.loginfo("optimizer: %s, %s", summary.pop("ended"), ", ".join(f"{k} {v}" for k, v in summary.items()))
         if self.results_dir:
             rospy.loginfo("optimizer: results in %s", self.log.write(Path(self.results_dir)))

@@ -20,10 +20,10 @@ import numpy as np
 import rosgraph
 import rospy
 import tf2_ros
-from tf2_msgs.msg import TFMessage
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo
 from std_msgs.msg import Bool, String
+from tf2_msgs.msg import TFMessage
 
 from dron_path import settings
 from dron_path.ardrone import driver_params

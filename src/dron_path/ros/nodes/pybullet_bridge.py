@@ -48,11 +48,27 @@ from dron_path.ros.latest_message import LatestMessage, header_stamp
 from dron_path.ros.messages import odometry_msg, transform_stamped
 from dron_path.ros.publisher import Publisher
 from dron_path.sim import simulator
-from dron_path.sim.ardrone_driver import CAMERA_TF_RATE, FLIGHT_ANIMATIONS, LED_ANIMATIONS, ODOMETRY_FRAME, \
-    DriverFrames, DriverOdometry
+from dron_path.sim.ardrone_driver import (
+    CAMERA_TF_RATE,
+    FLIGHT_ANIMATIONS,
+    LED_ANIMATIONS,
+    ODOMETRY_FRAME,
+    DriverFrames,
+    DriverOdometry,
+)
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
-from dron_path.srv import CamSelect, CamSelectResponse, FlightAnim, FlightAnimResponse, LedAnim, LedAnimResponse, \
-    RecordEnable, RecordEnableResponse, SetBattery, SetBatteryResponse
+from dron_path.srv import (
+    CamSelect,
+    CamSelectResponse,
+    FlightAnim,
+    FlightAnimResponse,
+    LedAnim,
+    LedAnimResponse,
+    RecordEnable,
+    RecordEnableResponse,
+    SetBattery,
+    SetBatteryResponse,
+)
 
 NAVDATA_RATE = {True: 15.0, False: 200.0}  # navdata_demo on / off, as the real drone sends it
 # the node's own keys (config/nodes.yaml), config/simulator.yaml's and ~ardrone (config/ardrone.yaml's)
@@ -148,7 +164,7 @@ class PyBulletBridge:
             self.camera_tf_schedule = Periodic(CAMERA_TF_RATE)
         else:  # tum_simulator's URDF: the cameras fixed on the body, once
             self.static_tf = tf2_ros.StaticTransformBroadcaster()
-            self.static_tf.sendTransform(self._camera_transforms(rospy.Time.now()))
+            self.static_tf.sendTransform(self._camera_transforms(rospy.Time()))
 
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
         rospy.Subscriber("ardrone/takeoff", Empty, lambda _: self._event("takeoff"), queue_size=1)
