@@ -59,6 +59,8 @@ catkin_install_python(PROGRAMS
   scripts/ekf_replay
   scripts/planners
   scripts/record_mission
+  scripts/check_mission
+  scripts/mission_result
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -132,9 +132,10 @@ mission: $(STAMPS)/build
 	@dir=$(RESULTS)/$$(date +%Y%m%d-%H%M%S) && mkdir -p $$dir && echo "mission results in $$dir" && \
 	  port=$$($(ROS) python -m dron_path.ros.launching) && echo "mission master on port $$port (ROS_IP=$(ROS_IP))" && \
 	  $(ROS) ROS_MASTER_URI=http://$(ROS_IP):$$port roslaunch -p $$port dron_path mission.launch \
-	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS) && \
-	  $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \
-	  echo "mission bag (lz4): $$(du -h $$dir/mission.bag | cut -f1)"
+	    results_dir:=$$dir real_time_factor:=0 $(MISSION_ARGS); \
+	  if [ -f $$dir/mission.bag ]; then $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \
+	    echo "mission bag (lz4): $$(du -h $$dir/mission.bag | cut -f1)"; fi; \
+	  $(ROS) python scripts/mission_result $$dir
 
 table: $(STAMPS)/build
 	$(ROS) python scripts/mission_table $(TABLE_ARGS) --out $(RESULTS)/table

@@ -17,6 +17,10 @@
   <arg name="driver" default="" doc="sim:=false: the driver's parameter namespace, checked by preflight (the simulated drone's: /pybullet_bridge/ardrone)" />
   <arg name="require_code" default="" doc="sim:=false: false lets preflight pass with no floor code read before take-off (true: hold the drone over one)" />
 
+  <!-- every argument checked first, at parse time: a wrong one stops the launch before anything
+       starts, with one line saying what is allowed (dron_path.mission.arguments) -->
+  <param name="/mission_arguments" command="rosrun dron_path check_mission map:=$(arg map) method:=$(arg method)
+         target:=$(arg target) max_cycles:=$(arg max_cycles) real_time_factor:=$(arg real_time_factor) resume:=$(arg resume)" />
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
     <arg name="map" value="$(arg map)" />

@@ -220,3 +220,23 @@ def test_a_drone_placed_with_initialpose_flies_from_there(tmp_path):
     assert float(summary["estimate_error_max_m"]) < 0.5, summary  # unplaced: the heading 90 deg off
     first = next(csv.DictReader(open(tmp_path / "cycles.csv")))
     assert abs(float(first["reached_x"]) - float(first["truth_x"])) < 0.3, first
+
+
+@pytest.mark.parametrize("argument, says", [
+    ("method:=foo", "mission.launch: method:=foo: unknown method 'foo'"),
+    ("map:=nonexistent", "mission.launch: map:=nonexistent: nonexistent: no such map file (shipped maps:"),
+    ("target:=1.5", "mission.launch: target:=1.5: the coverage fraction to land at, in (0, 1]"),
+    ("max_cycles:=-1", "mission.launch: max_cycles:=-1: a whole number of cycles, at least 1")])
+def test_a_wrong_argument_stops_the_mission_before_anything_starts(tmp_path, argument, says):
+    """As make mission runs it: the launch exits non-zero within seconds with the argument's line,
+    no node started, and the results folder says failed instead of holding an empty bag."""
+    command, env = own_master()
+    began = time.monotonic()
+    done = subprocess.run([*command, "dron_path", "mission.launch", argument, f"results_dir:={tmp_path}"], env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and says in done.stderr, done.stdout[-2000:] + done.stderr[-2000:]
+    assert time.monotonic() - began < 60 and "process[" not in done.stdout  # no node was started
+    script = Path(__file__).resolve().parents[1] / "scripts" / "mission_result"
+    result = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 1 and "failed: the mission never started" in result.stdout, result.stdout
+    assert not list(tmp_path.glob("*.bag*"))

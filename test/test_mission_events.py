@@ -2,8 +2,7 @@
 from them, never from log lines (no roscore)."""
 import pytest
 
-from dron_path.mission.events import (DONE, GUARDED, PLACED, RESTORED, WAITED, Event, EventsFile, account,
-                                      read_events)
+from dron_path.mission.events import DONE, GUARDED, PLACED, RESTORED, WAITED, Event, EventsFile, account, read_events
 
 
 def test_events_are_appended_and_read_back_in_order(tmp_path):

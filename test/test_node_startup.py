@@ -175,3 +175,22 @@ def test_the_driver_launch_gives_the_driver_our_limits():
     for key in ("euler_angle_max", "control_vz_max", "control_yaw", "altitude_max", "navdata_demo", "video_channel",
                 "realtime_navdata", "looprate"):
         assert params[f"/ardrone_driver/{key}"] == pytest.approx(ours[key]), key
+
+
+def test_an_optimizer_that_cannot_start_leaves_its_reason_in_the_results_folder(master, tmp_path):
+    """No folder passes for a mission: summary.csv says failed, and why."""
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    done = subprocess.run([str(DEVEL_BIN / "optimizer"), "_optimizer/method:=foo", f"_results_dir:={tmp_path}",
+                           "__name:=optimizer_bad_method"], env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1
+    summary = (tmp_path / "summary.csv").read_text()
+    assert "failed: optimizer: unknown method 'foo'" in summary and "square,foo," in summary, summary
+
+
+@pytest.mark.parametrize("setting, named", [("_interface:=gazebo", "~interface")])
+def test_bridge_refuses_an_unknown_interface_by_name(master, setting, named):
+    env = dict(os.environ, ROS_MASTER_URI=master)
+    done = subprocess.run([str(DEVEL_BIN / "pybullet_bridge"), setting, "__name:=pybullet_bridge_bad_interface"],
+                          env=env, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1 and f"{named} must be one of 'tum_simulator', 'ardrone_autonomy'" in \
+        done.stdout + done.stderr, (done.stdout + done.stderr)[-2000:]

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from dron_path.mission.flown import fly_ideally
+from dron_path.planning import registry
 from dron_path.planning.experiment import (
     DEFAULT_CONFIG,
     TABLE_NUMBERS,
@@ -34,7 +35,6 @@ from dron_path.planning.experiment import (
     make_coverage,
     run_experiment,
 )
-from dron_path.planning import registry
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 from dron_path.plots import coverage_plot
 

@@ -148,6 +148,33 @@ class Record:
     sim_seconds: float
 
 
+def write_failed(folder, map_name, method, reason):
+    """summary.csv of a mission that never flew: ``ended`` says ``failed: <reason>``, so no folder
+    without a record passes for a mission."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "summary.csv", "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["map", "method", "ended", "cycles", "coverage"])
+        writer.writerow([map_name, method, f"failed: {reason}", 0, 0.0])
+    return folder
+
+
+def conclude(folder):
+    """(done, one line) of a results folder after its launch: done only when its summary says the
+    mission ended done.  A folder the mission never wrote to gets a summary saying so (failed: ...)."""
+    path = Path(folder) / "summary.csv"
+    if not path.exists():
+        reason = "the mission never started (the launch's output says why)"
+        write_failed(folder, "", "", reason)
+        return False, f"{folder}: failed: {reason}"
+    with open(path, newline="") as stream:
+        summary = next(csv.DictReader(stream), {})
+    ended = summary.get("ended", "")
+    return ended == "done", (f"{folder}: {ended or 'no ending'}, coverage {summary.get('coverage', '?')} in "
+                             f"{summary.get('cycles', '?')} cycles")
+
+
 def read_record(folder):
     """The Record of ``folder`` (cycles.csv, and summary.csv's times: zero without one);
     MissionRecordError naming the file and row when it cannot be read."""

@@ -19,8 +19,6 @@ from dron_path import settings
 from dron_path.planning.optimization import CycleLoop, Proposal
 from dron_path.planning.tour import tour_order
 
-
-
 # A flown view lands within the flight tolerance of its candidate, not on it, and marks from the
 # estimate: one that saw less than planned may see the rest when flown again.  So once every
 # candidate that still gains has been taken, they are offered again, each at most this many times

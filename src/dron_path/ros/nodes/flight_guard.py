@@ -25,12 +25,12 @@ from std_srvs.srv import Trigger, TriggerResponse
 from dron_path import settings
 from dron_path.ardrone import DroneState, driver_params
 from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig
+from dron_path.mission.events import GUARDED
 from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
+from dron_path.ros.events import MissionEvents
 from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.navdata_state import NavdataState
-from dron_path.mission.events import GUARDED
-from dron_path.ros.events import MissionEvents
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import flight_bounds, load_map
 

@@ -37,7 +37,7 @@ from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
 from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile
 from dron_path.mission.flown import FlownMission, MissionError
-from dron_path.mission.log import read_record
+from dron_path.mission.log import read_record, write_failed
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.resources import source_commit
 from dron_path.ros import node
@@ -50,7 +50,7 @@ from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
-from dron_path.world.maps import load_map
+from dron_path.world.maps import default_map, load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "planner", "flight_margin", "mission")
 PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
@@ -316,5 +316,13 @@ class Optimizer:
             self.navdata = None
 
 
+def record_failure(error):
+    """A mission that cannot start leaves its reason in results_dir (summary.csv: failed: why)."""
+    results_dir = rospy.get_param("~results_dir", "")
+    if results_dir:
+        method = rospy.get_param("~optimizer/method", settings.defaults("coverage.yaml")["optimizer"]["method"])
+        write_failed(results_dir, rospy.get_param("~map", default_map()), method, f"optimizer: {error}")
+
+
 def main():
-    node.run("optimizer", Optimizer, PARAMETERS)
+    node.run("optimizer", Optimizer, PARAMETERS, on_start_error=record_failure)
