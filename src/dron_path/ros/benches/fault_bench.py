@@ -254,25 +254,47 @@ def run_case(case, at, out, timeout):
             "wall_s": f"{wall:.0f}", "folder": str(results)}
 
 
-def judge_estimates(rows):
-    """With the fault-free run in the table, a bad-data case survives only if its estimate's largest
-    error stays within twice that run's (or 0.1 m above it, whichever is more)."""
-    reference = next((row for row in rows if row["fault"] == "none"), None)
-    if reference is None:
-        return
+def largest_error(row):
+    """The run's largest estimate error [m], or None when it has none (no cycle flown)."""
     try:
-        worst = float(reference["estimate_error_m"].split("/")[2])
-        limit = max(2 * worst, worst + 0.1)
+        return float(row["estimate_error_m"].split("/")[2])
     except (ValueError, IndexError):
-        return
+        return None
+
+
+def judge_estimates(rows, bound):
+    """No run survives with its estimate's largest error above ``bound`` [m], whatever the table
+    holds; with fault-free runs in it, the limit is also twice their largest error (or 0.1 m above
+    it, whichever is more).  A bad-data case with no estimate at all does not survive."""
+    limit = bound
+    references = [largest_error(row) for row in rows if row["fault"] == "none"]
+    references = [error for error in references if error is not None]
+    if references:
+        worst = max(references)
+        limit = min(bound, max(2 * worst, worst + 0.1))
     for row in rows:
-        if row["fault"].replace(" ", "_") in BAD_DATA:
-            try:
-                error = float(row["estimate_error_m"].split("/")[2])
-            except (ValueError, IndexError):
-                error = float("inf")
-            if error > limit:
-                row["survived"] = f"no (estimate off {error:.2f} m, limit {limit:.2f})"
+        error = largest_error(row)
+        if error is None and row["fault"].replace(" ", "_") in BAD_DATA:
+            error = float("inf")
+        if error is not None and error > limit and row["survived"] == "yes":
+            row["survived"] = f"no (estimate off {error:.2f} m, limit {limit:.2f})"
+    return limit
+
+
+def repeated(rows):
+    """Per fault, in the order first run: (fault, survived k, of N, median and largest of the runs'
+    largest errors [m] or None)."""
+    faults = {}
+    for row in rows:
+        faults.setdefault(row["fault"], []).append(row)
+    out = []
+    for fault, runs in faults.items():
+        errors = sorted(e for e in (largest_error(row) for row in runs) if e is not None)
+        median = errors[len(errors) // 2] if len(errors) % 2 else (
+            (errors[len(errors) // 2 - 1] + errors[len(errors) // 2]) / 2 if errors else None)
+        out.append((fault, sum(row["survived"] == "yes" for row in runs), len(runs), median,
+                    errors[-1] if errors else None))
+    return out
 
 
 def main(argv=None):
@@ -282,6 +304,9 @@ def main(argv=None):
     parser.add_argument("--at", type=float, default=30.0, help="simulated second of the fault")
     parser.add_argument("--out", default="results/bench", help="folder for fault_bench.csv and the runs")
     parser.add_argument("--timeout", type=float, default=600.0, help="wall seconds per mission before it is stopped")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each case (a fault's outcome varies run to run)")
+    parser.add_argument("--max-error", type=float, default=0.5,
+                        help="[m] no run survives with its estimate off by more (also at most twice a fault-free run's)")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     cases = [case for case in args.cases.split(",") if case]
     unknown = [case for case in cases if case not in CASES + INJECTED]
@@ -289,11 +314,14 @@ def main(argv=None):
         parser.error(f"unknown case(s) {', '.join(unknown)}; choose from {', '.join(CASES + INJECTED)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.repeat < 1:
+        parser.error(f"--repeat must be at least 1, got {args.repeat}")
     rows = []
     for case in cases:
-        rows.append(run_case(case, args.at, out, args.timeout))
-        print(f"fault bench: {rows[-1]}", flush=True)
-    judge_estimates(rows)
+        for run in range(1, args.repeat + 1):
+            rows.append({"run": run, **run_case(case, args.at, out, args.timeout)})
+            print(f"fault bench: {rows[-1]}", flush=True)
+    limit = judge_estimates(rows, args.max_error)
     with open(out / "fault_bench.csv", "w", newline="") as stream:
         writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -303,5 +331,10 @@ def main(argv=None):
     print("\n| " + " | ".join(columns) + " |\n|" + "---|" * len(columns))
     for row in rows:
         print("| " + " | ".join(str(row[column]) for column in columns) + " |")
+    print(f"\nestimate limit {limit:.2f} m; per fault, over {args.repeat} run(s) each:\n")
+    print("| fault | survived | largest error, median / largest [m] |\n|---|---|---|")
+    for fault, survived, runs, median, largest in repeated(rows):
+        errors = "-" if median is None else f"{median:.3f} / {largest:.3f}"
+        print(f"| {fault} | {survived} of {runs} | {errors} |")
     print(f"\nwritten to {out / 'fault_bench.csv'}")
     return 0 if all(row["survived"] == "yes" and row["record_intact"].startswith("yes") for row in rows) else 1
