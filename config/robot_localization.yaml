@@ -61,6 +61,8 @@ inputs:                        # each kind's suffixes: odom0_config, imu0_queue_
     _twist_rejection_threshold: *threshold      # [Mahalanobis distance] a twist this far off is refused
     _queue_size: &queue 1      # [messages] the subscription's queue
     _nodelay: &nodelay false   # the subscription asks for TCP_NODELAY
+    _publisher: &publisher ""  # not robot_localization's: the one node whose messages it takes ("" = any node's, as
+                               # robot_localization); another node's are refused, and named once (a spoofer)
   pose:
     _config: *config
     _differential: false
@@ -68,11 +70,13 @@ inputs:                        # each kind's suffixes: odom0_config, imu0_queue_
     _rejection_threshold: *threshold
     _queue_size: *queue
     _nodelay: *nodelay
+    _publisher: *publisher
   twist:
     _config: *config
     _rejection_threshold: *threshold
     _queue_size: *queue
     _nodelay: *nodelay
+    _publisher: *publisher
   imu:
     _config: *config
     _differential: false
@@ -83,3 +87,4 @@ inputs:                        # each kind's suffixes: odom0_config, imu0_queue_
     _remove_gravitational_acceleration: false  # subtract gravity from the acceleration
     _queue_size: *queue
     _nodelay: *nodelay
+    _publisher: *publisher

@@ -35,6 +35,7 @@ odom0_config: [true,  true,  false,
                false, false, false]
 odom0_queue_size: 2
 odom0_nodelay: false
+odom0_publisher: ""   # ours: any node's messages
 odom0_differential: false
 odom0_relative: false
 odom0_pose_use_child_frame: false
@@ -51,6 +52,7 @@ pose0_relative: false
 pose0_queue_size: 5
 pose0_rejection_threshold: 2
 pose0_nodelay: false
+pose0_publisher: ""   # ours: any node's messages
 twist0: twist
 twist0_config: [false, false, false,
                 false, false, false,
@@ -60,6 +62,7 @@ twist0_config: [false, false, false,
 twist0_queue_size: 3
 twist0_rejection_threshold: 2
 twist0_nodelay: false
+twist0_publisher: ""   # ours: any node's messages
 imu0: imu
 imu0_config: [false, false, false,
               true,  true,  true,
@@ -67,6 +70,7 @@ imu0_config: [false, false, false,
               true,  true,  true,
               true,  true,  true]
 imu0_nodelay: false
+imu0_publisher: ""   # ours: any node's messages
 imu0_differential: false
 imu0_relative: true
 imu0_queue_size: 5

@@ -269,6 +269,19 @@ class InterfacesTest(unittest.TestCase):
             time.sleep(0.02)
         return self.filtered.last
 
+    def assert_travels(self, topic, kind, message, speed):
+        """Fed ``speed`` [m/s] along x at 20 Hz, the estimate moves at it: its slope between the outputs
+        after 2 s and after 4 s (theirs checks 100 m +- 2 after 20 s, where the first cycles' ramp of
+        the velocity, worth about 2 m of position, is small; over 4 s it would be half the margin)."""
+        first = self.publish(topic, kind, message, 20, 40)
+        second = self.publish(topic, kind, message, 20, 40)
+        span = second.header.stamp.to_sec() - first.header.stamp.to_sec()
+        self.assertGreater(span, 1.5)
+        slope = (second.pose.pose.position.x - first.pose.pose.position.x) / span
+        self.assertLess(abs(slope - speed), 0.05 * speed, (first.pose.pose.position.x, second.pose.pose.position.x))
+        self.assertLess(abs(second.twist.twist.linear.x - speed), 0.1)
+        self.assertGreater(second.pose.pose.position.x, 3.5 * speed)  # it moved from the start, at about that speed
+
     def rpy(self, message):
         q = message.pose.pose.orientation
         return Rotation.from_quat([q.x, q.y, q.z, q.w]).as_euler("xyz")
@@ -288,9 +301,7 @@ class InterfacesTest(unittest.TestCase):
     def test_odom_twist_basic_io(self):
         odom = odometry(0.0, frame=self.FRAME, child="interfaces_base", variance=1e-6)
         odom.twist.twist.linear.x = 5.0
-        out = self.publish("odom_input2", Odometry, odom, 20, 80)  # theirs: 20 s to 100 m; here 4 s to 20 m
-        self.assertLess(abs(out.twist.twist.linear.x - 5.0), 0.1)
-        self.assertLess(abs(out.pose.pose.position.x - 20.0), 2.0)  # theirs: 100 m +- 2 after 20 s
+        self.assert_travels("odom_input2", Odometry, odom, 5.0)
 
     def test_odom_differential_integrates_the_poses(self):
         odom = odometry(0.0, frame=self.FRAME, child="interfaces_base", variance=1e-6)
@@ -320,9 +331,7 @@ class InterfacesTest(unittest.TestCase):
         twist.header.frame_id = "interfaces_base"
         twist.twist.twist.linear.x = 5.0
         twist.twist.covariance = [1e-6 if i % 7 == 0 else 0.0 for i in range(36)]
-        out = self.publish("twist_input0", TwistWithCovarianceStamped, twist, 20, 80)
-        self.assertLess(abs(out.twist.twist.linear.x - 5.0), 0.1)
-        self.assertLess(abs(out.pose.pose.position.x - 20.0), 2.0)  # theirs: 100 m +- 2 after 20 s
+        self.assert_travels("twist_input0", TwistWithCovarianceStamped, twist, 5.0)
 
     def test_imu_pose_basic_io(self):
         imu = turned_imu()

@@ -166,7 +166,7 @@ def test_the_vocabulary_is_in_one_place():
     keys, suffixes = parameters.vocabulary()
     assert set(template()) - {key for key in template() if parameters.INPUT_KEY.fullmatch(key)} <= set(keys)
     assert suffixes["pose"] == sorted(["_config", "_differential", "_relative", "_rejection_threshold", "_queue_size",
-                                       "_nodelay"])
+                                       "_nodelay", "_publisher"])  # _publisher: ours, beside robot_localization's
     assert "_pose_use_child_frame" in suffixes["odom"] and "_pose_use_child_frame" not in suffixes["imu"]
     assert {"max_future_stamp", "max_stamp_lag", "initialpose", "process_noise_covariance_diagonal"} <= set(keys)
 

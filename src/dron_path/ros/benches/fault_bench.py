@@ -36,6 +36,7 @@ from dron_path.ros.launching import free_port, port_open, process_name, process_
 from dron_path.srv import SetBattery
 
 # the node killed in each case ("none": the mission without a fault, the reference)
+MAP = "square"  # the map every case flies
 CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
          "points_acomulador", "pybullet_bridge", "optimizer")
 # bad data published beside the real sensors' for a few seconds (a second publisher on their topics)
@@ -51,8 +52,10 @@ EXPECTED_END = {"pybullet_bridge": "stopped: simulated time stood still",
 
 
 class Injector:
-    """Publishes bad data on the sensors' topics: bursts of NaN, Inf and absurd values, stamps from
-    the future and from long ago, a landmark 2 m from where the drone is."""
+    """Publishes bad data on the sensors' topics: bursts of NaN, Inf and absurd values (the landmarks'
+    through the tracker's topics, so that they reach the EKF from qr_marker, the one node it takes
+    fixes from), stamps from the future and from long ago, and a second node's landmark 2 m from
+    where the drone is (a spoofer, refused by its name)."""
 
     def __init__(self):
         from nav_msgs.msg import Odometry
@@ -68,6 +71,15 @@ class Injector:
         self.publishers = {topic: rospy.Publisher(topic, kind, queue_size=10) for topic, kind in
                            (("/ardrone/navdata", Navdata), ("/ardrone/imu", Imu), ("/landmark_odom", Odometry))}
         self.publishers["/cmd_vel"] = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        from geometry_msgs.msg import PoseStamped
+        from std_msgs.msg import String
+
+        from dron_path.world.maps import load_map
+
+        self.PoseStamped = PoseStamped
+        self.publishers["code"] = rospy.Publisher("/visp_auto_tracker/code_message", String, queue_size=10)
+        self.publishers["pose"] = rospy.Publisher("/visp_auto_tracker/object_position", PoseStamped, queue_size=10)
+        self.payload = load_map(MAP).qr_markers[0].payload  # a code the map has: qr_marker takes the payload
         self.flood = Twist()
         self.flood.linear.x, self.flood.linear.y = 1.0, 0.5  # full tilt forward and left
 
@@ -128,8 +140,15 @@ class Injector:
             pose_covariance=[1e-4 if i in (0, 7, 14) else 0.0 for i in range(36)]))
 
     def bad_landmarks(self, count):
+        """A tracker gone mad: a real code's payload with a code pose of NaN, Inf or a kilometre away."""
         nan = float("nan")
-        self._landmark([(nan, 1.0, 1.0), (1e9, -1e9, 1.0), (2.0, float("inf"), nan)][count % 3])
+        pose = self.PoseStamped()
+        pose.header.stamp, pose.header.frame_id = rospy.Time.now(), "ardrone_base_bottomcam"
+        p = pose.pose.position
+        p.x, p.y, p.z = [(nan, 0.1, 1.0), (1e3, -1e3, 1.0), (0.2, float("inf"), nan)][count % 3]
+        pose.pose.orientation.w = 1.0
+        self.publishers["code"].publish(self.payload)
+        self.publishers["pose"].publish(pose)
 
     def spoofed_landmark(self, _count):
         truth = self.latest.get("/ground_truth/state")
@@ -162,7 +181,7 @@ def _fly(extra_args, results, kill, at, timeout, record):
     began = time.monotonic()
     log = Path(results) / "launch.log"
     Path(results).mkdir(parents=True, exist_ok=True)
-    launch, reader = start_launch(port, ["method:=setcover", "map:=square", "target:=0.2", "real_time_factor:=0",
+    launch, reader = start_launch(port, ["method:=setcover", f"map:={MAP}", "target:=0.2", "real_time_factor:=0",
                                          f"record:={str(record).lower()}", f"results_dir:={results}", *extra_args], log)
     clock, killed_at, injector = None, None, None
     victims, comebacks = set(), set()  # the killed processes, and the ones of its name started after

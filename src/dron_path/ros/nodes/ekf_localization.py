@@ -94,6 +94,9 @@ class Sensor:
         self.relative = options.get("_relative", False)
         self.queue_size = options["_queue_size"]
         self.nodelay = options["_nodelay"]
+        # only this node's messages are taken (ours, not robot_localization's): "" takes any node's
+        self.publisher = "/" + options["_publisher"].lstrip("/") if options["_publisher"] else ""
+        self.refused = set()  # the other nodes whose messages were refused, each named once
         self.use_child_frame = options.get("_pose_use_child_frame", False)
         self.remove_gravity = options.get("_remove_gravitational_acceleration", False)
         self.thresholds = {part: options[suffix] for part, suffix in THRESHOLDS[self.kind].items()}
@@ -156,6 +159,7 @@ class EkfLocalization:
         if self.debug is not None:
             self.debug(f"configuration: {config}")
         self.lock = threading.Lock()  # the filter, between the sensors' threads, set_pose and the cycle
+        self.refusals = {}  # {input: messages refused from another node than its ~<input>_publisher}
         self.enabled = not config["disabled_at_startup"]  # ~enable
         self.toggled_on = True                             # ~toggle
         self.last_published = -float("inf")
@@ -272,6 +276,9 @@ class EkfLocalization:
         def receive(message):
             if not (self.enabled and self.toggled_on):
                 return
+            if sensor.publisher and message._connection_header.get("callerid") != sensor.publisher:
+                self._refuse(sensor, message._connection_header.get("callerid", "?"))
+                return
             try:
                 for measurement in self._measurements(sensor, message):
                     with self.lock:
@@ -284,6 +291,17 @@ class EkfLocalization:
             except ValueError as error:
                 rospy.logwarn_throttle(5.0, f"ekf_localization: {sensor.name}: {error}")
         return receive
+
+    def _refuse(self, sensor, caller):
+        """A message on ``sensor``'s topic from another node than its ~<input>_publisher: dropped, and
+        the node named the first time."""
+        with self.lock:
+            first = caller not in sensor.refused
+            sensor.refused.add(caller)
+            self.refusals[sensor.name] = self.refusals.get(sensor.name, 0) + 1
+        if first:
+            rospy.logerr(f"ekf_localization: {sensor.name} ({sensor.topic}): refusing the messages of {caller}: "
+                         f"only {sensor.publisher}'s are taken (~{sensor.name}_publisher)")
 
     def _measurements(self, sensor, message):
         """The Measurements one message gives (pose and twist parts are separate, as in robot_localization)."""
@@ -481,9 +499,10 @@ class EkfLocalization:
     def publish_diagnostics(self, _event):
         status = DiagnosticStatus(name=f"{rospy.get_name().lstrip('/')}: measurements", hardware_id="none")
         dropped = sum(self.filter.dropped.values())
-        status.level = DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK
+        status.level = DiagnosticStatus.WARN if dropped or self.refusals else DiagnosticStatus.OK
         status.message = self.filter.last_problem or "all measurements used"
-        status.values = [KeyValue(f"dropped {source}", str(n)) for source, n in self.filter.dropped.items()]
+        status.values = [KeyValue(f"dropped {source}", str(n)) for source, n in self.filter.dropped.items()] + \
+            [KeyValue(f"refused {name} (another node)", str(n)) for name, n in self.refusals.items()]
         array = DiagnosticArray(status=[status])
         array.header.stamp = rospy.Time.now()
         self.diagnostics_pub.publish(array)

@@ -50,7 +50,7 @@ from dron_path.ros.publisher import Publisher
 from dron_path.ros.takeoff import take_off
 from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
-from dron_path.world.maps import default_map, load_map
+from dron_path.world.maps import load_map
 
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "planner", "flight_margin", "mission")
 PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
@@ -317,11 +317,16 @@ class Optimizer:
 
 
 def record_failure(error):
-    """A mission that cannot start leaves its reason in results_dir (summary.csv: failed: why)."""
-    results_dir = rospy.get_param("~results_dir", "")
+    """A mission that cannot start leaves its reason in results_dir (summary.csv: failed: why).  Read
+    leniently: the parameters themselves may be what failed."""
+    given, defaults = rospy.get_param("~", {}), PARAMETERS.defaults()
+    if not isinstance(given, dict):
+        return
+    results_dir = given.get("results_dir") or defaults["results_dir"]
     if results_dir:
-        method = rospy.get_param("~optimizer/method", settings.defaults("coverage.yaml")["optimizer"]["method"])
-        write_failed(results_dir, rospy.get_param("~map", default_map()), method, f"optimizer: {error}")
+        optimizer = given.get("optimizer") if isinstance(given.get("optimizer"), dict) else {}
+        write_failed(results_dir, given.get("map") or defaults["map"],
+                     optimizer.get("method") or defaults["optimizer"]["method"], f"optimizer: {error}")
 
 
 def main():
