@@ -168,6 +168,23 @@ class FlightGuardTest(unittest.TestCase):
         self.drop_link(False)  # the landing request reaches the drone once the link is back
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
+    def test_a_two_second_drop_recovers_every_time(self):
+        """The fault bench's link drop, five times over: 2 s of simulated time down, then back; the
+        guard recovers to nominal each time and never gives the link up."""
+        self.ready()
+        since = rospy.get_time()
+        for drop in range(5):
+            self.drop_link(True)
+            self.wait_mode("navdata_silent", 3)
+            began = rospy.get_time()
+            while rospy.get_time() - began < 2.0:
+                rospy.sleep(0.05)
+            self.drop_link(False)
+            self.wait_mode("nominal", 5)
+            self.assertIn(self.state, AIRBORNE, f"drop {drop + 1}")
+        lost = [mode for t, mode in self.modes if t >= since and mode == "navdata_lost"]
+        self.assertEqual(lost, [])
+
     def test_a_flat_battery_lands(self):
         self.ready()
         self.set_battery(10.0)

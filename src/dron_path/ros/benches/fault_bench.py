@@ -87,11 +87,19 @@ class Injector:
         self.publishers["/cmd_vel"].publish(self.flood)
 
     def link_drop(self, seconds=2.0):
+        """The link down for ``seconds`` of simulated time: the drone's and the guard's clock.  (Timed
+        on the wall clock, as it was, a flat-out simulation with nothing to render or send raced
+        through 10 s and more of it in those 2 s, and flight_guard rightly gave the link up.)"""
         drop = rospy.ServiceProxy("/pybullet_bridge/drop_link", SetBool)
         drop.wait_for_service(timeout=10)
         drop(True)
-        time.sleep(seconds)
-        drop(False)
+        began = rospy.get_time()
+        try:
+            while rospy.get_time() - began < seconds and not rospy.is_shutdown():
+                time.sleep(0.005)  # polled: rospy.sleep on simulated time would hang on a dead /clock
+        finally:
+            drop(False)
+        self.down_for = rospy.get_time() - began
 
     def low_battery(self):
         set_battery = rospy.ServiceProxy("/pybullet_bridge/set_battery", SetBattery)
