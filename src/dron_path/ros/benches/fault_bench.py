@@ -177,7 +177,7 @@ def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
     """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``
     (or, for a case of INJECTED, the Injector injects it then).
     Returns (wall seconds, simulated time of the kill or None, how many times the
-    killed node came back (new processes of its name), whether it was running at the end).  Runs in a child
+    killed node came back: new processes of its name).  Runs in a child
     process: rospy joins one master per process, and each mission has its own (forked: this
     process never starts rospy, and has no threads)."""
     with multiprocessing.get_context("fork").Pool(1) as pool:
@@ -209,13 +209,11 @@ def _fly(extra_args, results, kill, at, timeout, record):
                     os.kill(pid, signal.SIGKILL)
                 killed_at = clock.last if victims else None
             if victims:
-                running = {pid for pid in process_tree(launch.pid) if process_name(pid) == kill} - victims
-                comebacks |= running
+                comebacks |= {pid for pid in process_tree(launch.pid) if process_name(pid) == kill} - victims
             time.sleep(0.2)
-        alive = bool(running) if victims else True
     finally:
         stop_launch(launch, reader)
-    return time.monotonic() - began, killed_at, len(comebacks), alive
+    return time.monotonic() - began, killed_at, len(comebacks)
 
 
 def summary_of(results):
@@ -249,16 +247,17 @@ def run_case(case, at, out, timeout):
     """One row of the table (a dict)."""
     results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
     kill = None if case == "none" else case  # a node to kill, or a case to inject
-    wall, killed_at, respawns, alive = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
+    wall, killed_at, respawns = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
     summary = summary_of(results)
     # what the mission decided, from its events (mission.events), and what the process tree showed
-    happened = account(read_events(results), respawns, respawned=alive or case == "optimizer")
+    killed = kill is not None and kill not in INJECTED and killed_at is not None
+    happened = account(read_events(results), respawns, respawned=respawns > 0 or not killed or case == "optimizer")
     first = results
     if case == "optimizer":
         intact = record_intact(results, summary)
         before = summary.get("cycles", "?")
         results = Path(tempfile.mkdtemp(prefix="fault_resumed_", dir=out))
-        more_wall, _, _, _ = fly([f"resume:={first}"], results, timeout=timeout)
+        more_wall, _, _ = fly([f"resume:={first}"], results, timeout=timeout)
         wall += more_wall
         summary = summary_of(results)
         happened = f"record left at cycle {before} ({summary_of(first).get('ended', '?')}); resumed"

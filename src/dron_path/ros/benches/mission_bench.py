@@ -125,6 +125,8 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
     rows = sorted(((name, seconds, seconds / sim if sim > 0 else float("nan")) for name, seconds in totals.items()),
                   key=lambda row: -row[1])
     summary = next(csv.DictReader(open(results / "summary.csv")), {}) if (results / "summary.csv").exists() else {}
+    if ended == "done":  # the launch ended: the mission's own word on how (failed, stopped), or that it never ran
+        ended = summary.get("ended") or "no summary.csv: the mission never ran"
     return (rows, sim, wall, running, ended, summary, log, {} if drops is None else drops.dropped,
             "no fixes" if lag is None else lag.summary())
 
