@@ -7,3 +7,8 @@ sigma_at_1m: 0.01            # [m] the fix's standard deviation at 1 m from the 
 max_message_age: 0.2         # [s] a code's pose and payload are paired when they arrive within this, in either order
 payload_tolerance: 0.05      # [m] a payload must name one of the map's codes within this: a code that lies about
                              # where it lies (a spoofed landmark) or belongs to another floor is refused
+jump_gate:                   # not in the thesis: a fix further from the estimate than the dead-reckoning can have
+                             # drifted since the last fix taken is held back until a second code agrees
+  base: 0.5                  # [m] the jump always allowed (the fix's and the estimate's own errors; .inf: no gate)
+  drift_speed: 0.05          # [m/s] how fast the estimate may drift without fixes (navdata's velocities: 0.02 m/s noise)
+  agree: 0.3                 # [m] how close a second code's fix must come to a held one to vouch for it

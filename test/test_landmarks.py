@@ -53,3 +53,40 @@ def test_a_payload_must_name_one_of_the_maps_codes():
         codes.check(first + [0.2, 0.0, 0.0])  # between the codes: a spoofed or foreign code
     with pytest.raises(ValueError, match="has no codes"):
         MapCodes([], 0.05, "bare").check(first)
+
+
+def test_the_jump_gate_holds_a_far_fix_until_a_second_code_agrees():
+    from dron_path.localization.landmarks import JumpGate
+
+    gate = JumpGate(base=0.5, drift_speed=0.05, agree=0.3)
+    here, code_a, code_b = np.array([1.0, 1.0, 1.0]), (1.2, 1.2, 0.0), (1.6, 1.2, 0.0)
+    assert gate.check(0.0, code_a, here, None) == (True, "")        # no estimate yet: taken
+    assert gate.check(1.0, code_a, here + [0.1, 0, 0], here)[0]      # within base
+    lie = here + [2.0, 0.0, 0.0]
+    for t in np.arange(2.0, 5.0, 0.02):                              # one code lying consistently, 50 Hz for 3 s
+        taken, why = gate.check(t, code_a, lie, here)
+        assert not taken and "held back until a second code agrees" in why
+    assert gate.check(5.0, code_b, here + [0.05, 0, 0], here)[0]     # a true code: taken, the lie forgotten
+    assert not gate.check(5.1, code_a, lie, here)[0]
+
+
+def test_a_drifted_estimate_is_set_right_by_two_codes_that_agree():
+    from dron_path.localization.landmarks import JumpGate
+
+    gate = JumpGate(base=0.5, drift_speed=0.05, agree=0.3)
+    drifted, truth = np.array([1.0, 1.0, 1.0]), np.array([2.5, 1.0, 1.0])
+    gate.check(0.0, (1.0, 1.0, 0.0), drifted, drifted)
+    assert not gate.check(1.0, (2.4, 1.2, 0.0), truth, drifted)[0]                    # the first far fix: held
+    taken, why = gate.check(2.0, (2.8, 1.2, 0.0), truth + [0.1, 0, 0], drifted)      # a second code agrees
+    assert taken and "vouched for by a second code" in why
+    assert gate.allowed(12.0) == pytest.approx(0.5 + 0.05 * 10.0)                     # drift allowance grows
+
+
+def test_the_jump_gate_refuses_senseless_settings():
+    from dron_path.localization.landmarks import JumpGate
+
+    with pytest.raises(ValueError, match="must be positive"):
+        JumpGate(base=0.0, drift_speed=0.05, agree=0.3)
+    off = JumpGate(base=float("inf"), drift_speed=0.0, agree=0.3)  # .inf: no gate
+    off.check(0.0, (0, 0, 0), (0, 0, 0), (0, 0, 0))
+    assert off.check(9.0, (0, 0, 0), (9e9, 0, 0), (0, 0, 0))[0]

@@ -1,4 +1,4 @@
-"""mission.launch's arguments checked before anything starts, and a results folder's conclusion
+"""The mission's launch arguments checked before anything starts, and a results folder's conclusion
 (no roscore)."""
 import csv
 
@@ -31,7 +31,7 @@ def test_main_exits_1_with_a_line_per_problem(capsys):
         arguments.main(["method:=foo", "target:=2"])
     assert stopped.value.code == 1
     lines = capsys.readouterr().err.splitlines()
-    assert [line.split(":=")[0] for line in lines] == ["mission.launch: method", "mission.launch: target"]
+    assert [line.split(":=")[0] for line in lines] == [f"{arguments.PREFIX}method", f"{arguments.PREFIX}target"]
     with pytest.raises(SystemExit, match="'colour:=red' is not one of map:="):
         arguments.main(["colour:=red"])
 

@@ -55,3 +55,53 @@ class MapCodes:
         if distance.min() > self.tolerance:
             raise ValueError(f"a code says it lies at {np.round(position, 2).tolist()}, where map {self.map_name} has none "
                              f"(the nearest is {distance.min():.2f} m away): refused")
+
+
+class JumpGate:
+    """A third line (not in the thesis): a fix that would move the estimate further than the
+    dead-reckoning can have drifted since the last fix taken is held back until a second, other
+    code agrees with it.
+
+    A code that lies consistently (moved on the floor, or reprinted with another code's payload) then
+    gives no fix while the codes around it keep the estimate; a drone whose estimate did drift far
+    (codes hidden for long, a wrong start pose) is set right by the second code it sees.  It does
+    not stop two codes that lie alike, a lie that creeps slower than ``drift_speed``, or a lie in the
+    very first fix (nothing is taken yet to compare with).
+
+    ``base`` [m]: the jump always allowed (the fixes' and the estimate's own errors); ``drift_speed``
+    [m/s]: how fast the estimate may drift without fixes; ``agree`` [m]: how close a second code's
+    fix must come to a held one (plus the drift between them) to vouch for it.
+    """
+
+    def __init__(self, base, drift_speed, agree):
+        if not (base > 0 and drift_speed >= 0 and agree > 0):
+            raise ValueError(f"jump gate: base {base} and agree {agree} must be positive, drift_speed {drift_speed} "
+                             "not negative")
+        self.base, self.drift_speed, self.agree = float(base), float(drift_speed), float(agree)
+        self.last_taken = None  # [s] the time of the last fix taken
+        self.held = {}          # {code: (time, fix)} the latest fix of each code held back
+
+    def allowed(self, time):
+        """[m] how far a fix at ``time`` [s] may lie from the estimate."""
+        return self.base + self.drift_speed * max(0.0, time - self.last_taken)
+
+    def check(self, time, code, fix, estimate):
+        """(taken, why) for a ``fix`` (x, y, z [m] in world) from ``code`` (its payload's position) at
+        ``time`` [s], against the ``estimate`` (x, y, z, or None when there is none yet)."""
+        fix = np.asarray(fix, dtype=float)
+        code = tuple(np.round(np.asarray(code, dtype=float), 3))
+        if estimate is None or self.last_taken is None:
+            return self._take(time, "")
+        off = float(np.linalg.norm(fix - np.asarray(estimate, dtype=float)))
+        if off <= self.allowed(time):
+            return self._take(time, "")
+        for other, (then, held) in self.held.items():
+            if other != code and np.linalg.norm(fix - held) <= self.agree + self.drift_speed * abs(time - then):
+                return self._take(time, f"a fix {off:.2f} m from the estimate, vouched for by a second code")
+        self.held[code] = (time, fix)
+        return False, (f"a fix {off:.2f} m from the estimate (at most {self.allowed(time):.2f} m since the last fix "
+                       f"taken) held back until a second code agrees")
+
+    def _take(self, time, why):
+        self.last_taken, self.held = time, {}
+        return True, why

@@ -13,6 +13,7 @@ from dron_path.planning import registry
 from dron_path.world.maps import MapFileError, load_map
 
 CHECKED = ("map", "method", "target", "max_cycles", "real_time_factor", "resume")
+PREFIX = "mission.launch: "  # each line's start: the launch file whose arguments they are
 
 
 def _number(text):
@@ -67,7 +68,7 @@ def main(argv=None):
         given[name] = value
     found = problems(given)
     for line in found:
-        print(f"mission.launch: {line}", file=sys.stderr)
+        print(f"{PREFIX}{line}", file=sys.stderr)
     if found:
         sys.exit(1)
     print("ok")

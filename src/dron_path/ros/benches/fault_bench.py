@@ -40,7 +40,7 @@ MAP = "square"  # the map every case flies
 CASES = ("none", "visp_auto_tracker", "qr_marker", "simulador_odometry", "ekf_localization", "server_waypoint",
          "points_acomulador", "pybullet_bridge", "optimizer")
 # bad data published beside the real sensors' for a few seconds (a second publisher on their topics)
-BAD_DATA = ("bad_navdata", "bad_imu", "bad_landmarks", "spoofed_landmark", "bad_stamps")
+BAD_DATA = ("bad_navdata", "bad_imu", "bad_landmarks", "spoofed_landmark", "lying_code", "bad_stamps")
 # the drone's faults: the bridge drops its link for 2 s or its battery to 10 %; a second node floods
 # /cmd_vel at 1 kHz for 3 s (flight_guard's failsafes, docs/design.md "Failsafes")
 DRONE_FAULTS = ("link_drop", "low_battery", "cmd_vel_flood")
@@ -79,7 +79,8 @@ class Injector:
         self.PoseStamped = PoseStamped
         self.publishers["code"] = rospy.Publisher("/visp_auto_tracker/code_message", String, queue_size=10)
         self.publishers["pose"] = rospy.Publisher("/visp_auto_tracker/object_position", PoseStamped, queue_size=10)
-        self.payload = load_map(MAP).qr_markers[0].payload  # a code the map has: qr_marker takes the payload
+        self.codes = load_map(MAP).qr_markers
+        self.payload = self.codes[0].payload  # a code the map has: qr_marker takes the payload
         self.flood = Twist()
         self.flood.linear.x, self.flood.linear.y = 1.0, 0.5  # full tilt forward and left
 
@@ -163,6 +164,20 @@ class Injector:
         if truth is not None:
             p = truth.pose.pose.position
             self._landmark((p.x + 2.0, p.y, p.z))  # a code whose payload lies by 2 m
+
+    def lying_code(self, _count):
+        """A code that lies consistently, through qr_marker itself (the right publisher): the tracker
+        sees, 1 m under the camera, the code nearest to 2 m ahead of the drone in x."""
+        truth = self.latest.get("/ground_truth/state")
+        if truth is None:
+            return
+        p = truth.pose.pose.position
+        liar = min(self.codes, key=lambda code: (code.position[0] - p.x - 2.0) ** 2 + (code.position[1] - p.y) ** 2)
+        pose = self.PoseStamped()
+        pose.header.stamp, pose.header.frame_id = rospy.Time.now(), "ardrone_base_bottomcam"
+        pose.pose.position.z, pose.pose.orientation.w = max(p.z, 0.3), 1.0
+        self.publishers["code"].publish(liar.payload)
+        self.publishers["pose"].publish(pose)
 
     def bad_stamps(self, count):
         for topic in ("/ardrone/navdata", "/ardrone/imu"):

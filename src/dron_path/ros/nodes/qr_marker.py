@@ -7,8 +7,9 @@ ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  P
 (config/qr_marker.yaml): ~world_frame, ~odom_frame, ~base_frame, ~attitude_source (imu, as the
 thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m],
 ~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
-order), ~payload_tolerance [m]; and ~map (config/nodes.yaml): a payload that names no code of the
-map is refused.  An unparsable or refused payload is dropped with a throttled warning and changes
+order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree} (a fix far from
+odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
+~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or refused payload is dropped with a throttled warning and changes
 nothing.
 """
 import threading
@@ -23,9 +24,9 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
 from dron_path import settings
-from dron_path.localization.landmarks import MapCodes, attitude_from_code, base_position, position_variance
+from dron_path.localization.landmarks import JumpGate, MapCodes, attitude_from_code, base_position, position_variance
 from dron_path.ros import node
-from dron_path.ros.conversions import lookup_transform
+from dron_path.ros.conversions import PoseInFrame, lookup_transform
 from dron_path.ros.latest_message import LatestMessage
 from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
@@ -55,6 +56,9 @@ class QrMarker:
         self.pending = None   # (arrival [s], PoseStamped): a pose that came before its payload
         self.lock = threading.Lock()  # the two topics arrive on their own threads
         self.imu = LatestMessage("ardrone/imu", Imu)  # 200 Hz, read at the fixes' rate
+        self.gate = JumpGate(**config["jump_gate"])
+        self.estimate = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read at the fixes' rate
+        self.in_world = PoseInFrame(self.world_frame)
         self.publisher = Publisher("/landmark_odom", Odometry, queue_size=10)
         rospy.Subscriber("/visp_auto_tracker/code_message", String, self.on_code, queue_size=5)
         rospy.Subscriber("/visp_auto_tracker/object_position", PoseStamped, self.on_pose, queue_size=5)
@@ -92,6 +96,16 @@ class QrMarker:
         t = transform.translation
         return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
 
+    def _estimate(self):
+        """The estimate's position in world, or None (none yet, or not in world)."""
+        odometry = self.estimate.message
+        if odometry is None:
+            return None
+        try:
+            return np.array(self.in_world.odometry(odometry)[:3])
+        except ValueError:  # FrameError too: judged without it
+            return None
+
     def _fix(self, stamped, code_position):
         """Publish the drone's position from the code's pose ``stamped`` and its payload."""
         position = stamped.pose.position
@@ -113,6 +127,12 @@ class QrMarker:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
         base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
+        taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, self._estimate())
+        if not taken:
+            rospy.logwarn_throttle(5.0, f"qr_marker: code {np.round(code_position, 2).tolist()}: {why}")
+            return
+        if why:
+            rospy.loginfo(f"qr_marker: code {np.round(code_position, 2).tolist()}: {why}")
         variance = position_variance(float(np.linalg.norm(t_co)), self.sigma_at_1m)
         self.publisher.publish(odometry_msg(stamped.header.stamp, self.world_frame, self.base_frame, base,
                                             Rotation.from_matrix(attitude).as_quat(),
