@@ -9,8 +9,8 @@ thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m
 ~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
 order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
-~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or refused payload is dropped with a throttled warning and changes
-nothing.
+~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or
+refused payload is dropped with a throttled warning and changes nothing.
 """
 import threading
 
