@@ -1,6 +1,7 @@
-"""Three of the fault benchmark's cases on the real mission.launch (the rest run in make bench): a
+"""Four of the fault benchmark's cases on the real mission.launch (the rest run in make bench): a
 killed EKF comes back where the drone is, the simulator's death ends the mission with its reason,
-a killed optimizer's record is resumed.  Each ends in a defined state with its record intact."""
+a killed optimizer's record is resumed, a code that lies through qr_marker is held back.  Each ends
+in a defined state with its record intact."""
 import shutil
 
 import pytest
@@ -9,7 +10,7 @@ pytestmark = pytest.mark.system  # a master, a launch or a mission: the system t
 pytest.importorskip("dron_path.msg", reason="the catkin devel space is not sourced")
 
 from dron_path.mission.log import read_record  # noqa: E402
-from dron_path.ros.benches.fault_bench import run_case  # noqa: E402
+from dron_path.ros.benches.fault_bench import judge_estimates, run_case  # noqa: E402
 
 
 @pytest.fixture(autouse=True)
@@ -37,3 +38,12 @@ def test_a_killed_optimizers_mission_is_resumed_from_its_record(tmp_path):
     cycles = read_record(row["folder"]).cycles
     assert [c.cycle for c in cycles] == list(range(1, len(cycles) + 1))
     assert cycles[-1].coverage >= 0.2
+
+
+def test_a_code_lying_through_qr_marker_is_held_back_and_the_estimate_stays(tmp_path):
+    """A sustained, consistent lie from the right publisher: 3 s at 50 Hz of a code 2 m off; the
+    jump gate holds it until a second code agrees, which none does, so the estimate stays within
+    the bench's absolute bound."""
+    row = run_case("lying_code", at=25.0, out=tmp_path, timeout=400)
+    judge_estimates([row], bound=0.5)
+    assert row["survived"] == "yes" and row["ended"] == "done", row

@@ -81,6 +81,7 @@ class Injector:
         self.publishers["pose"] = rospy.Publisher("/visp_auto_tracker/object_position", PoseStamped, queue_size=10)
         self.codes = load_map(MAP).qr_markers
         self.payload = self.codes[0].payload  # a code the map has: qr_marker takes the payload
+        self.liar = None  # lying_code's code, chosen when it begins
         self.flood = Twist()
         self.flood.linear.x, self.flood.linear.y = 1.0, 0.5  # full tilt forward and left
 
@@ -166,13 +167,16 @@ class Injector:
             self._landmark((p.x + 2.0, p.y, p.z))  # a code whose payload lies by 2 m
 
     def lying_code(self, _count):
-        """A code that lies consistently, through qr_marker itself (the right publisher): the tracker
-        sees, 1 m under the camera, the code nearest to 2 m ahead of the drone in x."""
+        """One code that lies consistently, through qr_marker itself (the right publisher), as a code
+        moved on the floor would: the tracker sees, under the camera, the code that lay nearest to 2 m
+        ahead of the drone in x when the fault began."""
         truth = self.latest.get("/ground_truth/state")
         if truth is None:
             return
         p = truth.pose.pose.position
-        liar = min(self.codes, key=lambda code: (code.position[0] - p.x - 2.0) ** 2 + (code.position[1] - p.y) ** 2)
+        if self.liar is None:
+            self.liar = min(self.codes, key=lambda c: (c.position[0] - p.x - 2.0) ** 2 + (c.position[1] - p.y) ** 2)
+        liar = self.liar
         pose = self.PoseStamped()
         pose.header.stamp, pose.header.frame_id = rospy.Time.now(), "ardrone_base_bottomcam"
         pose.pose.position.z, pose.pose.orientation.w = max(p.z, 0.3), 1.0
