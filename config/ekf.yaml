@@ -22,7 +22,8 @@ initialpose: false             # not robot_localization's: false leaves rviz's /
 # Each sensor's _config selects what it updates, in this order:
 #   x, y, z, roll, pitch, yaw, vx, vy, vz, vroll, vpitch, vyaw, ax, ay, az
 odom0: /landmark_odom          # qr_marker: position from the QR codes (§4.1.2)
-odom0_publisher: /qr_marker    # not robot_localization's: a fix from any other node is refused (a spoofer)
+odom0_publisher: qr_marker     # not robot_localization's: a fix from any other node is refused (a spoofer);
+                               # relative: the node beside the EKF, in its namespace
 odom0_config: [true,  true,  true,
                false, false, false,
                false, false, false,
@@ -31,7 +32,7 @@ odom0_config: [true,  true,  true,
 odom0_pose_rejection_threshold: 5.0   # not in the thesis: a fix this many sigmas off is refused, as when
                                       # the tracker slides onto a neighbouring code (0.4 m away)
 odom1: /ardrone/odometry       # simulador_odometry: height, attitude and velocities from navdata (§4.1.1)
-odom1_publisher: /simulador_odometry  # not robot_localization's: beside a real driver, its own odometry is refused
+odom1_publisher: simulador_odometry  # not robot_localization's: beside a real driver, its own odometry is refused
                                # (beside a real driver: /simulador_odometry/odometry, localization.launch)
 odom1_pose_rejection_threshold: 10.0   # not in the thesis: a height or attitude this many sigmas off is a
 odom1_twist_rejection_threshold: 10.0  # glitch (a burst of absurd navdata), refused whole; normal flight

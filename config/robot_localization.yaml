@@ -62,7 +62,8 @@ inputs:                        # each kind's suffixes: odom0_config, imu0_queue_
     _queue_size: &queue 1      # [messages] the subscription's queue
     _nodelay: &nodelay false   # the subscription asks for TCP_NODELAY
     _publisher: &publisher ""  # not robot_localization's: the one node whose messages it takes ("" = any node's, as
-                               # robot_localization); another node's are refused, and named once (a spoofer)
+                               # robot_localization; a relative name is in the EKF's namespace); another node's are
+                               # refused, and named once (a spoofer)
   pose:
     _config: *config
     _differential: false

@@ -94,8 +94,9 @@ class Sensor:
         self.relative = options.get("_relative", False)
         self.queue_size = options["_queue_size"]
         self.nodelay = options["_nodelay"]
-        # only this node's messages are taken (ours, not robot_localization's): "" takes any node's
-        self.publisher = "/" + options["_publisher"].lstrip("/") if options["_publisher"] else ""
+        # only this node's messages are taken (ours, not robot_localization's): "" takes any node's; a
+        # relative name is the EKF's neighbour (the same namespace), as a topic name would be
+        self.publisher = rospy.resolve_name(options["_publisher"]) if options["_publisher"] else ""
         self.refused = set()  # the other nodes whose messages were refused, each named once
         self.use_child_frame = options.get("_pose_use_child_frame", False)
         self.remove_gravity = options.get("_remove_gravitational_acceleration", False)

@@ -7,8 +7,8 @@ code read and a fix where the drone stands), odometry/filtered (inside the fligh
 tf (~frames, the chain the mission needs: world -> odom_start -> odom -> ardrone_base_link ->
 ardrone_base_bottomcam beside a real driver), the graph (each topic of ~publishers published by as
 many nodes as expected, each frame on /tf and /tf_static with one parent and one broadcaster); reads
-the driver's limits from ~driver.  Publishes ~passed (std_msgs/Bool, latched): mission.launch sim:=false runs it, and
-the optimizer takes off only on true.  Parameters: config/preflight.yaml's keys; ~map, ~min_battery
+the driver's limits from ~driver.  Publishes ~passed (std_msgs/Bool, latched): mission.launch
+sim:=false runs it, and the optimizer takes off only on true.  Parameters: config/preflight.yaml's keys; ~map, ~min_battery
 (null: config/flight_guard.yaml's, plus battery_margin) and ~stay (keep the node, and so its latched
 answer, until ROS shuts down: a latched message goes with its publisher; mission.launch sets it), in
 config/nodes.yaml.

@@ -127,7 +127,9 @@ class QrMarker:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
         base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
-        taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, self._estimate())
+        estimate = self._estimate()
+        with self.lock:  # fixes come from both topics' threads
+            taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, estimate)
         if not taken:
             rospy.logwarn_throttle(5.0, f"qr_marker: code {np.round(code_position, 2).tolist()}: {why}")
             return
