@@ -257,7 +257,10 @@ class InterfacesTest(unittest.TestCase):
         """Publish ``message`` (stamped now each time) ``count`` times at ``rate`` [Hz] of simulated time."""
         if topic not in self.publishers:
             self.publishers[topic] = rospy.Publisher(f"/interfaces/{topic}", kind, queue_size=5)
-            time.sleep(1.0)
+            deadline = time.monotonic() + 20.0  # the filter connected: no message of the case is lost
+            while self.publishers[topic].get_num_connections() < 1 and time.monotonic() < deadline:
+                time.sleep(0.05)
+            time.sleep(0.2)
         for _ in range(count):
             message.header.stamp = rospy.Time.now()
             self.publishers[topic].publish(message)
@@ -413,6 +416,10 @@ class MoreKeysTest(unittest.TestCase):
             Latest("/tf_wait/odometry/filtered_no_wait", Odometry)
         publisher = self.odom_publisher("tf_wait")
         broadcaster = tf2_ros.TransformBroadcaster()
+        # the one late transform is sent once: both filters' tf listeners must hear this new publisher
+        deadline = time.monotonic() + 20.0
+        while broadcaster.pub_tf.get_num_connections() < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
         stamp = rospy.Time.now()
         publisher.publish(odometry(1.0, frame="late_frame", stamp=stamp))  # its frame not yet known
         self.clock.wait(0.3)
