@@ -61,10 +61,11 @@ catkin_install_python(PROGRAMS
   scripts/record_mission
   scripts/check_mission
   scripts/mission_result
+  scripts/campaign
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY config launch
+install(DIRECTORY config launch campaigns
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 install(FILES requirements.txt DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -40,6 +40,13 @@ candidates:            # the candidate poses of the greedy and setcover planners
   standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
 planner: null          # an outside planner's own keys (method:=module:Class or an entry point's name; docs/planners.md),
                        # read strictly against its class's defaults; null: it takes them all
+perturbation:          # a campaign's replicate (dron_path.planning.perturbation, docs/campaigns.md); the loop
+                       # itself is deterministic, so replicates differ by a seeded perturbation this small
+  seed: null           # null: the unperturbed loop (replicate 0); a whole number >= 0: the replicate's seed
+  start_shift: 0.001   # [m] scipy's methods: each start pose of §4.3 moved this far, in a seeded direction
+  start_turn: 0.0017453292519943296  # [rad] ... and turned this much (0.1 deg), a seeded way
+  grid_shift: 1.0      # greedy, setcover: the candidate grid moved in x, y and yaw by a seeded offset of up to
+                       # this fraction of its step (0: not moved)
 setcover:
   time_limit: 60.0     # the integer program's time limit [s]; greedy is the fallback
   yaw_weight: 0.3      # tour cost of a turn [m/rad]: a leg costs its length plus this times its turn

@@ -11,4 +11,5 @@ jump_gate:                   # not in the thesis: a fix further from the estimat
                              # drifted since the last fix taken is held back until a second code agrees
   base: 0.5                  # [m] the jump always allowed (the fix's and the estimate's own errors; .inf: no gate)
   drift_speed: 0.05          # [m/s] how fast the estimate may drift without fixes (navdata's velocities: 0.02 m/s noise)
-  agree: 0.3                 # [m] how close a second code's fix must come to a held one to vouch for it
+  agree: 0.3                 # [m] how close a second code's error of the estimate (fix - estimate) must come
+                             # to a held one's to vouch for it (the error, not the position: the drone flies on)

@@ -15,17 +15,19 @@
   <arg name="results_dir" default="" doc="where the bag, cycles.csv, summary.csv and coverage.png go ('' = nowhere)" />
   <arg name="resume" default="" doc="a results folder of a stopped mission: go on from its record, the drone where it last reached" />
   <arg name="driver" default="" doc="sim:=false: the driver's parameter namespace, checked by preflight (the simulated drone's: /pybullet_bridge/ardrone)" />
+  <arg name="seed" default="" doc="the seed of every random stream of the run (the simulator's sensor noise), a whole number &gt;= 0; the same seed, the same noise (the timing of the processes still varies)" />
   <arg name="require_code" default="" doc="sim:=false: false lets preflight pass with no floor code read before take-off (true: hold the drone over one)" />
 
   <!-- every argument checked first, at parse time: a wrong one stops the launch before anything
        starts, with one line saying what is allowed (dron_path.mission.arguments) -->
   <param name="/mission_arguments" command="rosrun dron_path check_mission map:=$(arg map) method:=$(arg method)
-         target:=$(arg target) max_cycles:=$(arg max_cycles) real_time_factor:=$(arg real_time_factor) resume:=$(arg resume)" />
+         target:=$(arg target) max_cycles:=$(arg max_cycles) real_time_factor:=$(arg real_time_factor) resume:=$(arg resume) seed:=$(arg seed)" />
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
     <arg name="map" value="$(arg map)" />
     <arg name="real_time_factor" value="$(arg real_time_factor)" />
     <arg name="resume" value="$(arg resume)" />
+    <arg name="seed" value="$(arg seed)" />
   </include>
   <include file="$(find dron_path)/launch/localization.launch">
     <arg name="map" value="$(arg map)" />

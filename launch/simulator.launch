@@ -14,6 +14,7 @@
   <arg name="camera_streams" default="" doc="both (tum_simulator) or selected (only the camera chosen by setcamchannel, as a real AR.Drone 2.0)" />
   <arg name="calibration_dir" default="" doc="the cameras' calibration files (default: the package's config/cameras)" />
   <arg name="resume" default="" doc="a results folder: the drone starts where that mission's last cycle reached" />
+  <arg name="seed" default="" doc="the sensor noise's random seed, a whole number &gt;= 0 (config/simulator.yaml's seed: the same seed, the same noise)" />
 
   <param name="/use_sim_time" value="$(eval clock != 'wall')" />
   <!-- neither required nor respawned, as a real drone: its death must not tear the launch down
@@ -26,6 +27,7 @@
     <param if="$(eval navdata_demo != '')" name="navdata_demo" value="$(arg navdata_demo)" />
     <param if="$(eval calibration_dir != '')" name="calibration_dir" value="$(arg calibration_dir)" />
     <param if="$(eval resume != '')" name="resume" value="$(arg resume)" />
+    <param if="$(eval seed != '')" name="seed" value="$(arg seed)" type="int" />
     <param if="$(eval clock != '')" name="clock" value="$(arg clock)" />
     <param if="$(eval interface != '')" name="interface" value="$(arg interface)" />
     <param if="$(eval camera_streams != '')" name="camera_streams" value="$(arg camera_streams)" />

@@ -82,6 +82,24 @@ def test_a_drifted_estimate_is_set_right_by_two_codes_that_agree():
     assert gate.allowed(12.0) == pytest.approx(0.5 + 0.05 * 10.0)                     # drift allowance grows
 
 
+def test_two_codes_seen_while_flying_agree_on_the_estimates_error():
+    """The drone flies 1 m between the two codes' fixes; its estimate, 0.74 m off after a link drop,
+    moves with it: the two codes agree on the error, not on the position."""
+    from dron_path.localization.landmarks import JumpGate
+
+    gate = JumpGate(base=0.5, drift_speed=0.05, agree=0.3)
+    gate.check(2.9, (0.0, 0.0, 0.0), np.zeros(3), np.zeros(3))
+    drift = np.array([0.74, 0.0, 0.0])
+    truth_1, truth_2 = np.array([1.0, 0.0, 1.0]), np.array([2.0, 0.0, 1.0])
+    assert not gate.check(3.0, (1.2, 0.0, 0.0), truth_1, truth_1 + drift)[0]
+    taken, why = gate.check(3.5, (2.0, 0.0, 0.0), truth_2 + [0.05, 0, 0], truth_2 + drift)
+    assert taken and "vouched for" in why
+    lie = JumpGate(base=0.5, drift_speed=0.05, agree=0.3)                            # a lie 2 m ahead is not
+    lie.check(2.9, (0.0, 0.0, 0.0), np.zeros(3), np.zeros(3))                        # vouched for by a drift
+    assert not lie.check(3.0, (1.2, 0.0, 0.0), truth_1 + [2.0, 0, 0], truth_1)[0]   # the other way
+    assert not lie.check(3.5, (2.0, 0.0, 0.0), truth_2 - drift, truth_2)[0]
+
+
 def test_the_jump_gate_refuses_senseless_settings():
     from dron_path.localization.landmarks import JumpGate
 

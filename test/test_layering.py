@@ -10,7 +10,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "dron_path"
 ROS_CLIENT = {"rospy", "rosgraph", "roslaunch", "rosbag", "tf2_ros", "actionlib", "cv_bridge", "message_filters"}
 
 # sub-package -> the sub-packages it may import (the top-level modules ardrone, poses and resources
-# are free for all; bench and ros sit on top and may import everything)
+# are free for all; bench, campaign and ros sit on top and may import everything)
 MAY_IMPORT = {
     "world": set(),
     "coverage": {"world"},
@@ -102,4 +102,4 @@ def test_nodes_and_scripts_are_shims_over_a_tested_function(path):
 
 def test_every_sub_package_has_a_rule():
     packages = {p.parent.name for p in SRC.glob("*/__init__.py")}
-    assert packages <= set(MAY_IMPORT) | {"bench", "ros"}, packages
+    assert packages <= set(MAY_IMPORT) | {"bench", "campaign", "ros"}, packages

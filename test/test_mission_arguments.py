@@ -13,7 +13,8 @@ from dron_path.mission.log import conclude, write_failed
     ("map", "nonexistent", "no such map file (shipped maps: H, L, office, square)"),
     ("target", "1.5", "in (0, 1]"), ("target", "0", "in (0, 1]"), ("target", "nan", "in (0, 1]"),
     ("max_cycles", "-3", "at least 1"), ("max_cycles", "2.5", "a whole number"),
-    ("real_time_factor", "-1", "at least 0"), ("resume", "/nonexistent", "cannot read the mission's record")])
+    ("real_time_factor", "-1", "at least 0"), ("resume", "/nonexistent", "cannot read the mission's record"),
+    ("seed", "-1", "a whole number from 0"), ("seed", "1.5", "a whole number from 0"), ("seed", "x", "whole number")])
 def test_each_wrong_argument_gets_one_line_saying_what_is_allowed(name, value, says):
     found = arguments.problems({name: value})
     assert len(found) == 1 and found[0].startswith(f"{name}:={value}: ") and says in found[0], found
@@ -21,7 +22,7 @@ def test_each_wrong_argument_gets_one_line_saying_what_is_allowed(name, value, s
 
 def test_right_and_empty_arguments_pass(capsys):
     assert arguments.problems({"map": "L", "method": "setcover", "target": "1", "max_cycles": "500",
-                               "real_time_factor": "0", "resume": ""}) == []
+                               "real_time_factor": "0", "resume": "", "seed": "7"}) == []
     arguments.main(["map:=", "method:=", "target:=0.5"])
     assert capsys.readouterr().out == "ok\n"
 

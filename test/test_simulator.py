@@ -156,6 +156,20 @@ def test_noise_is_seeded_and_zero_noise_is_exact(square):
         Simulator(square, config(noise={"velocity": {"sigm": 1}}))
 
 
+def test_the_seed_fixes_the_noise_and_another_seed_changes_it(square):
+    """A campaign's flown replicate sets the simulator's seed (the mission's seed argument): the same seed
+    twice gives the same sensor noise, two seeds different noise."""
+    def readings(seed):
+        simulator = Simulator(square, config(noise={"velocity": {"sigma": 0.1}}, seed=seed))
+        fly(simulator, 0.1)
+        values = np.array(simulator.sensors()["heading_velocity"], dtype=float)
+        simulator.close()
+        return values
+
+    np.testing.assert_array_equal(readings(7), readings(7))
+    assert np.abs(readings(7) - readings(8)).max() > 1e-3
+
+
 def test_a_bias_with_a_correlation_time_stays_bounded():
     """Over 25 simulated minutes in 50 ms steps, 200 seeded channels: the Gauss-Markov bias settles at
     drift * sqrt(tau / 2) (0.021 m/s for the shipped velocity), the pure random walk goes on growing

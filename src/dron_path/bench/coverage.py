@@ -48,14 +48,21 @@ def _run(map_name, method, config_path, occlusion=False, flight="none"):
     began = time.perf_counter()
     config = load_config(config_path)
     config["sonar"]["occlusion"] = occlusion
+    rows, points = run_rows(map_name, method, config, flight)
+    return map_name, method, rows, points, time.perf_counter() - began
+
+
+def run_rows(map_name, method, config, flight="none"):
+    """One run of ``method`` on ``map_name`` under ``config`` (config/coverage.yaml's sections): its
+    cycles as rows of CYCLE_FIELDS, and the map's points.  ``flight``: none (the thesis's loop) or
+    ideal (the flown cycle with a perfect drone)."""
     if flight == "ideal":
-        rows, points = _run_ideal_flight(map_name, method, config)
-        return map_name, method, rows, points, time.perf_counter() - began
+        return _run_ideal_flight(map_name, method, config)
     optimization, cycles = run_experiment(map_name, method, config)
     rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.index, c.start_kind, *c.start.round(4), *c.pose.round(4),
                                     c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4))))
             for c in cycles]
-    return map_name, method, rows, len(optimization.coverage.map), time.perf_counter() - began
+    return rows, len(optimization.coverage.map)
 
 
 def _run_ideal_flight(map_name, method, config):

@@ -32,6 +32,7 @@ class CandidateGrid:
     z_levels: tuple
     yaw_steps: int
     standoff: float  # of the poses facing points the grid misses [m]
+    offset: tuple = (0.0, 0.0, 0.0)  # the grid moved by (x [m], y [m], yaw [rad]): a campaign replicate's
 
     def __post_init__(self):
         if not (self.spacing > 0 and self.clearance >= 0 and self.yaw_steps >= 1 and len(self.z_levels) >= 1):
@@ -48,13 +49,14 @@ class CandidateGrid:
 def grid_poses(coverage_map, grid):
     """(P, 4) grid poses inside the room, clear of the walls and obstacles, within the map's bounds."""
     bounds = coverage_map.bounds
-    xs = np.arange(bounds[0, 0], bounds[0, 1] + 1e-9, grid.spacing)
-    ys = np.arange(bounds[1, 0], bounds[1, 1] + 1e-9, grid.spacing)
+    dx, dy, dyaw = grid.offset
+    xs = np.arange(bounds[0, 0] + dx, bounds[0, 1] + 1e-9, grid.spacing)
+    ys = np.arange(bounds[1, 0] + dy, bounds[1, 1] + 1e-9, grid.spacing)
     xy = np.array(np.meshgrid(xs, ys, indexing="ij")).reshape(2, -1).T
     zs = np.array([z for z in grid.z_levels if bounds[2, 0] <= z <= bounds[2, 1]])
     xyz = np.column_stack([np.repeat(xy, len(zs), axis=0), np.tile(zs, len(xy))])
     xyz = xyz[coverage_map.surfaces.is_free(xyz, grid.clearance)]
-    yaws = bounds[3, 0] + np.arange(grid.yaw_steps) * (2 * np.pi / grid.yaw_steps)
+    yaws = bounds[3, 0] + dyaw + np.arange(grid.yaw_steps) * (2 * np.pi / grid.yaw_steps)
     return np.column_stack([np.repeat(xyz, len(yaws), axis=0), np.tile(yaws, len(xyz))])
 
 

@@ -68,9 +68,13 @@ class JumpGate:
     not stop two codes that lie alike, a lie that creeps slower than ``drift_speed``, or a lie in the
     very first fix (nothing is taken yet to compare with).
 
+    Two codes agree when they see the same error of the estimate (fix minus estimate), not the same
+    position: the drone moves between the two codes' fixes, and its estimate moves with it, so a
+    drifted estimate is set right as soon as a second code comes into view, hovering or not.
+
     ``base`` [m]: the jump always allowed (the fixes' and the estimate's own errors); ``drift_speed``
     [m/s]: how fast the estimate may drift without fixes; ``agree`` [m]: how close a second code's
-    fix must come to a held one (plus the drift between them) to vouch for it.
+    error of the estimate must come to a held one's (plus the drift between them) to vouch for it.
     """
 
     def __init__(self, base, drift_speed, agree):
@@ -79,7 +83,7 @@ class JumpGate:
                              "not negative")
         self.base, self.drift_speed, self.agree = float(base), float(drift_speed), float(agree)
         self.last_taken = None  # [s] the time of the last fix taken
-        self.held = {}          # {code: (time, fix)} the latest fix of each code held back
+        self.held = {}          # {code: (time, fix - estimate)} the latest fix of each code held back
 
     def allowed(self, time):
         """[m] how far a fix at ``time`` [s] may lie from the estimate."""
@@ -92,13 +96,14 @@ class JumpGate:
         code = tuple(np.round(np.asarray(code, dtype=float), 3))
         if estimate is None or self.last_taken is None:
             return self._take(time, "")
-        off = float(np.linalg.norm(fix - np.asarray(estimate, dtype=float)))
+        error = fix - np.asarray(estimate, dtype=float)
+        off = float(np.linalg.norm(error))
         if off <= self.allowed(time):
             return self._take(time, "")
         for other, (then, held) in self.held.items():
-            if other != code and np.linalg.norm(fix - held) <= self.agree + self.drift_speed * abs(time - then):
+            if other != code and np.linalg.norm(error - held) <= self.agree + self.drift_speed * abs(time - then):
                 return self._take(time, f"a fix {off:.2f} m from the estimate, vouched for by a second code")
-        self.held[code] = (time, fix)
+        self.held[code] = (time, error)
         return False, (f"a fix {off:.2f} m from the estimate (at most {self.allowed(time):.2f} m since the last fix "
                        f"taken) held back until a second code agrees")
 

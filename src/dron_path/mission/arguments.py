@@ -2,7 +2,7 @@
 what is allowed, and the launch stops (it runs this as a command parameter, at parse time).
 
     rosrun dron_path check_mission map:=<map> method:=<planner> target:=<fraction> max_cycles:=<n> \\
-        real_time_factor:=<x> resume:=<folder>        # an empty value: the node's default
+        real_time_factor:=<x> resume:=<folder> seed:=<n>       # an empty value: the node's default
 """
 
 import math
@@ -12,7 +12,7 @@ from dron_path.mission.log import MissionRecordError, read_record
 from dron_path.planning import registry
 from dron_path.world.maps import MapFileError, load_map
 
-CHECKED = ("map", "method", "target", "max_cycles", "real_time_factor", "resume")
+CHECKED = ("map", "method", "target", "max_cycles", "real_time_factor", "resume", "seed")
 PREFIX = "mission.launch: "  # each line's start: the launch file whose arguments they are
 
 
@@ -50,6 +50,10 @@ def problems(given):
         if value is None or value < 0:
             found.append(f"real_time_factor:={given['real_time_factor']}: simulated seconds per wall second, "
                          "at least 0 (0: as fast as possible)")
+    if given.get("seed"):
+        value = _number(given["seed"])
+        if value is None or value < 0 or value != int(value) or value >= 2 ** 31:
+            found.append(f"seed:={given['seed']}: the sensor noise's seed, a whole number from 0 to 2147483647")
     if given.get("resume"):
         try:
             read_record(given["resume"])

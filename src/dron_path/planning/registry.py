@@ -15,12 +15,13 @@ hears how many new points the pose reached saw.  The §6.2 factory the thesis as
 import importlib
 import inspect
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import metadata
 
 from dron_path import settings
 from dron_path.coverage.candidates import CandidateGrid, CandidateSet
-from dron_path.planning.optimization import ALL_METHODS, CycleLoop, PoseOptimization
+from dron_path.planning.optimization import ALL_METHODS, CycleLoop, PoseOptimization, thesis_start_poses
+from dron_path.planning.perturbation import Perturbation
 from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
 
 ENTRY_POINTS = "dron_path.planners"
@@ -39,30 +40,43 @@ class Registration:
     defaults: Mapping = None  # an outside planner's ``planner:`` keys and their defaults
 
 
+def _perturbation(config):
+    return Perturbation.from_dict(config.get("perturbation"))
+
+
 def _scipy(method):
     def build(coverage, config):
         optimizer = config["optimizer"]
-        return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"])
-    return Registration(method, build, {"optimizer": ("maxiter", "margin")}, f"scipy.optimize.minimize({method!r}) from the thesis's "
-                        "cardinal starts, recommend_pose after a stalled cycle (§4.3)", "built-in")
+        starts = _perturbation(config).starts(thesis_start_poses(coverage.map.bounds))
+        return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"],
+                                start_poses=starts)
+    return Registration(method, build, {"optimizer": ("maxiter", "margin"), "perturbation": None},
+                        f"scipy.optimize.minimize({method!r}) from the thesis's cardinal starts, recommend_pose after "
+                        "a stalled cycle (§4.3)", "built-in")
+
+
+def _candidates(coverage, config):
+    grid = CandidateGrid.from_dict(config["candidates"])
+    grid = replace(grid, offset=_perturbation(config).grid_offset(grid.spacing, grid.yaw_steps))
+    return CandidateSet(coverage, grid)
 
 
 def _greedy(coverage, config):
-    return GreedyPlanner(coverage, CandidateSet(coverage, CandidateGrid.from_dict(config["candidates"])))
+    return GreedyPlanner(coverage, _candidates(coverage, config))
 
 
 def _setcover(coverage, config):
     setcover = config["setcover"]
-    return SetCoverPlanner(coverage, CandidateSet(coverage, CandidateGrid.from_dict(config["candidates"])),
-                           time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"])
+    return SetCoverPlanner(coverage, _candidates(coverage, config), time_limit=setcover["time_limit"],
+                           yaw_weight=setcover["yaw_weight"])
 
 
 BUILT_IN = {registration.name: registration for registration in (
     *(_scipy(method) for method in ALL_METHODS),
-    Registration("greedy", _greedy, {"candidates": None}, "the candidate pose that sees the most unseen points, "
-                 "each cycle", "built-in"),
-    Registration("setcover", _setcover, {"candidates": None, "setcover": None}, "the fewest candidate poses that see "
-                 "every point (an integer program), flown as a short tour", "built-in"),
+    Registration("greedy", _greedy, {"candidates": None, "perturbation": None}, "the candidate pose that sees the "
+                 "most unseen points, each cycle", "built-in"),
+    Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
+                 "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
 )}
 
 

@@ -9,11 +9,16 @@ import os
 import signal
 import socket
 import subprocess
+import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
 
 TICKS = os.sysconf("SC_CLK_TCK")
+# A port handed to a master is claimed here (a file named by it, holding the claimer's pid) until the
+# master is gone, so that two runs on one host, even of two Dask workers, never take the same port
+# in the moment between the kernel's choice and the master's bind.
+PORT_CLAIMS = Path(tempfile.gettempdir()) / "dron_path-ports"
 
 
 def free_port():
@@ -21,6 +26,44 @@ def free_port():
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
         return probe.getsockname()[1]
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+@contextmanager
+def claimed_port(attempts=200):
+    """A free loopback port claimed for this process on this host until leaving (PORT_CLAIMS); a
+    claim whose process is gone (a worker killed) is taken over.  Yields the port."""
+    PORT_CLAIMS.mkdir(exist_ok=True)
+    for _ in range(attempts):
+        port = free_port()
+        claim = PORT_CLAIMS / str(port)
+        try:
+            descriptor = os.open(claim, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                owner = int(claim.read_text().split()[0])
+            except (OSError, ValueError, IndexError):
+                continue  # being written: taken
+            if not _alive(owner):
+                claim.unlink(missing_ok=True)  # the next attempt may take it
+            continue
+        with os.fdopen(descriptor, "w") as stream:
+            stream.write(f"{os.getpid()}\n")
+        try:
+            yield port
+        finally:
+            claim.unlink(missing_ok=True)
+        return
+    raise RuntimeError(f"no free port could be claimed in {attempts} tries ({PORT_CLAIMS})")
 
 
 def port_open(port, host="127.0.0.1"):

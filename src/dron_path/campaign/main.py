@@ -1,0 +1,102 @@
+"""rosrun dron_path campaign <file>: run an experiment campaign (docs/campaigns.md).
+
+    rosrun dron_path campaign campaigns/smoke.yaml                 # an embedded cluster on loopback
+    rosrun dron_path campaign <file> --workers 2 --flown-at-once 1
+    rosrun dron_path campaign <file> --scheduler tls://host:8786 --tls-ca-file ca.pem \\
+        --tls-cert client.pem --tls-key client.key                 # a cluster of machines
+    rosrun dron_path campaign <file> --table                        # only the tables, from what ran
+
+Exits 0 when every run is done, 1 when some failed (each named with its reason), 2 for a campaign
+file or a cluster it cannot use, 130 on Ctrl-C (every finished run kept; run it again to go on).
+"""
+
+import argparse
+import os
+import shutil
+import sys
+
+from dron_path.campaign import engine, spec, store, table
+
+
+def _arguments(argv):
+    parser = argparse.ArgumentParser(prog="campaign", description=__doc__.split("\n")[0])
+    parser.add_argument("file", help="the campaign (YAML: campaigns/*.yaml)")
+    parser.add_argument("--results", help="its results folder (default: the file's results)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="the embedded cluster's cores: runs at once, an offline run taking one (default: this "
+                             "machine's)")
+    parser.add_argument("--flown-at-once", type=int,
+                        help="flown missions at once (default: as many as the cores carry, mission_cores each)")
+    parser.add_argument("--scheduler", help="a Dask scheduler's address (tcp:// or tls://) instead of the embedded cluster")
+    parser.add_argument("--tls-ca-file", help="TLS: the certificate authority's certificate")
+    parser.add_argument("--tls-cert", help="TLS: this client's certificate")
+    parser.add_argument("--tls-key", help="TLS: this client's private key")
+    parser.add_argument("--no-dashboard", action="store_true", help="no dashboard for the embedded cluster")
+    parser.add_argument("--table", action="store_true", help="run nothing: write the tables from what ran")
+    args = parser.parse_args(argv)
+    tls = (args.tls_ca_file, args.tls_cert, args.tls_key)
+    if any(tls) and not all(tls):
+        parser.error("TLS needs all three of --tls-ca-file, --tls-cert and --tls-key")
+    if args.workers < 1 or (args.flown_at_once is not None and args.flown_at_once < 1):
+        parser.error("--workers and --flown-at-once must be at least 1")
+    return args, tls if all(tls) else None
+
+
+def _flown_cores(campaign, largest, at_once):
+    """Cores a flown run asks for: mission_cores (at most a worker's), or a worker's share."""
+    return largest / at_once if at_once else min(campaign.mission_cores, largest)
+
+
+def main(argv=None):
+    args, tls = _arguments(argv)
+    try:
+        campaign = spec.load(args.file, args.results)
+    except spec.CampaignError as error:
+        print(f"campaign: {error}", file=sys.stderr)
+        return 2
+    results = campaign.results.resolve()
+    campaign = spec.Campaign(campaign.path, results, campaign.seed, campaign.mission_cores, campaign.runs)
+    results.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(campaign.path, results / "campaign.yaml")
+    states = store.states(results, campaign.runs)
+    todo = [run for run in campaign.runs if states[run.id] != store.DONE]
+    interrupted = sum(states[run.id] == store.RUNNING for run in todo)
+    print(f"campaign {campaign.path}: {len(campaign.runs)} runs, {len(campaign.runs) - len(todo)} done before, "
+          f"{len(todo)} to run ({interrupted} interrupted, to resume); results in {results}")
+    if todo and not args.table:
+        try:
+            client = engine.remote_client(args.scheduler, tls) if args.scheduler else \
+                engine.local_client(args.workers, not args.no_dashboard)
+        except (OSError, ValueError, TimeoutError) as error:
+            print(f"campaign: cannot reach the Dask scheduler {args.scheduler}: {error}", file=sys.stderr)
+            return 2
+        try:
+            largest = engine.check_cluster(client, results)
+            flown = _flown_cores(campaign, largest, args.flown_at_once)
+            dashboard = client.dashboard_link if (args.scheduler or engine.dashboard_available()) \
+                and not args.no_dashboard else None
+            print(f"campaign: Dask {client.scheduler.address}; dashboard: "
+                  + (dashboard or "off (pip install bokeh for it)")
+                  + f"; a flown mission takes {flown:g} of {largest:g} cores a worker has")
+            engine.run_all(client, campaign, todo, flown)
+        except engine.EngineError as error:
+            print(f"campaign: {error}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            table.write(results, campaign.runs)
+            print(f"campaign: stopped; finished runs kept in {results}", file=sys.stderr)
+            return 130
+        finally:
+            cluster = getattr(client, "cluster", None)
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    text = table.write(results, campaign.runs)
+    print(text)
+    failed = [(run.id, (store.read(results, run.id) or {}).get("reason") or "never ran")
+              for run in campaign.runs if (store.read(results, run.id) or {}).get("state") != store.DONE]
+    for run_id, reason in failed:
+        print(f"campaign: {run_id}: {reason}", file=sys.stderr)
+    print(f"campaign: {len(campaign.runs) - len(failed)} of {len(campaign.runs)} runs done; replicates.csv, table.md "
+          f"and the plots in {results}")
+    return 1 if failed else 0

@@ -1,0 +1,214 @@
+"""A campaign's tables with their spread: for each group, map and method, the median and range of
+every figure over the replicates (the IQR too from 10 replicates), the thesis's figure beside it
+with a mark saying whether it lies inside the replicates' range; every replicate in a CSV; coverage
+against cycle with the replicates' band.
+
+A cycle count a replicate never reached (its cap, or a stopped run) counts as infinitely many: the
+median and range say "never" where it decides them, and a thesis figure "not reached in 500" lies
+inside a range that reaches "never".
+"""
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from dron_path.campaign import store
+from dron_path.planning.experiment import THESIS_TABLES
+from dron_path.plots import coverage_plot
+
+LEVEL_KEYS = ("cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100")
+FIGURES = (*LEVEL_KEYS, "coverage", "cycles", "path_m", "sim_seconds", "wall_seconds")
+REPLICATE_COLUMNS = ("id", "group", "kind", "flight", "sonar", "map", "method", "replicate", "seed", "state",
+                     "reason", "attempts", *FIGURES, "ended", "estimate_error_p95_m", "commit", "config_hash",
+                     "scipy", "numpy", "pybullet")
+IQR_FROM = 10  # replicates
+
+
+def replicate_rows(results, runs):
+    """One row per run of ``runs`` (REPLICATE_COLUMNS), from its record (runs never started: state '')."""
+    rows = []
+    for run in runs:
+        record = store.read(results, run.id) or {}
+        figures, versions = record.get("figures") or {}, (record.get("provenance") or {}).get("versions", {})
+        row = {"id": run.id, "group": run.group, "kind": run.kind, "flight": run.flight if run.kind == "offline" else "",
+               "sonar": run.sonar if run.kind == "offline" else "", "map": run.map, "method": run.method,
+               "replicate": run.replicate, "seed": run.seed, "state": record.get("state") or "",
+               "reason": record.get("reason") or "", "attempts": len(record.get("attempts", [])),
+               "commit": (record.get("provenance") or {}).get("commit", ""),
+               "config_hash": (record.get("provenance") or {}).get("config_hash", ""),
+               **{name: versions.get(name, "") for name in ("scipy", "numpy", "pybullet")}}
+        for key in (*FIGURES, "ended", "estimate_error_p95_m"):
+            value = figures.get(key)
+            row[key] = "" if value is None else value
+        rows.append(row)
+    return rows
+
+
+def _values(rows, key):
+    """The figure ``key`` of the done replicates; a cycle count not reached is +inf."""
+    values = []
+    for row in rows:
+        value = row.get(key)
+        if value in ("", None):
+            if key in LEVEL_KEYS:
+                values.append(math.inf)
+            continue
+        values.append(float(value))
+    return np.array(values, dtype=float)
+
+
+def quantile(values, q):
+    """numpy's linear quantile of ``values``, where an infinite end of the interval gives inf rather
+    than nan (numpy interpolates inf - inf)."""
+    ordered = np.sort(np.asarray(values, dtype=float))
+    position = (len(ordered) - 1) * q
+    low, high = int(math.floor(position)), int(math.ceil(position))
+    if low == high or not np.isfinite(ordered[high]):
+        return float(ordered[low] if low == high else math.inf)
+    return float(ordered[low] + (ordered[high] - ordered[low]) * (position - low))
+
+
+def spread(values):
+    """{n, median, low, high, iqr (None under IQR_FROM values)} of ``values`` (inf allowed)."""
+    values = np.asarray(values, dtype=float)
+    if len(values) == 0:
+        return {"n": 0, "median": None, "low": None, "high": None, "iqr": None}
+    q25, q75 = quantile(values, 0.25), quantile(values, 0.75)
+    iqr = (q75 - q25 if np.isfinite(q75) else math.inf) if len(values) >= IQR_FROM else None
+    return {"n": len(values), "median": quantile(values, 0.5), "low": float(values.min()),
+            "high": float(values.max()), "iqr": iqr}
+
+
+def thesis_figure(map_name, method, key):
+    """The thesis's figure for ``key`` (cycles to a level) of map x method: a number, inf (not reached
+    in its 500 cycles), or None when the thesis has no such cell."""
+    if key not in LEVEL_KEYS or method not in THESIS_TABLES.get(map_name, {}):
+        return None
+    value = THESIS_TABLES[map_name][method][LEVEL_KEYS.index(key)]
+    return math.inf if value is None else float(value)
+
+
+def inside(figure, cell):
+    return cell["n"] > 0 and cell["low"] <= figure <= cell["high"]
+
+
+def aggregate(rows):
+    """[{group, kind, map, method, n, figures: {key: spread}, thesis: {key: (figure, inside)}}] over
+    the done replicates of ``rows``, in the order the cells first appear."""
+    cells = {}
+    for row in rows:
+        cells.setdefault((row["group"], row["map"], row["method"]), []).append(row)
+    table = []
+    for (group, map_name, method), members in cells.items():
+        done = [row for row in members if row["state"] == store.DONE]
+        figures = {key: spread(_values(done, key)) for key in FIGURES}
+        thesis = {}
+        for key in LEVEL_KEYS:
+            figure = thesis_figure(map_name, method, key)
+            if figure is not None:
+                thesis[key] = (figure, inside(figure, figures[key]))
+        table.append({"group": group, "kind": members[0]["kind"], "map": map_name, "method": method,
+                      "runs": len(members), "n": len(done), "figures": figures, "thesis": thesis})
+    return table
+
+
+def _number(value, digits=0):
+    if value is None:
+        return "-"
+    if math.isinf(value):
+        return "never"
+    return f"{value:.{digits}f}" if digits else f"{value:.0f}" if abs(value - round(value)) < 1e-9 else f"{value:.1f}"
+
+
+def cell_text(cell, digits=0, percent=False):
+    """'median [low-high]' (and ', IQR x'), or '-' with no replicate."""
+    if cell["n"] == 0:
+        return "-"
+    scale = 100.0 if percent else 1.0
+    pick = {key: None if cell[key] is None else cell[key] * scale for key in ("median", "low", "high", "iqr")}
+    text = _number(pick["median"], digits)
+    low, high = _number(pick["low"], digits), _number(pick["high"], digits)
+    if cell["n"] > 1 and low != high:
+        text += f" [{low}-{high}]"
+    if pick["iqr"] is not None:
+        text += f", IQR {_number(pick['iqr'], digits)}"
+    return text
+
+
+def markdown(table):
+    """The tables as Markdown: one per group and map, a row per method."""
+    lines = []
+    for group in dict.fromkeys(cell["group"] for cell in table):
+        for map_name in dict.fromkeys(cell["map"] for cell in table if cell["group"] == group):
+            cells = [cell for cell in table if cell["group"] == group and cell["map"] == map_name]
+            lines += [f"### {group}: {map_name}", "",
+                      "| method | replicates | to 25 % | to 50 % | to 75 % | to 100 % | thesis 25/50/75/100 | "
+                      "coverage [%] | path [m] | simulated [s] |",
+                      "|---|---|---|---|---|---|---|---|---|---|"]
+            for cell in cells:
+                figures = cell["figures"]
+                thesis = "/".join(f"{_number(cell['thesis'][k][0])}{'' if cell['thesis'][k][1] else '*'}"
+                                  for k in LEVEL_KEYS) if cell["thesis"] else "-"
+                lines.append(f"| {cell['method']} | {cell['n']} of {cell['runs']} | "
+                             + " | ".join(cell_text(figures[k]) for k in LEVEL_KEYS)
+                             + f" | {thesis} | {cell_text(figures['coverage'], 1, percent=True)} | "
+                             f"{cell_text(figures['path_m'])} | {cell_text(figures['sim_seconds'])} |")
+            lines.append("")
+    lines.append("Cells: median [lowest-highest] over the replicates that ended, and the IQR from 10 of them; "
+                 "\"never\": not reached in the run's cycles.  Thesis: its Tables 5.1-5.3; a * marks a figure "
+                 "outside the replicates' range.")
+    return "\n".join(lines) + "\n"
+
+
+def write_replicates(path, rows):
+    with open(path, "w", newline="") as stream:
+        writer = csv.DictWriter(stream, REPLICATE_COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def _coverage_curve(results, run_id):
+    path = store.run_folder(results, run_id) / "cycles.csv"
+    try:
+        with open(path, newline="") as stream:
+            return [float(row["coverage"]) for row in csv.DictReader(stream)]
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def plot_bands(results, rows, out):
+    """coverage_<group>_<map>.png under ``out``: per method the median coverage against cycle and the
+    replicates' band (a replicate that ended keeps its last coverage)."""
+    written = []
+    groups = {}
+    for row in rows:
+        if row["state"] == store.DONE:
+            groups.setdefault((row["group"], row["map"]), {}).setdefault(row["method"], []).append(row["id"])
+    for (group, map_name), methods in groups.items():
+        curves, bands = [], []
+        for method, ids in methods.items():
+            runs = [curve for curve in (_coverage_curve(results, run_id) for run_id in ids) if curve]
+            if not runs:
+                continue
+            length = max(len(curve) for curve in runs)
+            padded = np.array([curve + [curve[-1]] * (length - len(curve)) for curve in runs])
+            cycles = list(range(1, length + 1))
+            curves.append((f"{method} ({len(runs)})", cycles, list(np.median(padded, axis=0)), "-"))
+            bands.append((cycles, list(padded.min(axis=0)), list(padded.max(axis=0))))
+        if curves:
+            path = Path(out) / f"coverage_{group}_{map_name}.png"
+            coverage_plot(path, curves, f"{group}: the {map_name} map, median and range", size=(7, 4.5), bands=bands)
+            written.append(path)
+    return written
+
+
+def write(results, runs):
+    """replicates.csv, table.md and the band plots under ``results``; returns the Markdown."""
+    rows = replicate_rows(results, runs)
+    write_replicates(Path(results) / "replicates.csv", rows)
+    text = markdown(aggregate(rows))
+    (Path(results) / "table.md").write_text(text)
+    plot_bands(results, rows, results)
+    return text

@@ -1,0 +1,171 @@
+"""Campaigns (dron_path.campaign) without a master: the file read strictly, seeds and perturbations,
+the state of runs, the aggregation against numpy's, and the embedded cluster bound to loopback."""
+import json
+import math
+
+import numpy as np
+import psutil
+import pytest
+import yaml
+
+from dron_path.campaign import spec, store, table
+from dron_path.campaign.main import main as campaign_main
+from dron_path.planning import registry
+from dron_path.planning.experiment import load_config, make_coverage
+from dron_path.planning.perturbation import Perturbation
+
+GOOD = {"results": "unused", "seed": 3, "groups": [
+    {"name": "off", "kind": "offline", "maps": ["square"], "methods": ["Powell", "greedy"], "replicates": 2},
+    {"name": "fly", "kind": "flown", "maps": ["square"], "methods": ["setcover"], "replicates": 1,
+     "arguments": {"target": 0.1}}]}
+
+
+def write(tmp_path, document):
+    path = tmp_path / "campaign.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+def changed(**group_changes):
+    document = json.loads(json.dumps(GOOD))
+    for key, value in group_changes.items():
+        index, _, name = key.partition("__")
+        document["groups"][int(index[1:])][name] = value
+    return document
+
+
+def test_a_good_file_gives_every_run_once_with_its_seed(tmp_path):
+    campaign = spec.load(write(tmp_path, GOOD))
+    assert [run.id for run in campaign.runs] == [
+        "off-none-thesis-square-Powell-r00", "off-none-thesis-square-Powell-r01", "off-none-thesis-square-greedy-r00",
+        "off-none-thesis-square-greedy-r01", "fly-square-setcover-r00"]
+    seeds = {run.id: run.seed for run in campaign.runs}
+    assert seeds["off-none-thesis-square-Powell-r00"] == seeds["off-none-thesis-square-greedy-r00"]  # one noise
+    assert seeds["off-none-thesis-square-Powell-r00"] != seeds["off-none-thesis-square-Powell-r01"]  # per replicate
+    assert campaign.flown[0].arguments == {"target": "0.1"}
+    assert spec.load(write(tmp_path, GOOD)).runs == campaign.runs  # the same file, the same seeds
+
+
+@pytest.mark.parametrize("document, says", [
+    (dict(GOOD, colour="red"), "unknown key 'colour'"),
+    (dict(GOOD, resuls="x"), "did you mean 'results'"),
+    ({"seed": 1, "groups": GOOD["groups"]}, "results is missing"),
+    (dict(GOOD, groups=[]), "groups is empty"),
+    (changed(g0__maps=["nowhere"]), "groups[1]/maps: nowhere: no such map file"),
+    (changed(g0__methods=["Powel"]), "groups[1]/methods: unknown method 'Powel'"),
+    (changed(g0__replicates=0), "groups[1]/replicates must be at least 1"),
+    (changed(g0__replicates=1.5), "groups[1]/replicates must be a whole number"),
+    (changed(g0__flight="perfect"), "groups[1]/flight must be one of none, ideal"),
+    (changed(g0__config={"optimizer": {"max_cycle": 3}}), "unknown parameter(s) max_cycle"),
+    (changed(g0__arguments={"target": 0.1}), "groups[1]/arguments: a offline group has no arguments"),
+    (changed(g1__arguments={"target": 1.5}), "groups[2]/arguments: target:=1.5: the coverage fraction"),
+    (changed(g1__arguments={"colour": "red"}), "groups[2]/arguments: unknown key 'colour'"),
+    (changed(g1__arguments={"resume": "/x"}), "groups[2]/arguments: unknown key 'resume'"),  # the campaign's own
+    (changed(g1__kind="flying"), "groups[2]/kind must be one of offline, flown"),
+    (changed(g1__timeout=-1), "groups[2]/timeout must be positive"),
+])
+def test_a_bad_file_is_refused_naming_the_key_and_the_reason(tmp_path, document, says):
+    with pytest.raises(spec.CampaignError) as refused:
+        spec.load(write(tmp_path, document))
+    assert says in str(refused.value), str(refused.value)
+
+
+def test_two_groups_giving_one_id_are_refused(tmp_path):
+    document = changed()
+    document["groups"].append(dict(document["groups"][0]))
+    with pytest.raises(spec.CampaignError, match="give their groups different names"):
+        spec.load(write(tmp_path, document))
+
+
+def test_a_bad_file_runs_nothing_and_exits_2(tmp_path, capsys):
+    results = tmp_path / "results"
+    path = write(tmp_path, dict(changed(g0__replicates=0), results=str(results)))
+    assert campaign_main([str(path)]) == 2
+    assert "replicates must be at least 1" in capsys.readouterr().err
+    assert not results.exists()
+
+
+def test_replicate_0_is_the_loop_itself_and_a_seed_moves_starts_and_grid():
+    unmoved = Perturbation.from_dict({})
+    starts = np.arange(80, dtype=float).reshape(20, 4)
+    np.testing.assert_array_equal(unmoved.starts(starts), starts)
+    assert unmoved.grid_offset(0.25, 16) == (0.0, 0.0, 0.0)
+    moved = Perturbation.from_dict({"seed": 11}).starts(starts)
+    shift = np.linalg.norm(moved[:, :3] - starts[:, :3], axis=1)
+    np.testing.assert_allclose(shift, 0.001, rtol=1e-9)
+    np.testing.assert_allclose(np.abs(moved[:, 3] - starts[:, 3]), np.radians(0.1), rtol=1e-9)
+    np.testing.assert_array_equal(Perturbation.from_dict({"seed": 11}).starts(starts), moved)  # seeded
+    offset = Perturbation.from_dict({"seed": 11}).grid_offset(0.25, 16)
+    assert all(0 <= o for o in offset) and offset[0] < 0.25 and offset[2] < 2 * math.pi / 16
+    assert Perturbation.from_dict({"seed": 12}).grid_offset(0.25, 16) != offset
+    with pytest.raises(ValueError, match="seed must be null or a whole number"):
+        Perturbation.from_dict({"seed": -1})
+
+
+def _cycles(method, seed, cycles=6):
+    config = load_config()
+    config["sonar"]["occlusion"] = False
+    config["perturbation"]["seed"] = seed
+    loop = registry.make(make_coverage("square", config), method, config)
+    return np.array([c.pose for c in loop.run(max_cycles=cycles)])
+
+
+@pytest.mark.parametrize("method", ["Powell", "greedy"])
+def test_the_same_seed_gives_the_same_offline_cycles_and_another_seed_other_ones(method):
+    first = _cycles(method, 5)
+    np.testing.assert_array_equal(first, _cycles(method, 5))
+    assert not np.array_equal(first, _cycles(method, 6))
+    assert not np.array_equal(first, _cycles(method, None))
+
+
+def test_spread_equals_numpys_median_range_and_iqr():
+    rng = np.random.default_rng(4)
+    values = rng.integers(80, 200, size=12).astype(float)
+    cell = table.spread(values)
+    assert cell["median"] == pytest.approx(np.median(values))
+    assert (cell["low"], cell["high"]) == (values.min(), values.max())
+    q25, q75 = np.percentile(values, [25, 75])
+    assert cell["iqr"] == pytest.approx(q75 - q25)
+    assert table.spread(values[:9])["iqr"] is None  # under 10 replicates: no IQR
+    censored = table.spread([100.0, 120.0, math.inf])  # a replicate that never reached it
+    assert censored["median"] == 120.0 and censored["high"] == math.inf
+
+
+def _row(replicate, cycles_to_100, group="g", method="Powell"):
+    return {"id": f"{method}-{replicate}", "group": group, "kind": "offline", "map": "square", "method": method,
+            "state": store.DONE, "cycles_to_25": 8, "cycles_to_50": 20, "cycles_to_75": 40,
+            "cycles_to_100": cycles_to_100, "coverage": 1.0 if cycles_to_100 != "" else 0.97, "cycles": 150,
+            "path_m": 100.0, "sim_seconds": "", "wall_seconds": 3.0}
+
+
+def test_the_table_aggregates_replicates_and_marks_the_thesis_figure():
+    rows = [_row(r, c) for r, c in enumerate((150, 160, 175, ""))]
+    cell = table.aggregate(rows)[0]
+    assert cell["n"] == 4 and cell["figures"]["cycles_to_100"]["low"] == 150
+    assert cell["figures"]["cycles_to_100"]["high"] == math.inf
+    assert cell["thesis"]["cycles_to_100"] == (169.0, True)   # 169 lies within 150-never
+    assert cell["thesis"]["cycles_to_50"] == (28.0, False)    # every replicate took 20
+    text = table.markdown([cell])
+    assert "| Powell | 4 of 4 | 8 | 20 | 40 | 167.5 [150-never] | 8/28*/44*/169 |" in text
+
+
+def test_a_record_is_written_whole_and_read_back(tmp_path):
+    store.write(tmp_path, "a-run", {"state": store.RUNNING, "attempts": [{"attempt": 1}]})
+    assert store.read(tmp_path, "a-run")["state"] == store.RUNNING
+    assert store.read(tmp_path, "none") is None
+    assert list((tmp_path / "runs" / "a-run").iterdir()) == [tmp_path / "runs" / "a-run" / "run.json"]
+
+
+def test_the_embedded_cluster_listens_on_loopback_only():
+    from dron_path.campaign.engine import local_client
+
+    client = local_client(1, dashboard=True)
+    try:
+        processes = [psutil.Process()] + psutil.Process().children(recursive=True)
+        listening = [c.laddr for p in processes for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+        assert listening, "the cluster listens nowhere?"
+        assert all(address.ip in ("127.0.0.1", "::1") for address in listening), listening
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
