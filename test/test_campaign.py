@@ -2,6 +2,7 @@
 the state of runs, the aggregation against numpy's, and the embedded cluster bound to loopback."""
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import psutil
@@ -169,3 +170,10 @@ def test_the_embedded_cluster_listens_on_loopback_only():
         cluster = client.cluster
         client.close()
         cluster.close()
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[1] / "campaigns").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_every_shipped_campaign_reads(path):
+    campaign = spec.load(path)
+    assert campaign.runs and str(campaign.results).startswith("results/campaigns/")

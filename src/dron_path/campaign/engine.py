@@ -60,7 +60,10 @@ def remote_client(address, tls=None):
 
 def check_cluster(client, results):
     """Every worker offers cores and sees the results folder; returns the largest worker's cores."""
-    workers = client.scheduler_info(n_workers=-1)["workers"]
+    try:
+        workers = client.scheduler_info(n_workers=-1)["workers"]  # from 2025: the first 5 workers without it
+    except TypeError:
+        workers = client.scheduler_info()["workers"]  # older (Python 3.8's 2023.5): all of them
     if not workers:
         raise EngineError("the cluster has no workers yet: start some (docs/campaigns.md)")
     lacking = [address for address, info in workers.items() if "cores" not in (info.get("resources") or {})]

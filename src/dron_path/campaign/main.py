@@ -14,6 +14,7 @@ import argparse
 import os
 import shutil
 import sys
+import time
 
 from dron_path.campaign import engine, spec, store, table
 
@@ -37,6 +38,8 @@ def _arguments(argv):
     tls = (args.tls_ca_file, args.tls_cert, args.tls_key)
     if any(tls) and not all(tls):
         parser.error("TLS needs all three of --tls-ca-file, --tls-cert and --tls-key")
+    if args.scheduler and args.scheduler.startswith("tls://") and not all(tls):
+        parser.error("a tls:// scheduler needs --tls-ca-file, --tls-cert and --tls-key (docs/campaigns.md)")
     if args.workers < 1 or (args.flown_at_once is not None and args.flown_at_once < 1):
         parser.error("--workers and --flown-at-once must be at least 1")
     return args, tls if all(tls) else None
@@ -45,6 +48,16 @@ def _arguments(argv):
 def _flown_cores(campaign, largest, at_once):
     """Cores a flown run asks for: mission_cores (at most a worker's), or a worker's share."""
     return largest / at_once if at_once else min(campaign.mission_cores, largest)
+
+
+def _throughput(records, wall):
+    """Print the flown runs' simulated mission-seconds per wall second over this invocation."""
+    flown = [r for r in records.values() if r["run"]["kind"] == "flown" and r.get("state") == store.DONE]
+    simulated = sum(float((r.get("figures") or {}).get("sim_seconds") or 0) for r in flown)
+    if flown and wall > 0:
+        print(f"campaign: {len(flown)} flown run(s), {simulated:.0f} simulated mission-seconds in {wall:.0f} s of "
+              f"wall time: {simulated / wall:.2f} simulated s per wall s (every run counted whole, resumed ones "
+              "included)")
 
 
 def main(argv=None):
@@ -78,7 +91,9 @@ def main(argv=None):
             print(f"campaign: Dask {client.scheduler.address}; dashboard: "
                   + (dashboard or "off (pip install bokeh for it)")
                   + f"; a flown mission takes {flown:g} of {largest:g} cores a worker has")
-            engine.run_all(client, campaign, todo, flown)
+            began = time.monotonic()
+            records = engine.run_all(client, campaign, todo, flown)
+            _throughput(records, time.monotonic() - began)
         except engine.EngineError as error:
             print(f"campaign: {error}", file=sys.stderr)
             return 2

@@ -116,7 +116,8 @@ def _typed(where, value, kind):
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if not isinstance(value, kind) or isinstance(value, bool):
-        raise CampaignError(f"{where} must be {KIND_NAMES[kind]}, got {value!r}")
+        hint = " (YAML reads a bare yes, no, on or off as true or false: quote it)" if isinstance(value, bool) else ""
+        raise CampaignError(f"{where} must be {KIND_NAMES[kind]}, got {value!r}{hint}")
     return value
 
 
