@@ -40,6 +40,21 @@ candidates:            # the candidate poses of the greedy and setcover planners
   standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
 planner: null          # an outside planner's own keys (method:=module:Class or an entry point's name; docs/planners.md),
                        # read strictly against its class's defaults; null: it takes them all
+reading:               # how the thesis is read where it is open or says two things (dron_path.coverage.reading,
+                       # docs/reproduction.md "Readings"); a switch left null takes its preset's value
+  preset: ours         # ours: this package's reading; thesis: the listing's, literally (§3.7, §4.3, §4.4.3);
+                       # thesis_figures: the listing's with the cone's yaw in radians, as its Figures 5.6-5.7 ran
+  bounds: null         # enforced (ours): poses clipped into the bounds | ignored (thesis): evaluated as proposed
+                       # (the thesis's scipy ignored minimize's bounds for Powell, Nelder-Mead and COBYLA, §4.3)
+  pose_applied: null   # best (ours): the best pose the method evaluated | result (thesis): minimize's x (§3.7)
+  recommend_trigger: null  # stalled_cycles (ours): recommend_pose after recommend_after cycles gaining under margin
+                       # (§4.4.4) | failed_attempts (thesis): after recommend_after evaluations seeing nothing new (§3.7)
+  recommend_after: null  # N of the trigger, a whole number >= 1 (ours 1; thesis 500, §3.7)
+  cone_limit: null     # the cone's inequality: inclusive (ours; the listing's f <= 0, §4.4.3) | strict (§3.8.1's F < 0)
+  range_limit: null    # the range: inclusive (ours) | strict (thesis: the listing's 0 < d < h, §4.4.3)
+  incidence_limit: null  # the incidence: inclusive (ours) | strict (thesis: the listing's |p - 180| < 45, §4.4.3)
+  yaw_units: null      # the cone reads yaw in radians (ours) | degrees (thesis: the listing's cone converts it, §4.4.3)
+  start_poses: null    # ours: §4.3's 20 poses centred on the map's bounds | listing (thesis): its numbers, on any map
 perturbation:          # a campaign's replicate (dron_path.planning.perturbation, docs/campaigns.md); the loop
                        # itself is deterministic, so replicates differ by a seeded perturbation this small
   seed: null           # null: the unperturbed loop (replicate 0); a whole number >= 0: the replicate's seed

@@ -23,7 +23,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
+import scipy
 
+from dron_path.coverage.reading import PRESETS, Reading
 from dron_path.mission.flown import fly_ideally
 from dron_path.planning import registry
 from dron_path.planning.experiment import (
@@ -43,11 +45,13 @@ CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "s
                 "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
 
 
-def _run(map_name, method, config_path, occlusion=False, flight="none"):
+def _run(map_name, method, config_path, occlusion=False, flight="none", reading=None):
     """Worker: one run, returned as plain rows (picklable) with its wall time."""
     began = time.perf_counter()
     config = load_config(config_path)
     config["sonar"]["occlusion"] = occlusion
+    if reading:
+        config["reading"]["preset"] = reading
     rows, points = run_rows(map_name, method, config, flight)
     return map_name, method, rows, points, time.perf_counter() - began
 
@@ -101,7 +105,7 @@ def print_tables(results, maps, methods, max_cycles):
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
 
 
-def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
+def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", reading="ours"):
     """cycles.csv, summary.csv and the PNGs under ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "cycles.csv", "w", newline="") as stream:
@@ -112,7 +116,8 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
                 writer.writerows(results[(map_name, method)]["rows"])
     with open(out / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "flight", "points", "cycles", "coverage", "wall_seconds"]
+        writer.writerow(["map", "method", "sonar", "flight", "reading", "scipy", "points", "cycles", "coverage",
+                         "wall_seconds"]
                         + [f"cycles_to_{int(level * 100)}" for level in LEVELS]
                         + [f"thesis_cycles_to_{int(level * 100)}" for level in LEVELS])
         for map_name in maps:
@@ -120,7 +125,8 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none"):
                 r = results[(map_name, method)]
                 thesis = THESIS_TABLES.get(map_name, {}).get(method, (None,) * 4)
                 coverage = r["rows"][-1]["coverage"] if r["rows"] else 0
-                writer.writerow([map_name, method, sonar, flight, r["points"], len(r["rows"]), coverage,
+                writer.writerow([map_name, method, sonar, flight, reading, scipy.__version__, r["points"], len(r["rows"]),
+                                 coverage,
                                  round(r["seconds"], 2), *r["reached"], *thesis])
 
     def curve(rows, label):
@@ -149,6 +155,9 @@ def main(argv=None):
     parser.add_argument("--flight", choices=("none", "ideal"), default="none",
                         help="none: the thesis's loop, poses counted as planned; ideal: the flown mission's "
                              "cycle (flight margin, bounds, routes) with a drone that flies every route perfectly")
+    parser.add_argument("--reading", choices=list(PRESETS), default=None,
+                        help="how the thesis is read where it is open (config/coverage.yaml's reading: preset; "
+                             "docs/reproduction.md): ours, thesis (the listing literally), thesis_figures")
     args = parser.parse_args(argv)
     methods = list(ALL_METHODS) if args.methods == ["all"] else args.methods
     for method in methods:
@@ -166,7 +175,8 @@ def main(argv=None):
     runs = [(m, meth) for m in args.maps for meth in methods]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, \
             tqdm(total=len(runs), desc="coverage runs", unit="run") as bar:
-        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on", args.flight) for m, meth in runs]
+        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on", args.flight, args.reading)
+                   for m, meth in runs]
         for future in as_completed(futures):
             map_name, method, rows, points, seconds = future.result()
             results[(map_name, method)] = {"map": map_name, "rows": rows, "points": points, "seconds": seconds,
@@ -174,11 +184,14 @@ def main(argv=None):
             bar.set_postfix_str(f"{map_name}/{method}: {len(rows)} cycles")
             bar.update()
     wall = time.perf_counter() - began
-    print(f"\nsonar occlusion {args.occlusion}" + (" (the thesis's model)" if args.occlusion == "off" else "")
+    reading = Reading.from_dict(dict(config["reading"], **({"preset": args.reading} if args.reading else {}))).label()
+    print(f"\nreading {reading}, scipy {scipy.__version__}; sonar occlusion {args.occlusion}"
+          + (" (the thesis's model)" if args.occlusion == "off" else "")
           + ("; the flown cycle with an ideal flight" if args.flight == "ideal" else ""))
     print_tables(results, args.maps, methods, max_cycles)
     out = Path(args.out)
-    write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis", args.flight)
+    write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis", args.flight,
+                  reading)
     print(f"\n{len(runs)} runs in {wall:.1f} s wall time with {args.jobs} job(s); CSVs and PNGs in {out}/")
 
 

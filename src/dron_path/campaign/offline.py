@@ -10,9 +10,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import scipy
 
 from dron_path import settings
 from dron_path.bench.coverage import CYCLE_FIELDS, LEVELS, run_rows
+from dron_path.coverage.reading import Reading
 from dron_path.planning import registry
 from dron_path.planning.optimization import cycles_to_reach
 from dron_path.planning.tour import path_length
@@ -43,6 +45,7 @@ def figures(run, rows, points, config, seconds):
     return {"cycles": len(rows), "coverage": coverages[-1] if coverages else 0.0, "points": points,
             "path_m": round(path_length(np.vstack([start, poses])), 2), "sim_seconds": None,
             "wall_seconds": round(seconds, 2), "max_cycles": config["optimizer"]["max_cycles"],
+            "reading": Reading.from_dict(config["reading"]).label(), "scipy": scipy.__version__,
             **dict(zip(LEVEL_KEYS, reached))}
 
 

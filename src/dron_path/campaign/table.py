@@ -21,7 +21,7 @@ from dron_path.plots import coverage_plot
 LEVEL_KEYS = ("cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100")
 FIGURES = (*LEVEL_KEYS, "coverage", "cycles", "path_m", "sim_seconds", "wall_seconds")
 REPLICATE_COLUMNS = ("id", "group", "kind", "flight", "sonar", "map", "method", "replicate", "seed", "state",
-                     "reason", "attempts", *FIGURES, "ended", "estimate_error_p95_m", "commit", "config_hash",
+                     "reason", "attempts", *FIGURES, "ended", "estimate_error_p95_m", "reading", "commit", "config_hash",
                      "scipy", "numpy", "pybullet")
 IQR_FROM = 10  # replicates
 
@@ -39,7 +39,7 @@ def replicate_rows(results, runs):
                "commit": (record.get("provenance") or {}).get("commit", ""),
                "config_hash": (record.get("provenance") or {}).get("config_hash", ""),
                **{name: versions.get(name, "") for name in ("scipy", "numpy", "pybullet")}}
-        for key in (*FIGURES, "ended", "estimate_error_p95_m"):
+        for key in (*FIGURES, "ended", "estimate_error_p95_m", "reading"):
             value = figures.get(key)
             row[key] = "" if value is None else value
         rows.append(row)

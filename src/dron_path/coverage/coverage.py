@@ -5,6 +5,7 @@ import numpy as np
 from dron_path import settings
 from dron_path.coverage.coverable import coverable_points
 from dron_path.coverage.neighbours import neighbour_graph
+from dron_path.coverage.reading import Reading
 from dron_path.coverage.recommend import clip_pose, facing_poses, fan_poses, recommended_point
 from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
 
@@ -51,9 +52,10 @@ class Coverage:
     @classmethod
     def from_config(cls, coverage_map, config):
         """A Coverage with the ``sonar`` and ``recommend`` sections of config/coverage.yaml's layout
-        (complete: read through dron_path.settings)."""
+        (complete: read through dron_path.settings), its cone read as ``reading`` says."""
         recommend = config["recommend"]
-        return cls(coverage_map, SonarCone.from_params(config["sonar"]), recommend_depth=int(recommend["depth"]),
+        cone = SonarCone.from_params(config["sonar"]).read_as(Reading.from_dict(config.get("reading")))
+        return cls(coverage_map, cone, recommend_depth=int(recommend["depth"]),
                    recommend_standoff=float(recommend["standoff"]),
                    clearance=float(config.get("candidates", {}).get("clearance", _CLEARANCE)))
 

@@ -10,14 +10,16 @@ meets no wall or obstacle face first (dron_path.world.geometry.Surfaces.blocked,
 obstacle does not hide what the sonar looks at over it); without it, the thesis's model, which sees
 through walls (its rooms are hollow, and its Tables 5.1-5.3 are compared with that model).
 
-Boundaries are inclusive, within ``BOUNDARY_TOLERANCE``: a point on the cone's surface, at its
-range or at the incidence limit counts as seen.  The thesis's grids put many points exactly there
+Boundaries are inclusive by default, within ``BOUNDARY_TOLERANCE``: a point on the cone's
+surface, at its range or at the incidence limit counts as seen.  Each limit can be made strict on
+its own (the thesis's listing has the range and the incidence strict, dron_path.coverage.reading):
+then a point within the tolerance of it is not seen.  Either way no decision rests on the last bit.  The thesis's grids put many points exactly there
 (a heading at 45° to a wall, a pose 3 m from a column), where the last bit of cos and sin, which
 differs between yaw and yaw + 2 pi, the quaternion round trip and CPUs' SIMD paths, would decide.
 """
 
-from dataclasses import dataclass
-from math import acos, cos, degrees, sin, sqrt
+from dataclasses import dataclass, replace
+from math import acos, cos, degrees, pi, sin, sqrt
 
 import numpy as np
 
@@ -46,6 +48,12 @@ class SonarCone:
     range: float = _SONAR["range"]
     max_incidence: float = _SONAR["max_incidence"]
     occlusion: bool = _SONAR["occlusion"]
+    # the reading of the thesis (dron_path.coverage.reading): each limit inclusive or strict, and the
+    # unit the cone reads a pose's yaw in
+    cone_limit: str = "inclusive"
+    range_limit: str = "inclusive"
+    incidence_limit: str = "inclusive"
+    yaw_units: str = "radians"
 
     def __post_init__(self):
         if not 0 < self.half_angle < np.pi / 2:
@@ -54,6 +62,25 @@ class SonarCone:
             raise ValueError(f"range must be positive, got {self.range}")
         if not 0 < self.max_incidence <= np.pi / 2:
             raise ValueError(f"max_incidence must be in (0, pi/2] rad, got {self.max_incidence}")
+        for name in ("cone_limit", "range_limit", "incidence_limit"):
+            if getattr(self, name) not in ("inclusive", "strict"):
+                raise ValueError(f"{name} must be inclusive or strict, got {getattr(self, name)!r}")
+        if self.yaw_units not in ("radians", "degrees"):
+            raise ValueError(f"yaw_units must be radians or degrees, got {self.yaw_units!r}")
+
+    def read_as(self, reading):
+        """This cone under a dron_path.coverage.reading.Reading's limits and yaw units."""
+        return replace(self, cone_limit=reading.cone_limit, range_limit=reading.range_limit,
+                       incidence_limit=reading.incidence_limit, yaw_units=reading.yaw_units)
+
+    def tolerance(self, limit):
+        """How far past ``limit`` (cone, range or incidence) a point still counts: +BOUNDARY_TOLERANCE
+        inclusive, -BOUNDARY_TOLERANCE strict (a point within it of a strict limit is not seen)."""
+        return BOUNDARY_TOLERANCE if getattr(self, f"{limit}_limit") == "inclusive" else -BOUNDARY_TOLERANCE
+
+    def yaws(self, yaw):
+        """The headings [rad] the cone looks along for the poses' ``yaw`` (read in yaw_units)."""
+        return yaw * (pi / 180.0) if self.yaw_units == "degrees" else yaw
 
     @classmethod
     def from_params(cls, params):
@@ -71,7 +98,8 @@ class SonarCone:
     def shrunk(self, distance=0.0, angle=0.0):
         """A cone ``distance`` [m] shorter and ``angle`` [rad] narrower (half-angle and incidence):
         what a pose still sees when the drone stops up to that far off it (plan with this one)."""
-        return SonarCone(self.half_angle - angle, self.range - distance, self.max_incidence - angle, self.occlusion)
+        return replace(self, half_angle=self.half_angle - angle, range=self.range - distance,
+                       max_incidence=self.max_incidence - angle)
 
 
 def sonar_cone_visible(points, normals, poses, cone=SonarCone(), surfaces=None):
@@ -100,12 +128,13 @@ def sonar_cone_visible(points, normals, poses, cone=SonarCone(), surfaces=None):
 
 
 def _visible_block(points, normals, poses, cone):
-    cos_yaw = np.cos(poses[:, 3])[:, None]
-    sin_yaw = np.sin(poses[:, 3])[:, None]
+    heading = cone.yaws(poses[:, 3])
+    cos_yaw = np.cos(heading)[:, None]
+    sin_yaw = np.sin(heading)[:, None]
     # incidence first, it needs no translation: angle(normal, heading) within max_incidence of 180°
     visible = normals[:, 0] * cos_yaw
     visible += normals[:, 1] * sin_yaw
-    visible = visible <= BOUNDARY_TOLERANCE - cos(cone.max_incidence)
+    visible = visible <= cone.tolerance("incidence") - cos(cone.max_incidence)
     # the point in the drone's frame (§3.8.1): `along` the heading, `across` it, and dz; the rotation
     # of the fixed points is done before subtracting the rotated drone position, one op fewer each
     along = points[:, 0] * cos_yaw
@@ -119,10 +148,10 @@ def _visible_block(points, normals, poses, cone):
     np.multiply(across, across, out=across)
     across += np.multiply(dz, dz, out=dz)
     across *= cos(cone.half_angle) ** 2
-    visible &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + BOUNDARY_TOLERANCE)
+    visible &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + cone.tolerance("range"))
     np.multiply(along, along, out=along)
     along *= sin(cone.half_angle) ** 2
-    along += BOUNDARY_TOLERANCE
+    along += cone.tolerance("cone")
     visible &= across <= along
     return visible
 
@@ -130,14 +159,15 @@ def _visible_block(points, normals, poses, cone):
 def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=None):
     """(K,) whether pose k sees point k (aligned (K, 3), (K, 3), (K, 4) arrays): the same test as
     ``sonar_cone_visible`` pair by pair, without the (P, N) matrix."""
-    c, s = np.cos(poses[:, 3]), np.sin(poses[:, 3])
+    heading = cone.yaws(poses[:, 3])
+    c, s = np.cos(heading), np.sin(heading)
     d = points - poses[:, :3]
     along = d[:, 0] * c + d[:, 1] * s
     across = d[:, 1] * c - d[:, 0] * s
-    seen = normals[:, 0] * c + normals[:, 1] * s <= BOUNDARY_TOLERANCE - cos(cone.max_incidence)
-    seen &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + BOUNDARY_TOLERANCE)
+    seen = normals[:, 0] * c + normals[:, 1] * s <= cone.tolerance("incidence") - cos(cone.max_incidence)
+    seen &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + cone.tolerance("range"))
     seen &= (across ** 2 + d[:, 2] ** 2) * cos(cone.half_angle) ** 2 <= along ** 2 * sin(cone.half_angle) ** 2 \
-        + BOUNDARY_TOLERANCE
+        + cone.tolerance("cone")
     if surfaces is not None and cone.occlusion and len(surfaces) > 0:
         inside = np.flatnonzero(seen)
         seen[inside[surfaces.blocked(poses[inside, :3], points[inside])]] = False

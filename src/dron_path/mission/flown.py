@@ -13,9 +13,11 @@ ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``.
 from dataclasses import replace
 
 import numpy as np
+import scipy
 
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage, PoseInObstacle
+from dron_path.coverage.reading import Reading
 from dron_path.coverage.recommend import clip_pose
 from dron_path.mission.log import MissionCycle, MissionLog
 from dron_path.planning.experiment import make_method
@@ -44,6 +46,9 @@ class FlownMission:
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
                  clock=_nothing):
         margin = config["flight_margin"]
+        if coverage.cone.yaw_units != "radians":
+            raise ValueError("reading/yaw_units: degrees is the listing's offline loop's reading; a flown cycle's yaw "
+                             "is the drone's heading, in radians")
         self.coverage = coverage
         self.flight_bounds = flight_bounds(coverage.map, margin)
         self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"],
@@ -62,7 +67,9 @@ class FlownMission:
         self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose, points=len(coverage.map),
                               coverable_points=int(np.count_nonzero(coverage.coverable)),
                               settings={"sonar": "occluded" if coverage.cone.occlusion else "thesis",
-                                        "wall_clearance": margin["wall_clearance"], "min_height": margin["min_height"]})
+                                        "wall_clearance": margin["wall_clearance"], "min_height": margin["min_height"],
+                                        "reading": Reading.from_dict(config.get("reading")).label(),
+                                        "scipy": scipy.__version__})
 
     def route(self, goal):
         """Poses (K, 4) from the estimated pose to ``goal`` around the walls, inside the flight

@@ -19,6 +19,7 @@ from scipy.optimize import OptimizeWarning, approx_fprime, minimize
 
 from dron_path import settings
 from dron_path.coverage.coverage import PoseInObstacle
+from dron_path.coverage.reading import Reading
 
 THESIS_METHODS = ("Powell", "COBYLA", "Nelder-Mead")
 ALL_METHODS = THESIS_METHODS + ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr",
@@ -30,6 +31,15 @@ if tuple(int(p) for p in scipy.__version__.split(".")[:2]) >= (1, 11):
     _TAKES_BOUNDS.add("COBYLA")
 # Finite-difference step [m, rad] for the methods that require a jacobian we cannot write down.
 _DIFF_STEP = 1e-3
+
+
+# §4.3's listing, its numbers as written (x_range, y_range, z_range, angles, then x0-x3): the room
+# the listing was written for, 5 x 5 x 3 m, whatever the map (reading/start_poses: listing)
+LISTING_START_POSES = np.array(
+    [[x, y, z, yaw] for x, y, yaws in ((2, 2, (3 * pi / 2, pi)), (3, 2, (3 * pi / 2, 0.0)), (2, 3, (pi / 2, pi)),
+                                       (3, 3, (pi / 2, 0.0))) for z in (1, 2) for yaw in yaws]
+    + [[3.0, 2.5, 1.5, 0.0], [2.5, 3.0, 1.5, pi * 0.5], [2.0, 2.5, 1.5, pi * 1.0], [2.5, 2.0, 1.5, pi * 1.5]],
+    dtype=float)
 
 
 def thesis_start_poses(bounds):
@@ -126,10 +136,12 @@ class PoseOptimization(CycleLoop):
 
     maxiter: the method's iteration cap (thesis 4000); margin: a cycle gaining less than this fraction
     of the map counts as stalled and makes the next cycle start from recommend_pose (method, maxiter
-    and margin default to config/coverage.yaml's optimizer section).
+    and margin default to config/coverage.yaml's optimizer section).  ``reading``
+    (dron_path.coverage.reading.Reading, default ours) decides the bounds, the pose applied and the
+    recommendation's trigger; the start poses are the caller's (the registry reads them).
     """
 
-    def __init__(self, coverage, method=None, maxiter=None, margin=None, start_poses=None):
+    def __init__(self, coverage, method=None, maxiter=None, margin=None, start_poses=None, reading=None):
         # defaults: config/coverage.yaml's optimizer section
         optimizer = settings.defaults("coverage.yaml")["optimizer"]
         method = optimizer["method"] if method is None else method
@@ -143,6 +155,9 @@ class PoseOptimization(CycleLoop):
         self.method = method
         self.maxiter = int(maxiter)
         self.margin = float(margin)
+        self.reading = Reading.from_dict() if reading is None else reading
+        self._stalled_cycles = 0   # in a row, for recommend_trigger stalled_cycles
+        self._failed_attempts = 0  # evaluations seeing nothing new since the last recommended start
         self.start_poses = thesis_start_poses(coverage.map.bounds) if start_poses is None else np.asarray(start_poses, float)
         self._next_cardinal = 0
         self._stalled = False
@@ -151,13 +166,21 @@ class PoseOptimization(CycleLoop):
         self._evaluations = 0
         self._best = (np.inf, None)
 
+    def _evaluated(self, pose):
+        """The pose as evaluated: clipped into the bounds, or as proposed (reading/bounds: ignored)."""
+        return self.coverage.clip(pose) if self.reading.bounds == "enforced" else np.array(pose, dtype=float)
+
     def objective(self, pose):
-        """Points that would remain unseen after looking from ``pose`` (clipped into the bounds); a
-        pose where the drone does not fit (in or too near an obstacle) sees nothing."""
+        """Points that would remain unseen after looking from ``pose`` (clipped into the bounds unless
+        the reading ignores them); a pose where the drone does not fit (in or too near an obstacle)
+        sees nothing."""
         self._evaluations += 1
-        pose = self.coverage.clip(pose)
+        pose = self._evaluated(pose)
         fits = self.coverage.fits(pose)
-        value = float(self.coverage.unseen_count - (self.coverage.new_points(pose) if fits else 0))
+        new = self.coverage.new_points(pose) if fits else 0
+        value = float(self.coverage.unseen_count - new)
+        if new == 0:
+            self._failed_attempts += 1
         if value < self._best[0] and fits:
             self._best = (value, pose)
         return value
@@ -167,7 +190,9 @@ class PoseOptimization(CycleLoop):
         # TNC counts function evaluations (its maxiter is deprecated); the rest count iterations
         cap = "maxfun" if self.method == "TNC" else "maxiter"
         kwargs = {"method": self.method, "options": {cap: self.maxiter}}
-        if self.method in _TAKES_BOUNDS:
+        if self.reading.bounds == "ignored":
+            pass  # as the thesis's scipy did with them (reading/bounds)
+        elif self.method in _TAKES_BOUNDS:
             kwargs["bounds"] = [tuple(b) for b in bounds]
         elif self.method == "COBYLA":  # scipy < 1.11: bounds as inequality constraints
             kwargs["constraints"] = [{"type": "ineq", "fun": lambda x: np.concatenate([x - bounds[:, 0], bounds[:, 1] - x])}]
@@ -184,24 +209,27 @@ class PoseOptimization(CycleLoop):
             view = self.coverage.recommend_view(self.view_failures)
             if view is not None:
                 self._recommended_point, recommended = view
+                self._stalled, self._stalled_cycles, self._failed_attempts = False, 0, 0
                 return recommended, "recommended"
         start = self.start_poses[self._next_cardinal % len(self.start_poses)]
         self._next_cardinal += 1
         return start.copy(), "cardinal"
 
     def plan(self, start):
-        """Run the method from ``start``; returns (best pose it evaluated, evaluations).
+        """Run the method from ``start``; returns (the pose to apply, evaluations).
 
-        The best evaluated pose, not the method's final iterate: on a step function some methods
-        end on a worse plateau than one they visited, and §3.7 keeps "the variation of x0 that
-        reached the lowest value".
+        By default the best evaluated pose, not the method's final iterate: on a step function some
+        methods end on a worse plateau than one they visited, and §3.7 keeps "the variation of x0
+        that reached the lowest value".  reading/pose_applied: result applies minimize's x.
         """
         self._evaluations = 0
-        self._best = (np.inf, self.coverage.clip(start))
+        self._best = (np.inf, self._evaluated(start))
         with warnings.catch_warnings():
             # a step function trips scipy's line-search and precision warnings every cycle
             warnings.simplefilter("ignore", (RuntimeWarning, OptimizeWarning, UserWarning))
-            minimize(self.objective, start, **self._minimize_options())
+            result = minimize(self.objective, start, **self._minimize_options())
+        if self.reading.pose_applied == "result":
+            return self._evaluated(result.x), self._evaluations
         return self._best[1], self._evaluations
 
     def propose(self):
@@ -211,9 +239,16 @@ class PoseOptimization(CycleLoop):
         return Proposal(pose, start, kind, evaluations)
 
     def observe(self, new_points):
-        """A cycle gaining less than ``margin`` of the map makes the next start recommend_pose; a
-        recommended cycle that saw nothing (flown, not reached exactly) counts against its point."""
-        self._stalled = new_points < self.margin * len(self.coverage.seen)
+        """Whether the next start is recommend_pose (reading/recommend_trigger: N cycles in a row
+        gaining less than ``margin`` of the map, or N evaluations that saw nothing new since the last
+        recommended start); a recommended cycle that saw nothing (flown, not reached exactly)
+        counts against its point."""
+        stalled = new_points < self.margin * len(self.coverage.seen)
+        self._stalled_cycles = self._stalled_cycles + 1 if stalled else 0
+        if self.reading.recommend_trigger == "stalled_cycles":
+            self._stalled = self._stalled_cycles >= self.reading.recommend_after
+        else:
+            self._stalled = self._failed_attempts >= self.reading.recommend_after
         if new_points == 0 and self._recommended_point is not None:
             self.view_failures[self._recommended_point] += 1
 

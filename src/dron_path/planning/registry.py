@@ -20,7 +20,14 @@ from importlib import metadata
 
 from dron_path import settings
 from dron_path.coverage.candidates import CandidateGrid, CandidateSet
-from dron_path.planning.optimization import ALL_METHODS, CycleLoop, PoseOptimization, thesis_start_poses
+from dron_path.coverage.reading import Reading
+from dron_path.planning.optimization import (
+    ALL_METHODS,
+    LISTING_START_POSES,
+    CycleLoop,
+    PoseOptimization,
+    thesis_start_poses,
+)
 from dron_path.planning.perturbation import Perturbation
 from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
 
@@ -47,10 +54,11 @@ def _perturbation(config):
 def _scipy(method):
     def build(coverage, config):
         optimizer = config["optimizer"]
-        starts = _perturbation(config).starts(thesis_start_poses(coverage.map.bounds))
+        reading = Reading.from_dict(config.get("reading"))
+        starts = LISTING_START_POSES if reading.start_poses == "listing" else thesis_start_poses(coverage.map.bounds)
         return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"],
-                                start_poses=starts)
-    return Registration(method, build, {"optimizer": ("maxiter", "margin"), "perturbation": None},
+                                start_poses=_perturbation(config).starts(starts), reading=reading)
+    return Registration(method, build, {"optimizer": ("maxiter", "margin"), "reading": None, "perturbation": None},
                         f"scipy.optimize.minimize({method!r}) from the thesis's cardinal starts, recommend_pose after "
                         "a stalled cycle (§4.3)", "built-in")
 
