@@ -13,9 +13,10 @@ through walls (its rooms are hollow, and its Tables 5.1-5.3 are compared with th
 Boundaries are inclusive by default, within ``BOUNDARY_TOLERANCE``: a point on the cone's
 surface, at its range or at the incidence limit counts as seen.  Each limit can be made strict on
 its own (the thesis's listing has the range and the incidence strict, dron_path.coverage.reading):
-then a point within the tolerance of it is not seen.  Either way no decision rests on the last bit.  The thesis's grids put many points exactly there
-(a heading at 45° to a wall, a pose 3 m from a column), where the last bit of cos and sin, which
-differs between yaw and yaw + 2 pi, the quaternion round trip and CPUs' SIMD paths, would decide.
+then a point within the tolerance of it is not seen.  Either way no decision rests on the last bit:
+the thesis's grids put many points exactly on a limit (a heading at 45° to a wall, a pose 3 m from
+a column), where the last bit of cos and sin, which differs between yaw and yaw + 2 pi, the
+quaternion round trip and CPUs' SIMD paths, would decide.
 """
 
 from dataclasses import dataclass, replace
