@@ -43,13 +43,14 @@ MISSION_ARGS ?=
 # make table TABLE_ARGS="results/20261215-043950 results/20261215-051200"
 TABLE_ARGS ?= $(RESULTS)
 
-.PHONY: help setup build test check unit-test rostest lint bench mission campaign table clean
+.PHONY: help setup build test check unit-test rostest lint bench mission campaign pid-tables table clean
 
 help:
 	@echo "make mission  set up, build and fly the whole mission headless (results/<timestamp>/)"
 	@echo "make test     set up, build and run every test (lint, pytest's unit and system tiers, rostest)"
 	@echo "make check    the unit tier alone (no master, a few minutes), in a shuffled order"
 	@echo "make bench    the thesis's coverage experiment (Tables 5.1-5.3; and flown ideally), greedy and set-cover planners, sonar and simulator benchmarks"
+	@echo "make pid-tables the thesis's Tables 4.1-4.12 regenerated beside its figures (results/pid_tables/)"
 	@echo "make campaign an experiment campaign: CAMPAIGN=campaigns/<file>.yaml (docs/campaigns.md; default the smoke one)"
 	@echo "make table    the thesis's Tables 5.1-5.3 of the missions under results/ (results/table/)"
 	@echo "make clean    remove the virtualenv, the catkin workspace and stamps"
@@ -137,6 +138,11 @@ mission: $(STAMPS)/build
 	  if [ -f $$dir/mission.bag ]; then $(ROS) python scripts/render_mission $$dir/mission.bag --out $$dir/mission.png && \
 	    echo "mission bag (lz4): $$(du -h $$dir/mission.bag | cut -f1)"; fi; \
 	  $(ROS) python scripts/mission_result $$dir
+
+# The thesis's Tables 4.1-4.12 regenerated (its grids, moves and 10 repetitions), side by side with its
+# figures, in results/pid_tables/table_4_<n>.csv (dron_path.bench.pid_tuning; PID_ARGS="--tables 1 4")
+pid-tables: $(STAMPS)/build
+	$(ROS) python -m dron_path.bench.pid_tuning --tables all --jobs $$(nproc) --out $(RESULTS)/pid_tables $(PID_ARGS)
 
 # An experiment campaign, maps x methods x replicates on an embedded Dask cluster (docs/campaigns.md):
 #   make campaign CAMPAIGN=campaigns/thesis_offline.yaml CAMPAIGN_ARGS="--workers 2"

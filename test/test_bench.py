@@ -1,6 +1,7 @@
 """The coverage bench end to end on a short run: table, CSVs and PNGs."""
 import csv
 
+import pytest
 import yaml
 
 from dron_path.bench import coverage as bench_coverage
@@ -88,6 +89,19 @@ def test_pid_tuning_flies_one_repetition_and_zeroes_later_terms():
     seconds, iterations = fly_once(load_map("square"), yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text()),
                                    gains, FlightTolerances(), VelocityStage(), MOVES["w"], seed=1)
     assert seconds is not None and 0 < seconds < 30 and iterations > 0
+
+
+@pytest.mark.parametrize("table", range(1, 13))
+def test_each_pid_tables_grid_is_the_thesiss_column(table):
+    """Tables 4.1-4.12's constants as printed (THESIS_ROWS) are the grid's, to their printed digits
+    (the thesis truncates: e^-1 = 0.3679 is printed 0.367)."""
+    from dron_path.bench.pid_tuning import THESIS_ROWS, grid
+
+    printed = [row[0] for row in THESIS_ROWS[table]]
+    values = grid(table)
+    assert len(values) == len(printed)
+    for value, shown in zip(values, printed):
+        assert abs(value - shown) <= max(1e-3, 1e-3 * shown), (table, value, shown)
 
 
 def test_ekf_bench_prints_its_costs(capsys):
