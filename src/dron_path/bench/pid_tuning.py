@@ -222,7 +222,7 @@ def main(argv=None):
         axis, term = TABLES[table]
         print(f"\nTable 4.{table}: axis {axis}, term {term.upper()}, {args.repetitions} repetitions each; ours (thesis): "
               "control iterations at 30 Hz (its 'Tiempo') and seconds (its 'Iteraciones') to arrive, mean and sigma")
-        print(f"{'constant':>10}{'arrived':>9}{'iterations (thesis Tiempo)':>26}{'seconds (thesis Iteraciones)':>30}")
+        print(f"{'constant':>10}{'arrived':>9}  {'iterations (thesis Tiempo)':>28}  {'seconds (thesis Iteraciones)':>30}")
         began = time.perf_counter()
         rows = []
         for row in sweep(table, args.repetitions, args.jobs):
@@ -234,7 +234,7 @@ def main(argv=None):
                     f"{row['seconds_mean']:.2f} ± {row['seconds_sigma']:.2f}")
             theirs = (f"({thesis[1]:g} ± {thesis[2]:g})", f"({thesis[3]:g} ± {thesis[4]:g})") if thesis else ("", "")
             print(f"{row['constant']:>10.3f}{row['arrived']:>6}/{row['repetitions']:<2}"
-                  f"{mine[0] + ' ' + theirs[0]:>26}{mine[1] + ' ' + theirs[1]:>26}", flush=True)
+                  f"  {mine[0] + ' ' + theirs[0]:>28}  {mine[1] + ' ' + theirs[1]:>30}", flush=True)
         path = out / f"table_4_{table}.csv"
         with open(path, "w", newline="") as stream:
             writer = csv.DictWriter(stream, list(rows[0]))
