@@ -11,6 +11,9 @@ optimizer:
   maxiter: 4000        # iteration cap handed to scipy.optimize.minimize each cycle (§4.3)
   max_cycles: 500      # cycles before giving up (§4.3)
   margin: 0.0001       # a cycle gaining less than this fraction of the map is stalled: recommend_pose next (§4.3)
+  diff_step: null      # [m] finite-difference step of the derivative-based methods (CG, BFGS, L-BFGS-B, TNC, SLSQP,
+                       # Newton-CG, trust-*), and it over the sonar's range in yaw [rad]; null: the map's point
+                       # spacing (scipy's default, ~1.5e-8, moves no cone edge across a point: every gradient is 0)
   target: 1.0          # fraction of the map to see before stopping
 flight_margin:         # the optimizer node plans with a cone this much smaller than the sonar's, so a pose
   range: 0.2           # still sees what was planned when server_waypoint stops within its 0.2 m ... [m]

@@ -141,3 +141,17 @@ def test_a_flown_cycle_refuses_the_yaw_in_degrees():
 def test_pose_optimization_defaults_to_our_reading():
     loop = PoseOptimization(make_coverage("square", load_config()), "Powell")
     assert loop.reading == Reading.from_dict()
+
+
+def test_the_derivative_based_methods_take_a_step_that_moves_the_cone_across_points():
+    """§6.2's conjecture needs a gradient: at scipy's default step (~1.5e-8) the unseen count's is
+    zero at any density; at the map's point spacing (diff_step: null) it is not."""
+    from scipy.optimize import approx_fprime
+
+    loop = _loop("BFGS")
+    np.testing.assert_allclose(loop.diff_steps, [0.06, 0.06, 0.06, 0.02], rtol=1e-6)  # the square's rows: 3 m / 50
+    pose = np.array([2.5, 2.0, 1.2, 4.0])
+    assert np.any(approx_fprime(pose, loop.objective, loop.diff_steps) != 0)
+    assert np.all(approx_fprime(pose, loop.objective, 1.49e-8) == 0)
+    assert "jac" in loop._minimize_options() and "jac" not in _loop("Powell")._minimize_options()
+    assert _loop("Powell").diff_steps is None

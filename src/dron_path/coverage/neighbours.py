@@ -35,3 +35,12 @@ def neighbour_graph(points, max_edge=None):
     rows = np.concatenate([pairs[:, 0], pairs[:, 1]])
     cols = np.concatenate([pairs[:, 1], pairs[:, 0]])
     return sparse.csr_matrix((np.ones(len(rows), dtype=bool), (rows, cols)), shape=(n, n))
+
+
+def point_spacing(points):
+    """[m] the median distance from each point to its nearest other point: the map's sampling."""
+    points = np.asarray(points, dtype=float)
+    if len(points) < 2:
+        return 0.0
+    distances, _ = cKDTree(points).query(points, k=2)
+    return float(np.median(distances[:, 1]))

@@ -19,18 +19,21 @@ from scipy.optimize import OptimizeWarning, approx_fprime, minimize
 
 from dron_path import settings
 from dron_path.coverage.coverage import PoseInObstacle
+from dron_path.coverage.neighbours import point_spacing
 from dron_path.coverage.reading import Reading
 
 THESIS_METHODS = ("Powell", "COBYLA", "Nelder-Mead")
 ALL_METHODS = THESIS_METHODS + ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr",
                                 "dogleg", "trust-ncg", "trust-exact", "trust-krylov")
-_NEEDS_JACOBIAN = {"Newton-CG", "dogleg", "trust-ncg", "trust-exact", "trust-krylov"}
 _NEEDS_HESSIAN = {"dogleg", "trust-ncg", "trust-exact", "trust-krylov"}
 _TAKES_BOUNDS = {"Powell", "Nelder-Mead", "L-BFGS-B", "TNC", "SLSQP", "trust-constr"}
 if tuple(int(p) for p in scipy.__version__.split(".")[:2]) >= (1, 11):
     _TAKES_BOUNDS.add("COBYLA")
-# Finite-difference step [m, rad] for the methods that require a jacobian we cannot write down.
-_DIFF_STEP = 1e-3
+# The methods that follow a gradient: on the step function of unseen points, scipy's default
+# finite-difference step (about 1.5e-8) moves no cone boundary across a point, so every gradient
+# is zero; they get a step that can (``diff_step``, §6.2's density conjecture).
+DERIVATIVE_BASED = ("CG", "BFGS", "Newton-CG", "L-BFGS-B", "TNC", "SLSQP", "trust-constr", "dogleg", "trust-ncg",
+                    "trust-exact", "trust-krylov")
 
 
 # §4.3's listing, its numbers as written (x_range, y_range, z_range, angles, then x0-x3): the room
@@ -141,7 +144,8 @@ class PoseOptimization(CycleLoop):
     recommendation's trigger; the start poses are the caller's (the registry reads them).
     """
 
-    def __init__(self, coverage, method=None, maxiter=None, margin=None, start_poses=None, reading=None):
+    def __init__(self, coverage, method=None, maxiter=None, margin=None, start_poses=None, reading=None,
+                 diff_step=None):
         # defaults: config/coverage.yaml's optimizer section
         optimizer = settings.defaults("coverage.yaml")["optimizer"]
         method = optimizer["method"] if method is None else method
@@ -158,6 +162,14 @@ class PoseOptimization(CycleLoop):
         self.reading = Reading.from_dict() if reading is None else reading
         self._stalled_cycles = 0   # in a row, for recommend_trigger stalled_cycles
         self._failed_attempts = 0  # evaluations seeing nothing new since the last recommended start
+        # finite-difference steps [m, m, m, rad] of the derivative-based methods: the map's point
+        # spacing (or diff_step), and the angle one spacing subtends at the cone's range
+        self.diff_steps = None
+        if method in DERIVATIVE_BASED:
+            step = point_spacing(coverage.map.points) if diff_step is None else float(diff_step)
+            if not step > 0:
+                raise ValueError(f"diff_step must be positive, got {step}")
+            self.diff_steps = np.array([step, step, step, step / coverage.cone.range])
         self.start_poses = thesis_start_poses(coverage.map.bounds) if start_poses is None else np.asarray(start_poses, float)
         self._next_cardinal = 0
         self._stalled = False
@@ -196,10 +208,10 @@ class PoseOptimization(CycleLoop):
             kwargs["bounds"] = [tuple(b) for b in bounds]
         elif self.method == "COBYLA":  # scipy < 1.11: bounds as inequality constraints
             kwargs["constraints"] = [{"type": "ineq", "fun": lambda x: np.concatenate([x - bounds[:, 0], bounds[:, 1] - x])}]
-        if self.method in _NEEDS_JACOBIAN:
-            kwargs["jac"] = lambda x: approx_fprime(x, self.objective, _DIFF_STEP)
+        if self.method in DERIVATIVE_BASED:
+            kwargs["jac"] = lambda x: approx_fprime(x, self.objective, self.diff_steps)
         if self.method in _NEEDS_HESSIAN:
-            kwargs["hess"] = lambda x: approx_fprime(x, kwargs["jac"], _DIFF_STEP)
+            kwargs["hess"] = lambda x: approx_fprime(x, kwargs["jac"], self.diff_steps)
         return kwargs
 
     def next_start(self):

@@ -57,8 +57,10 @@ def _scipy(method):
         reading = Reading.from_dict(config.get("reading"))
         starts = LISTING_START_POSES if reading.start_poses == "listing" else thesis_start_poses(coverage.map.bounds)
         return PoseOptimization(coverage, method, maxiter=optimizer["maxiter"], margin=optimizer["margin"],
-                                start_poses=_perturbation(config).starts(starts), reading=reading)
-    return Registration(method, build, {"optimizer": ("maxiter", "margin"), "reading": None, "perturbation": None},
+                                start_poses=_perturbation(config).starts(starts), reading=reading,
+                                diff_step=optimizer["diff_step"])
+    return Registration(method, build, {"optimizer": ("maxiter", "margin", "diff_step"), "reading": None,
+                                        "perturbation": None},
                         f"scipy.optimize.minimize({method!r}) from the thesis's cardinal starts, recommend_pose after "
                         "a stalled cycle (§4.3)", "built-in")
 
