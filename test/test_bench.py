@@ -26,8 +26,22 @@ def test_bench_prints_the_table_and_writes_its_files(tmp_path, capsys):
     with open(out / "cycles.csv") as stream:
         cycles = list(csv.DictReader(stream))
     assert cycles[0]["start_kind"] == "cardinal" and float(cycles[-1]["coverage"]) >= 0.25
-    for name in ("coverage_square_Powell.png", "coverage_square_COBYLA.png", "figure_5_5_Powell.png"):
+    for name in ("coverage_square_Powell.png", "coverage_square_COBYLA.png", "figure_5_5_Powell.png",
+                 "figure_5_5_Powell_levels.png", "figure_5_6_square_Powell.png"):
         assert (out / name).stat().st_size > 1000
+    assert rows[0]["reading"] == "ours" and rows[0]["scipy"]
+
+
+def test_bench_takes_a_reading(tmp_path, capsys):
+    config = load_config()
+    config["optimizer"].update(max_cycles=1, maxiter=200)
+    config_path = tmp_path / "coverage.yaml"
+    config_path.write_text(yaml.safe_dump(config))
+    bench_coverage.main(["--maps", "square", "--methods", "Nelder-Mead", "--config", str(config_path), "--out",
+                         str(tmp_path), "--jobs", "1", "--reading", "thesis_figures"])
+    assert "reading thesis_figures" in capsys.readouterr().out
+    with open(tmp_path / "summary.csv") as stream:
+        assert next(csv.DictReader(stream))["reading"] == "thesis_figures"
 
 
 def test_bench_flies_the_flown_cycle_ideally(tmp_path, capsys):

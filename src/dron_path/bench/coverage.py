@@ -12,7 +12,8 @@ run's figures can be told apart into the envelope's share and the flight's.
 
 Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
 ``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
-and one per method over all maps (the thesis's Figure 5.5) under ``--out``.
+and one per method over all maps (the thesis's Figure 5.5, also in its layout: cycles against the
+share seen), and each run's first eight poses from above (Figures 5.6-5.7) under ``--out``.
 """
 
 import argparse
@@ -38,7 +39,8 @@ from dron_path.planning.experiment import (
     run_experiment,
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
-from dron_path.plots import coverage_plot
+from dron_path.plots import coverage_plot, levels_plot, pose_sequence_plot
+from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
@@ -135,10 +137,18 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
     for (map_name, method), r in results.items():
         coverage_plot(out / f"coverage_{map_name}_{method}.png", [curve(r["rows"], method)],
                       f"{method} on the {map_name} map")
-    for method in methods:  # Figure 5.5: one method over every map
+    for method in methods:  # Figure 5.5: one method over every map, as coverage curves and the thesis's layout
         coverage_plot(out / f"figure_5_5_{method}.png",
                       [curve(results[(map_name, method)]["rows"], f"{map_name} map") for map_name in maps],
                       f"{method} on every map (thesis Figure 5.5)")
+        levels_plot(out / f"figure_5_5_{method}_levels.png",
+                    [(f"{map_name} map", results[(map_name, method)]["reached"], None, None) for map_name in maps],
+                    f"{method}: cycles to each share of the map (thesis Figure 5.5's layout)")
+    for (map_name, method), r in results.items():  # Figures 5.6-5.7: the first poses chosen
+        rows = r["rows"][:8]
+        pose_sequence_plot(out / f"figure_5_6_{map_name}_{method}.png", load_map(map_name).walls,
+                           [[row["x"], row["y"], row["z"], row["yaw"]] for row in rows], [row["coverage"] for row in rows],
+                           f"{method}, {map_name}: the first poses\n(thesis Figures 5.6-5.7)")
 
 
 def main(argv=None):
