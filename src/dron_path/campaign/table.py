@@ -1,7 +1,8 @@
 """A campaign's tables with their spread: for each group, map and method, the median and range of
 every figure over the replicates (the IQR too from 10 replicates), the thesis's figure beside it
 with a mark saying whether it lies inside the replicates' range; every replicate in a CSV; coverage
-against cycle with the replicates' band.
+against cycle with the replicates' band; the thesis's Figure 5.5 in its layout with the range, and
+Figures 5.6-5.7 (the first poses) of each offline cell's replicate 0.
 
 A cycle count a replicate never reached (its cap, or a stopped run) counts as infinitely many: the
 median and range say "never" where it decides them, and a thesis figure "not reached in 500" lies
@@ -16,7 +17,8 @@ import numpy as np
 
 from dron_path.campaign import store
 from dron_path.planning.experiment import THESIS_TABLES
-from dron_path.plots import coverage_plot
+from dron_path.plots import coverage_plot, levels_plot, pose_sequence_plot
+from dron_path.world.maps import load_map
 
 LEVEL_KEYS = ("cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100")
 FIGURES = (*LEVEL_KEYS, "coverage", "cycles", "path_m", "sim_seconds", "wall_seconds")
@@ -204,11 +206,44 @@ def plot_bands(results, rows, out):
     return written
 
 
+def plot_figures(results, table, rows, out):
+    """The thesis's Figure 5.5 layout per group and method (cycles to each share, a line per map:
+    the median, the replicates' range as bars), and Figures 5.6-5.7 (the first poses from above) of
+    each offline cell's replicate 0."""
+    def finite(value):
+        return None if value is None or math.isinf(value) else value
+
+    for group in dict.fromkeys(cell["group"] for cell in table):
+        for method in dict.fromkeys(cell["method"] for cell in table if cell["group"] == group):
+            cells = [cell for cell in table if cell["group"] == group and cell["method"] == method and cell["n"]]
+            if not cells:
+                continue
+            series = [(f"{cell['map']} ({cell['n']})", *([finite(cell["figures"][k][part]) for k in LEVEL_KEYS]
+                                                         for part in ("median", "low", "high")))
+                      for cell in cells]
+            levels_plot(Path(out) / f"figure_5_5_{group}_{method.replace(':', '.')}.png", series,
+                        f"{group}: {method}, cycles to each share of the map (median and range)")
+    for row in rows:
+        if row["kind"] != "offline" or row["state"] != store.DONE or int(row["replicate"]) != 0:
+            continue
+        try:
+            with open(store.run_folder(results, row["id"]) / "cycles.csv", newline="") as stream:
+                cycles = list(csv.DictReader(stream))[:8]
+        except OSError:
+            continue
+        poses = [[float(c[k]) for k in ("x", "y", "z", "yaw")] for c in cycles]
+        pose_sequence_plot(Path(out) / f"figure_5_6_{row['id']}.png", load_map(row["map"]).walls, poses,
+                           [float(c["coverage"]) for c in cycles],
+                           f"{row['method']}, {row['map']}: the first poses\n(thesis Figures 5.6-5.7)")
+
+
 def write(results, runs):
-    """replicates.csv, table.md and the band plots under ``results``; returns the Markdown."""
+    """replicates.csv, table.md and the plots under ``results``; returns the Markdown."""
     rows = replicate_rows(results, runs)
     write_replicates(Path(results) / "replicates.csv", rows)
-    text = markdown(aggregate(rows))
+    cells = aggregate(rows)
+    text = markdown(cells)
     (Path(results) / "table.md").write_text(text)
     plot_bands(results, rows, results)
+    plot_figures(results, cells, rows, results)
     return text
