@@ -15,6 +15,7 @@ from dron_path.planning import registry
 from dron_path.planning.experiment import load_config, make_coverage
 from dron_path.planning.perturbation import Perturbation
 
+ROOT = Path(__file__).resolve().parents[1]
 GOOD = {"results": "unused", "seed": 3, "groups": [
     {"name": "off", "kind": "offline", "maps": ["square"], "methods": ["Powell", "greedy"], "replicates": 2},
     {"name": "fly", "kind": "flown", "maps": ["square"], "methods": ["setcover"], "replicates": 1,
@@ -172,8 +173,43 @@ def test_the_embedded_cluster_listens_on_loopback_only():
         cluster.close()
 
 
-@pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[1] / "campaigns").glob("*.yaml")),
+@pytest.mark.parametrize("path", sorted((ROOT / "campaigns").glob("*.yaml")),
                          ids=lambda p: p.name)
 def test_every_shipped_campaign_reads(path):
     campaign = spec.load(path)
     assert campaign.runs and str(campaign.results).startswith("results/campaigns/")
+
+
+def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path):
+    """A campaign stopped with SIGINT (Ctrl-C) while a long run runs: exit 130, the finished run
+    done, the long one still running in its record (its process gone), resumed by the next."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    results = tmp_path / "results"
+    path = write(tmp_path, {"results": str(results), "groups": [
+        {"name": "quick", "kind": "offline", "maps": ["square"], "methods": ["greedy"], "config": {"optimizer": {"target": 0.2}}},
+        {"name": "long", "kind": "offline", "maps": [str(ROOT / "config/maps/density/square_0.0125.yaml")],
+         "methods": ["Powell"]}]})  # 640,000 points: many minutes
+    script = ROOT / "scripts" / "campaign"
+    campaign = subprocess.Popen([sys.executable, str(script), str(path), "--workers", "2", "--no-dashboard"],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    quick, long_run = "quick-none-thesis-square-greedy-r00", "long-none-thesis-square_0.0125-Powell-r00"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (store.read(results, quick) or {}).get("state") != store.DONE:
+        time.sleep(0.5)
+    long_record = store.read(results, long_run)
+    assert long_record and long_record["state"] == store.RUNNING, long_record
+    os.killpg(campaign.pid, signal.SIGINT)  # Ctrl-C reaches the terminal's whole process group
+    output, _ = campaign.communicate(timeout=120)
+    assert campaign.returncode == 130, output
+    assert store.read(results, quick)["state"] == store.DONE
+    stopped = store.read(results, long_run)
+    assert stopped["state"] == store.RUNNING and stopped["attempts"][-1]["outcome"] == "stopped"
+    assert not Path(f"/proc/{stopped['attempts'][-1]['pid']}").exists()
+    again = subprocess.run([sys.executable, str(script), str(path), "--table"], capture_output=True, text=True, timeout=60)
+    assert "2 runs, 1 done before, 1 to run (1 interrupted, to resume)" in again.stdout
+    assert again.returncode == 1 and long_run in again.stderr

@@ -15,6 +15,8 @@ import sys
 import time
 import uuid
 
+from distributed.diagnostics.plugin import WorkerPlugin
+
 from dron_path.campaign import store
 from dron_path.campaign.runs import execute
 
@@ -34,6 +36,21 @@ def dashboard_available():
     return True
 
 
+class IgnoreInterrupt(WorkerPlugin):
+    """A worker plugin: the worker process ignores SIGINT.  A terminal's Ctrl-C reaches the whole
+    foreground process group, the embedded cluster's worker included; the campaign (the client)
+    takes it and asks each run to stop and keep its record, which a worker killed by it could not."""
+
+    name = "dron_path-ignore-interrupt"
+
+    def setup(self, worker):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def local_client(workers, dashboard=True):
     """A Client of an embedded LocalCluster: one worker process with ``workers`` threads and as many
     cores, everything bound to loopback (Dask runs code sent to it: nothing off this host may)."""
@@ -43,7 +60,10 @@ def local_client(workers, dashboard=True):
                            scheduler_port=0, resources={"cores": workers},
                            dashboard_address=f"{LOOPBACK}:0" if dashboard and dashboard_available() else None,
                            worker_dashboard_address=None, silence_logs=40)
-    return Client(cluster)
+    client = Client(cluster)
+    register = getattr(client, "register_plugin", None) or client.register_worker_plugin  # 2023.5: the latter
+    register(IgnoreInterrupt())
+    return client
 
 
 def remote_client(address, tls=None):
