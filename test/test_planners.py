@@ -13,6 +13,7 @@ from dron_path.planning.planners import (
     SetCoverPlanner,
     greedy_cover,
     plan_set_cover,
+    prune_redundant,
     set_cover_lp,
 )
 from dron_path.planning.tour import leg_costs, path_length, tour_order
@@ -91,6 +92,25 @@ def test_set_cover_sees_every_coverable_point(small_map, candidates):
     for index in plan.indices:
         seen[candidates.sees(index)] = True
     assert np.all(seen[candidates.coverable])
+
+
+def test_set_cover_is_never_worse_than_greedy_whatever_its_time(small_map, candidates, monkeypatch):
+    """The greedy cover (pruned) is the incumbent: an integer program cut short, or finding nothing,
+    cannot make the plan larger."""
+    import dron_path.planning.planners as planners
+
+    seen = np.zeros(len(small_map), dtype=bool)
+    points = np.flatnonzero(candidates.coverable)
+    greedy = prune_redundant(candidates, greedy_cover(candidates, seen), points)
+
+    class Nothing:
+        x, status = None, 1
+
+    monkeypatch.setattr(planners, "milp", lambda *args, **kwargs: Nothing())
+    plan = plan_set_cover(candidates, seen, time_limit=20)
+    assert plan.solver == "greedy" and len(plan.indices) == len(greedy)
+    doubled = np.concatenate([greedy, greedy[:3]])                      # three poses twice: redundant
+    assert len(prune_redundant(candidates, doubled, points)) == len(greedy)
 
 
 def test_planners_cover_the_map(small_map, candidates):

@@ -111,25 +111,44 @@ def set_cover_lp(candidates, seen):
 def plan_set_cover(candidates, seen, time_limit=60.0):
     """A small set of candidates seeing every unseen coverable point (CoverPlan).
 
-    The integer program runs on the LP's support under ``time_limit`` [s]; if it finds no feasible
-    solution in time, the greedy cover is returned instead.
+    The greedy cover, pruned of poses the others make redundant, is the incumbent; the integer
+    program runs on the LP's support under ``time_limit`` [s], and its cover (pruned too) is taken
+    only when it is smaller.  So the plan is never worse than greedy's, whatever the time limit
+    and the machine's load.
     """
     began = time.perf_counter()
     bound, x = set_cover_lp(candidates, seen)
     points = np.flatnonzero(~seen & candidates.coverable)
     if len(points) == 0:
         return CoverPlan(np.zeros(0, dtype=int), 0.0, "none", time.perf_counter() - began)
+    chosen, solver = prune_redundant(candidates, greedy_cover(candidates, seen), points), "greedy"
     support = np.flatnonzero(x > 1e-9)
     cover = candidates.visibility[support][:, points].T.tocsr().astype(float)
     remaining = max(time_limit - (time.perf_counter() - began), 1.0)
     result = milp(np.ones(len(support)), constraints=LinearConstraint(cover, lb=1.0), integrality=np.ones(len(support)),
                   bounds=Bounds(0, 1), options={"time_limit": remaining, "disp": False})
     if result.x is not None:
-        chosen = support[np.flatnonzero(result.x > 0.5)]
-        solver = "milp" if result.status == 0 else "milp (time limit)"
-    else:
-        chosen, solver = greedy_cover(candidates, seen), "greedy (milp found nothing)"
+        found = prune_redundant(candidates, support[np.flatnonzero(result.x > 0.5)], points)
+        if len(found) < len(chosen):
+            chosen, solver = found, "milp" if result.status == 0 else "milp (time limit)"
     return CoverPlan(chosen, bound, solver, time.perf_counter() - began)
+
+
+def prune_redundant(candidates, chosen, points):
+    """``chosen`` without the poses whose every point among ``points`` another chosen pose sees too
+    (the least-seeing tried first); the order of the rest is kept."""
+    chosen = np.asarray(chosen, dtype=int)
+    if len(chosen) == 0:
+        return chosen
+    sees = candidates.visibility[chosen][:, points].tocsr()
+    counts = np.asarray(sees.sum(axis=0)).ravel()
+    keep = np.ones(len(chosen), dtype=bool)
+    for row in np.argsort(np.diff(sees.indptr), kind="stable"):
+        mine = sees.indices[sees.indptr[row]:sees.indptr[row + 1]]
+        if np.all(counts[mine] >= 2):
+            keep[row] = False
+            counts[mine] -= 1
+    return chosen[keep]
 
 
 def greedy_cover(candidates, seen):
