@@ -13,3 +13,5 @@ jump_gate:                   # not in the thesis: a fix further from the estimat
   drift_speed: 0.05          # [m/s] how fast the estimate may drift without fixes (navdata's velocities: 0.02 m/s noise)
   agree: 0.3                 # [m] how close a second code's error of the estimate (fix - estimate) must come
                              # to a held one's to vouch for it (the error, not the position: the drone flies on)
+  filter_sigmas: 3.0         # a fix may also lie this many of the estimate's own horizontal position std away: a filter
+                             # that ran blind (navdata lost, dead-reckoning restarting) says so, and its first code sets it right

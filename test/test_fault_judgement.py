@@ -22,6 +22,15 @@ def test_with_fault_free_runs_the_limit_is_also_relative_never_above_the_bound()
     assert fault_bench.judge_estimates([row("none", 0.4), row("bad imu", 0.6)], bound=0.5) == 0.5
 
 
+def test_a_killed_node_is_held_to_the_bound_bad_data_to_the_fault_free_runs_too():
+    rows = [row("none", 0.05), row("kill -9 ekf_localization", 0.3), row("kill -9 simulador_odometry", 3.38),
+            row("bad imu", 0.3)]
+    assert fault_bench.judge_estimates(rows, bound=0.5) == pytest.approx(0.15)
+    assert rows[1]["survived"] == "yes"                                  # within 0.5 m
+    assert rows[2]["survived"] == "no (estimate off 3.38 m, limit 0.50)"
+    assert rows[3]["survived"] == "no (estimate off 0.30 m, limit 0.15)"
+
+
 def test_a_bad_data_case_without_an_estimate_does_not_survive():
     rows = [{"fault": "bad landmarks", "survived": "yes", "estimate_error_m": "-/-/-"},
             {"fault": "kill -9 pybullet_bridge", "survived": "yes", "estimate_error_m": "-/-/-"}]

@@ -108,3 +108,19 @@ def test_the_jump_gate_refuses_senseless_settings():
     off = JumpGate(base=float("inf"), drift_speed=0.0, agree=0.3)  # .inf: no gate
     off.check(0.0, (0, 0, 0), (0, 0, 0), (0, 0, 0))
     assert off.check(9.0, (0, 0, 0), (9e9, 0, 0), (0, 0, 0))[0]
+
+
+def test_a_filter_that_knows_it_drifted_takes_the_one_code_it_sees():
+    """A corner code seen alone after the dead-reckoning restarted: 3 m off, but the filter's own
+    std has grown to 2 m, so the fix is within its 3 sigmas; the same fix beside a well-fixed
+    estimate (std 0.05 m) is held back, as a lie would be."""
+    from dron_path.localization.landmarks import JumpGate
+
+    gate = JumpGate(base=0.5, drift_speed=0.05, agree=0.3, filter_sigmas=3.0)
+    gate.check(10.0, (1.0, 1.0, 0.0), np.zeros(3), np.zeros(3))
+    corner, drifted = (0.25, 0.25, 0.0), np.array([3.0, 0.0, 1.0])
+    assert not gate.check(20.0, corner, np.array([0.0, 0.0, 1.0]), drifted, spread=0.05)[0]
+    assert gate.allowed(20.1, 2.0) == pytest.approx(0.5 + 0.05 * 10.1 + 6.0)
+    assert gate.check(20.1, corner, np.array([0.0, 0.0, 1.0]), drifted, spread=2.0)[0]
+    with pytest.raises(ValueError, match="filter_sigmas -1"):
+        JumpGate(base=0.5, drift_speed=0.05, agree=0.3, filter_sigmas=-1)

@@ -72,40 +72,50 @@ class JumpGate:
     position: the drone moves between the two codes' fixes, and its estimate moves with it, so a
     drifted estimate is set right as soon as a second code comes into view, hovering or not.
 
+    The allowance also grows with what the filter knows of its own drift: ``filter_sigmas`` times the
+    estimate's position standard deviation.  A filter that ran blind (navdata lost for seconds, the
+    dead-reckoning restarting) says so in its covariance, and the first code it sees then sets it
+    right even when no second code is in view (a corner code, seen alone from 1 m up).
+
     ``base`` [m]: the jump always allowed (the fixes' and the estimate's own errors); ``drift_speed``
     [m/s]: how fast the estimate may drift without fixes; ``agree`` [m]: how close a second code's
-    error of the estimate must come to a held one's (plus the drift between them) to vouch for it.
+    error of the estimate must come to a held one's (plus the drift between them) to vouch for it;
+    ``filter_sigmas``: how many of the estimate's own standard deviations a fix may lie away too.
     """
 
-    def __init__(self, base, drift_speed, agree):
-        if not (base > 0 and drift_speed >= 0 and agree > 0):
+    def __init__(self, base, drift_speed, agree, filter_sigmas=0.0):
+        if not (base > 0 and drift_speed >= 0 and agree > 0 and filter_sigmas >= 0):
             raise ValueError(f"jump gate: base {base} and agree {agree} must be positive, drift_speed {drift_speed} "
-                             "not negative")
+                             f"and filter_sigmas {filter_sigmas} not negative")
         self.base, self.drift_speed, self.agree = float(base), float(drift_speed), float(agree)
+        self.filter_sigmas = float(filter_sigmas)
         self.last_taken = None  # [s] the time of the last fix taken
         self.held = {}          # {code: (time, fix - estimate)} the latest fix of each code held back
 
-    def allowed(self, time):
-        """[m] how far a fix at ``time`` [s] may lie from the estimate."""
-        return self.base + self.drift_speed * max(0.0, time - self.last_taken)
+    def allowed(self, time, spread=0.0):
+        """[m] how far a fix at ``time`` [s] may lie from an estimate whose position standard
+        deviation is ``spread`` [m]."""
+        return self.base + self.drift_speed * max(0.0, time - self.last_taken) + self.filter_sigmas * spread
 
-    def check(self, time, code, fix, estimate):
+    def check(self, time, code, fix, estimate, spread=0.0):
         """(taken, why) for a ``fix`` (x, y, z [m] in world) from ``code`` (its payload's position) at
-        ``time`` [s], against the ``estimate`` (x, y, z, or None when there is none yet)."""
+        ``time`` [s], against the ``estimate`` (x, y, z, or None when there is none yet) and its
+        position standard deviation ``spread`` [m]."""
         fix = np.asarray(fix, dtype=float)
         code = tuple(np.round(np.asarray(code, dtype=float), 3))
         if estimate is None or self.last_taken is None:
             return self._take(time, "")
         error = fix - np.asarray(estimate, dtype=float)
         off = float(np.linalg.norm(error))
-        if off <= self.allowed(time):
+        allowed = self.allowed(time, spread)
+        if off <= allowed:
             return self._take(time, "")
         for other, (then, held) in self.held.items():
             if other != code and np.linalg.norm(error - held) <= self.agree + self.drift_speed * abs(time - then):
                 return self._take(time, f"a fix {off:.2f} m from the estimate, vouched for by a second code")
         self.held[code] = (time, error)
-        return False, (f"a fix {off:.2f} m from the estimate (at most {self.allowed(time):.2f} m since the last fix "
-                       f"taken) held back until a second code agrees")
+        return False, (f"a fix {off:.2f} m from the estimate (at most {allowed:.2f} m since the last fix "
+                       f"taken, the estimate's std {spread:.2f} m) held back until a second code agrees")
 
     def _take(self, time, why):
         self.last_taken, self.held = time, {}

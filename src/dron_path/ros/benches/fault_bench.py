@@ -309,8 +309,10 @@ def largest_error(row):
 
 def judge_estimates(rows, bound):
     """No run survives with its estimate's largest error above ``bound`` [m], whatever the table
-    holds; with fault-free runs in it, the limit is also twice their largest error (or 0.1 m above
-    it, whichever is more).  A bad-data case with no estimate at all does not survive."""
+    holds.  A bad-data case is held to more: with fault-free runs in the table, also twice their
+    largest error (or 0.1 m above it, whichever is more), since bad data must change nothing; a node
+    killed and respawned may cost the estimate some of its accuracy, within the bound.  A bad-data
+    case with no estimate at all does not survive.  Returns the bad-data cases' limit."""
     limit = bound
     references = [largest_error(row) for row in rows if row["fault"] == "none"]
     references = [error for error in references if error is not None]
@@ -319,10 +321,12 @@ def judge_estimates(rows, bound):
         limit = min(bound, max(2 * worst, worst + 0.1))
     for row in rows:
         error = largest_error(row)
-        if error is None and row["fault"].replace(" ", "_") in BAD_DATA:
+        bad_data = row["fault"].replace(" ", "_") in BAD_DATA
+        if error is None and bad_data:
             error = float("inf")
-        if error is not None and error > limit and row["survived"] == "yes":
-            row["survived"] = f"no (estimate off {error:.2f} m, limit {limit:.2f})"
+        allowed = limit if bad_data else bound
+        if error is not None and error > allowed and row["survived"] == "yes":
+            row["survived"] = f"no (estimate off {error:.2f} m, limit {allowed:.2f})"
     return limit
 
 

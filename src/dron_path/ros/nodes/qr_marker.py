@@ -7,7 +7,7 @@ ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  P
 (config/qr_marker.yaml): ~world_frame, ~odom_frame, ~base_frame, ~attitude_source (imu, as the
 thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m],
 ~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
-order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree} (a fix far from
+order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
 ~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or
 refused payload is dropped with a throttled warning and changes nothing.
@@ -97,14 +97,18 @@ class QrMarker:
         return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
 
     def _estimate(self):
-        """The estimate's position in world, or None (none yet, or not in world)."""
+        """(the estimate's position in world, its horizontal position std [m]), or (None, 0) (none
+        yet, or not in world)."""
         odometry = self.estimate.message
         if odometry is None:
-            return None
+            return None, 0.0
         try:
-            return np.array(self.in_world.odometry(odometry)[:3])
+            position = np.array(self.in_world.odometry(odometry)[:3])
         except ValueError:  # FrameError too: judged without it
-            return None
+            return None, 0.0
+        covariance = odometry.pose.covariance  # x and y variances: the radial std is rotation-free
+        spread = float(np.sqrt(max(covariance[0] + covariance[7], 0.0)))
+        return position, spread if np.isfinite(spread) else 0.0
 
     def _fix(self, stamped, code_position):
         """Publish the drone's position from the code's pose ``stamped`` and its payload."""
@@ -127,9 +131,9 @@ class QrMarker:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
         base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
-        estimate = self._estimate()
+        estimate, spread = self._estimate()
         with self.lock:  # fixes come from both topics' threads
-            taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, estimate)
+            taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, estimate, spread)
         if not taken:
             rospy.logwarn_throttle(5.0, f"qr_marker: code {np.round(code_position, 2).tolist()}: {why}")
             return

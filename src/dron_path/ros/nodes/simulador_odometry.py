@@ -46,10 +46,13 @@ class SimuladorOdometry:
         self.below = float(self.surfaces.height_below([[x, y]])[0])
 
     def on_navdata(self, navdata):
+        # on simulated time the clock reads 0 until the first /clock: a node respawned mid-flight then
+        # judges no stamp "in the future" (it dropped every navdata until its clock came, and the EKF
+        # ran blind meanwhile)
         try:
             estimate = self.dead_reckoning.update(navdata.header.stamp.to_sec(), navdata.vx, navdata.vy, navdata.vz,
                                                   (navdata.rotX, navdata.rotY, navdata.rotZ), navdata.altd,
-                                                  now=rospy.get_time(), ground=self.below)
+                                                  now=rospy.get_time() or None, ground=self.below)
         except ValueError as error:
             rospy.logwarn_throttle(5.0, f"simulador_odometry: dropped: {error}")
             return
