@@ -11,7 +11,9 @@ record, to be resumed by the next invocation.
 
 import asyncio
 import os
+import signal
 import sys
+import threading
 import time
 import uuid
 
@@ -44,9 +46,6 @@ class IgnoreInterrupt(WorkerPlugin):
     name = "dron_path-ignore-interrupt"
 
     def setup(self, worker):
-        import signal
-        import threading
-
         if threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 

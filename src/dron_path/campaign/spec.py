@@ -89,8 +89,9 @@ class Campaign:
 
 
 def run_seed(campaign_seed, map_name, replicate):
-    """A run's seed: the campaign's, the map's and the replicate's, hashed (the same for every method
-    of one map and replicate, so methods meet the same noise and the same perturbation)."""
+    """A run's seed: the campaign's, the map's (its name, or its file's stem: the same wherever the
+    file lies) and the replicate's, hashed (the same for every method of one map and replicate, so
+    methods meet the same noise and the same perturbation)."""
     digest = hashlib.sha256(f"{campaign_seed}/{map_name}/{replicate}".encode()).digest()
     return int.from_bytes(digest[:4], "big") & 0x7FFFFFFF
 
@@ -193,7 +194,7 @@ def _group(where, group, index, campaign_seed):
     tag = "" if kind == "flown" else f"{common['flight']}-{common['sonar']}-"
     return [Run(id=f"{name}-{tag}{_label(map_name)}-{method.replace(':', '.')}-r{replicate:02d}", group=name, kind=kind,
                 map=map_name, method=method, replicate=replicate,
-                seed=run_seed(campaign_seed, map_name, replicate), **common)
+                seed=run_seed(campaign_seed, _label(map_name), replicate), **common)
             for map_name in maps for method in methods for replicate in range(replicates)]
 
 
