@@ -40,6 +40,7 @@ def write(results, run_id, record):
     descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".run.", suffix=".json")
     with os.fdopen(descriptor, "w") as stream:
         json.dump(record, stream, indent=1, sort_keys=True)
+    os.chmod(temporary, 0o644)  # mkstemp's 0600 would hide it from a cluster's other users
     os.replace(temporary, folder / "run.json")
 
 
