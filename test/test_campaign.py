@@ -210,6 +210,35 @@ def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path
     stopped = store.read(results, long_run)
     assert stopped["state"] == store.RUNNING and stopped["attempts"][-1]["outcome"] == "stopped"
     assert not Path(f"/proc/{stopped['attempts'][-1]['pid']}").exists()
+    assert "KeyboardInterrupt" in (store.run_folder(results, long_run) / "offline.log").read_text()  # Ctrl-C, not SIGKILL
     again = subprocess.run([sys.executable, str(script), str(path), "--table"], capture_output=True, text=True, timeout=60)
     assert "2 runs, 1 done before, 1 to run (1 interrupted, to resume)" in again.stdout
     assert again.returncode == 1 and long_run in again.stderr
+
+
+def test_a_run_dies_with_its_worker_even_one_that_ignores_ctrl_c():
+    """orphans: the run's program gets SIGINT when its parent dies (kill -9), and hears it although
+    the parent ignored SIGINT (as the embedded cluster's worker does)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    parent_code = ("import os, signal, subprocess, sys\n"
+                   "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+                   "child = subprocess.Popen([sys.executable, '-m', 'dron_path.campaign.orphans', 'sleep', '600'],\n"
+                   "                         env=dict(os.environ, DRON_PATH_PARENT_PID=str(os.getpid())))\n"
+                   "print(child.pid, flush=True)\n"
+                   "child.wait()\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
+    parent = subprocess.Popen([sys.executable, "-c", parent_code], stdout=subprocess.PIPE, text=True, env=env)
+    child = int(parent.stdout.readline())
+    time.sleep(0.5)  # the child has exec'd sleep
+    assert Path(f"/proc/{child}").exists()
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    deadline = time.monotonic() + 20
+    while Path(f"/proc/{child}").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not Path(f"/proc/{child}").exists(), "the run outlived its worker"

@@ -160,9 +160,10 @@ def run_all(client, campaign, runs, flown_cores, out=sys.stdout):
         print("\ncampaign: stopping the running runs (each keeps its record; run the campaign again to go on)",
               file=out, flush=True)
         event.set()
-        try:
-            wait(list(pending), timeout=60)
-        except (TimeoutError, asyncio.TimeoutError):
-            pass
+        client.cancel(list(pending))  # nothing more starts; what runs hears the event and stops
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and any(_started(campaign.results, futures[f].id, wall_began)
+                                                  for f in pending):
+            time.sleep(0.5)
         raise
     return records

@@ -26,6 +26,9 @@ def main(argv=None):
         sys.exit(f"orphans: prctl(PR_SET_PDEATHSIG) failed: {os.strerror(ctypes.get_errno())}")
     if parent and os.getppid() != parent:  # the parent died before the signal was armed
         sys.exit("orphans: the parent is gone")
+    # an ignored signal stays ignored across exec, and the embedded cluster's worker ignores SIGINT
+    # (dron_path.campaign.engine.IgnoreInterrupt): the program must hear its Ctrl-C and its parent's death
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
     os.execvp(argv[0], argv)
 
 
