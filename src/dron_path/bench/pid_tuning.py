@@ -12,8 +12,9 @@ later terms zero while an earlier one is swept (P with I = D = 0, I with D = 0),
 axes at Table 4.13; 10 repetitions each toward a target 3 m away along x, y or z (z from 0.5 to
 3.5 m: the square has no ceiling, the drone climbs over its 3 m walls' height in the middle of the
 room), or 90 degrees round for yaw.  Each repetition flies the simulated drone (pybullet, no
-cameras: the simulator core, no ROS) under the same WaypointFollower as server_waypoint, its commands
-sent every 0.1 s as the drone controller does, following ground truth plus an estimate's noise
+cameras: the simulator core, no ROS) under the same WaypointFollower as server_waypoint (but each
+axis flown by its own PID: no turn-and-advance), its commands sent every 0.1 s as the drone
+controller does, following ground truth plus an estimate's noise
 (seeded per repetition).
 
 The thesis's two columns, "Tiempo [s]" and "Iteraciones", keep a ratio of about 30 in every row of
@@ -30,6 +31,7 @@ import argparse
 import csv
 import time
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 from math import exp, pi
 from pathlib import Path
 
@@ -174,7 +176,10 @@ def _repetition(job):
     pid_config = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
     sim_config = yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text())
     gains = swept_gains(pid_config["pid"], axis, term, value)
-    return fly_once(load_map(default_map()), sim_config, gains, FlightTolerances.from_dict(pid_config.get("tolerances")),
+    # each axis flown by its own PID, as the thesis's per-axis experiment: no turn-and-advance (§3.6),
+    # which would fly a 3 m move along y by turning and pitching
+    tolerances = replace(FlightTolerances.from_dict(pid_config.get("tolerances")), advance_distance=float("inf"))
+    return fly_once(load_map(default_map()), sim_config, gains, tolerances,
                     VelocityStage.from_dict(pid_config.get("velocity_stage")), MOVES[axis], seed)
 
 
