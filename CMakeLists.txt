@@ -18,7 +18,7 @@ find_library(ZBAR_LIBRARY zbar REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES MissionEvent.msg Navdata.msg)
-add_service_files(FILES CamSelect.srv CheckPose.srv FlightAnim.srv LedAnim.srv RecommendPose.srv RecordEnable.srv SetBattery.srv
+add_service_files(FILES CamSelect.srv CheckPose.srv DropLink.srv FlightAnim.srv LedAnim.srv RecommendPose.srv RecordEnable.srv SetBattery.srv
   SetPose.srv SetSeen.srv
   ToggleFilterProcessing.srv)
 add_action_files(FILES MultiDofFollowJointTrajectory.action)

@@ -22,7 +22,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
-from dron_path.srv import SetBattery
+from dron_path.srv import DropLink, SetBattery
 
 AIRBORNE = (DroneState.HOVERING, DroneState.FLYING)
 FENCE_TOP = 2.7 + 0.3  # the square's flight bounds (3 m walls, 0.3 m clearance) plus the geofence margin
@@ -49,10 +49,12 @@ class FlightGuardTest(unittest.TestCase):
         cls.commander = rospy.Publisher("/flight_guard/cmd_vel", Twist, queue_size=1)
         cls.takeoff_pub = rospy.Publisher("/ardrone/takeoff", Empty, queue_size=1)
         cls.heights = []
-        for name in ("/pybullet_bridge/drop_link", "/pybullet_bridge/hide_codes", "/pybullet_bridge/set_battery",
+        for name in ("/pybullet_bridge/drop_link", "/pybullet_bridge/drop_link_for", "/pybullet_bridge/hide_codes",
+                     "/pybullet_bridge/set_battery",
                      "/flight_guard/reset"):
             rospy.wait_for_service(name, timeout=60)
         cls.drop_link = rospy.ServiceProxy("/pybullet_bridge/drop_link", SetBool)
+        cls.drop_link_for = rospy.ServiceProxy("/pybullet_bridge/drop_link_for", DropLink)
         cls.hide_codes = rospy.ServiceProxy("/pybullet_bridge/hide_codes", SetBool)
         cls.set_battery = rospy.ServiceProxy("/pybullet_bridge/set_battery", SetBattery)
         cls.reset = rospy.ServiceProxy("/flight_guard/reset", Trigger)
@@ -169,18 +171,15 @@ class FlightGuardTest(unittest.TestCase):
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
     def test_a_two_second_drop_recovers_every_time(self):
-        """The fault bench's link drop, five times over: 2 s of simulated time down, then back; the
-        guard recovers to nominal each time and never gives the link up."""
+        """The fault bench's link drop, five times over: 2 s of simulated time down (timed by the
+        simulator itself, ~drop_link_for), then back; the guard recovers to nominal each time and
+        never gives the link up."""
         self.ready()
         since = rospy.get_time()
         for drop in range(5):
-            self.drop_link(True)
+            self.assertTrue(self.drop_link_for(2.0).success)
             self.wait_mode("navdata_silent", 3)
-            began = rospy.get_time()
-            while rospy.get_time() - began < 2.0:
-                rospy.sleep(0.05)
-            self.drop_link(False)
-            self.wait_mode("nominal", 5)
+            self.wait_mode("nominal", 8)
             self.assertIn(self.state, AIRBORNE, f"drop {drop + 1}")
         lost = [mode for t, mode in self.modes if t >= since and mode == "navdata_lost"]
         self.assertEqual(lost, [])

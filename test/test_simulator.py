@@ -297,3 +297,19 @@ def test_a_pillar_stops_the_drone_and_a_table_lifts_its_sonar(office_sim):
     assert sim.navdata_fields(sim.sensors())["altd"] == pytest.approx(750, abs=60)
     fly(sim, 6.0)  # hovering on the sonar: up to 0.75 m over the top again
     assert sim.truth().position[2] == pytest.approx(1.5 + 0.75, abs=0.1)
+
+
+def test_a_timed_link_drop_ends_at_its_simulated_second(square):
+    simulator = Simulator(square, config())
+    try:
+        fly(simulator, 0.5)
+        simulator.drop_link(2.0)
+        assert not simulator.link_up
+        fly(simulator, 1.99)
+        assert not simulator.link_up
+        fly(simulator, 0.02)
+        assert simulator.link_up and simulator.link_back_at is None
+        with pytest.raises(ValueError, match="a link drop lasts a positive time"):
+            simulator.drop_link(0.0)
+    finally:
+        simulator.close()

@@ -131,6 +131,7 @@ class Simulator:
         # /cmd_vel to the firmware at its loop rate, so the firmware's watchdog (command_timeout)
         # fires only when the link is down; a fault bench or a test drops it, hides the codes.
         self.link_up = True
+        self.link_back_at = None  # [s] the simulated second a timed drop ends (drop_link), or None
         self.codes_hidden = False
         self.driver_command = None  # the driver's last /cmd_vel (None: no driver, the firmware alone)
         self._textures = None
@@ -231,8 +232,17 @@ class Simulator:
             self._textures = None
 
     # --- time ------------------------------------------------------------------------------
+    def drop_link(self, seconds):
+        """The link down for ``seconds`` [s] of simulated time, restored by ``step`` at that second
+        (a fault timed by another process would last as long as that process is late)."""
+        if not seconds > 0:
+            raise ValueError(f"a link drop lasts a positive time, got {seconds} s")
+        self.link_up, self.link_back_at = False, self.time + float(seconds)
+
     def step(self):
         """Advance one physics step of ``dt`` seconds."""
+        if self.link_back_at is not None and self.time >= self.link_back_at - 1e-9:
+            self.link_up, self.link_back_at = True, None
         p = pybullet
         position, _ = self._call(p.getBasePositionAndOrientation, self.body)
         velocity, _ = self._call(p.getBaseVelocity, self.body)

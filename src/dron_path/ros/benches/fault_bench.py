@@ -27,13 +27,12 @@ from pathlib import Path
 
 import rospy
 from geometry_msgs.msg import Twist
-from std_srvs.srv import SetBool
 
 from dron_path.mission.events import account, read_events
 from dron_path.mission.log import MissionRecordError, read_record
 from dron_path.ros.benches.mission_bench import ClockSpan
 from dron_path.ros.launching import free_port, port_open, process_name, process_tree, start_launch, stop_launch
-from dron_path.srv import SetBattery
+from dron_path.srv import DropLink, SetBattery
 
 # the node killed in each case ("none": the mission without a fault, the reference)
 MAP = "square"  # the map every case flies
@@ -89,19 +88,16 @@ class Injector:
         self.publishers["/cmd_vel"].publish(self.flood)
 
     def link_drop(self, seconds=2.0):
-        """The link down for ``seconds`` of simulated time: the drone's and the guard's clock.  (Timed
-        on the wall clock, as it was, a flat-out simulation with nothing to render or send raced
-        through 10 s and more of it in those 2 s, and flight_guard rightly gave the link up.)"""
-        drop = rospy.ServiceProxy("/pybullet_bridge/drop_link", SetBool)
+        """The link down for ``seconds`` of simulated time, restored by the simulator itself at that
+        simulated second (~drop_link_for).  Timed here, on the wall clock and then on this process's
+        view of /clock, a flat-out simulation with nothing to render or send raced through 10 s and
+        more while this process was late to wake (1 run in 5 under load), and flight_guard rightly
+        gave the link up."""
+        drop = rospy.ServiceProxy("/pybullet_bridge/drop_link_for", DropLink)
         drop.wait_for_service(timeout=10)
-        drop(True)
-        began = rospy.get_time()
-        try:
-            while rospy.get_time() - began < seconds and not rospy.is_shutdown():
-                time.sleep(0.005)  # polled: rospy.sleep on simulated time would hang on a dead /clock
-        finally:
-            drop(False)
-        self.down_for = rospy.get_time() - began
+        answer = drop(seconds)
+        if not answer.success:
+            raise RuntimeError(f"the bridge refused the link drop: {answer.message}")
 
     def low_battery(self):
         set_battery = rospy.ServiceProxy("/pybullet_bridge/set_battery", SetBattery)

@@ -22,6 +22,7 @@ ardrone_base_link at every navdata, the camera frames on /tf at 10 Hz, every fra
 ~drone_frame_id and ~tf_prefix (searched up the namespace), setcamchannel's channel taken modulo 2).
 Fault injection (tests, fault_bench), what a real drone does to its user: ~drop_link (std_srvs/SetBool:
 no navdata, IMU, sonar or images out and no command in; the firmware's watchdog hovers the drone),
+~drop_link_for (dron_path/DropLink: the same for a while of simulated time, restored by the simulator),
 ~hide_codes (SetBool: the bottom camera sees a bare floor; planar renderer), ~set_battery
 (dron_path/SetBattery).
 """
@@ -60,6 +61,8 @@ from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, 
 from dron_path.srv import (
     CamSelect,
     CamSelectResponse,
+    DropLink,
+    DropLinkResponse,
     FlightAnim,
     FlightAnimResponse,
     LedAnim,
@@ -177,6 +180,7 @@ class PyBulletBridge:
         rospy.Service("ardrone/setflightanimation", FlightAnim, self.on_flight_animation)
         rospy.Service("ardrone/setrecord", RecordEnable, self.on_record)
         rospy.Service("~drop_link", SetBool, self.on_drop_link)
+        rospy.Service("~drop_link_for", DropLink, self.on_drop_link_for)
         rospy.Service("~hide_codes", SetBool, self.on_hide_codes)
         rospy.Service("~set_battery", SetBattery, self.on_set_battery)
         rospy.loginfo("pybullet_bridge: map %s, %d QR codes, start %s, real_time_factor %g, %s clock, %s interface",
@@ -249,9 +253,18 @@ class PyBulletBridge:
                       "started" if request.enable else "stopped")
         return RecordEnableResponse(result=True)
 
+    def on_drop_link_for(self, request):
+        try:
+            with self.lock:
+                self.sim.drop_link(request.seconds)
+        except ValueError as error:
+            return DropLinkResponse(success=False, message=str(error))
+        rospy.logwarn("pybullet_bridge: link dropped for %.1f s of simulated time (fault injection)", request.seconds)
+        return DropLinkResponse(success=True, message=f"link down until {self.sim.link_back_at:.2f} s")
+
     def on_drop_link(self, request):
         with self.lock:
-            self.sim.link_up = not request.data
+            self.sim.link_up, self.sim.link_back_at = not request.data, None
         rospy.logwarn("pybullet_bridge: link %s (fault injection)", "dropped" if request.data else "back")
         return SetBoolResponse(success=True, message="link down" if request.data else "link up")
 
