@@ -163,11 +163,16 @@ class MissionWatch:
     def _watch_clock(self):
         last, since = rospy.get_time(), time.monotonic()
         while not rospy.is_shutdown():
+            asleep = time.monotonic()
             time.sleep(0.25)
-            now = rospy.get_time()
-            if now != last:
-                last, since = now, time.monotonic()
-            elif time.monotonic() - since > self.clock_timeout:
+            now, awake = rospy.get_time(), time.monotonic()
+            if awake - asleep > 1.0:
+                # this process did not run (a long call holding the interpreter's lock, a loaded
+                # machine): the clock's own thread did not either, so its silence says nothing yet
+                last, since = now, awake
+            elif now != last:
+                last, since = now, awake
+            elif awake - since > self.clock_timeout:
                 self.on_clock_stopped(f"simulated time stood still at {now:.1f} s for {self.clock_timeout:g} s of "
                                       "wall time (the simulator is gone)")
                 return
