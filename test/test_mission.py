@@ -70,7 +70,8 @@ def roslaunch(*args, timeout, python_path=None):
             os.killpg(launch.pid, signal.SIGKILL)
             launch.communicate()
     done = subprocess.CompletedProcess(launch.args, launch.returncode, stdout, stderr)
-    assert "optimizer: done" in done.stdout, done.stdout[-3000:] + done.stderr[-2000:]
+    failed = "\n".join(line for line in done.stdout.splitlines() if "FAIL" in line or "ERROR" in line)
+    assert "optimizer: done" in done.stdout, failed + "\n...\n" + done.stdout[-3000:] + done.stderr[-2000:]
     return done, env
 
 

@@ -188,8 +188,18 @@ class Injector:
                 self.publishers[topic].publish(message)
 
 
+def _cycles_recorded(folder):
+    """How many cycles the mission's record in ``folder`` holds (0 without one yet)."""
+    try:
+        with open(folder / "cycles.csv") as stream:
+            return max(0, sum(1 for _ in stream) - 1)
+    except OSError:
+        return 0
+
+
 def fly(extra_args, results, kill=None, at=30.0, timeout=600.0, record=False):
-    """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at``
+    """One mission.launch; ``kill`` (a node name) gets SIGKILL once simulated time passes ``at`` (the
+    optimizer once its record also holds a cycle: its death is survived by resuming that record)
     (or, for a case of INJECTED, the Injector injects it then).
     Returns (wall seconds, simulated time of the kill or None, how many times the
     killed node came back: new processes of its name).  Runs in a child
@@ -215,6 +225,8 @@ def _fly(extra_args, results, kill, at, timeout, record):
                 clock = ClockSpan()
                 injector = Injector() if kill in INJECTED else None
             due = killed_at is None and clock is not None and clock.last is not None and clock.last >= at
+            if due and kill == "optimizer":  # its death is survived by resuming its record: one it has
+                due = _cycles_recorded(Path(results)) > 0
             if due and injector is not None:
                 killed_at = clock.last
                 injector.run(kill)
