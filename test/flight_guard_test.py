@@ -159,11 +159,12 @@ class FlightGuardTest(unittest.TestCase):
 
     def test_a_dropped_link_stops_commanding_then_lands(self):
         self.ready()
-        self.drop_link(True)
+        # a short drop timed by the simulator: timed here, a loaded machine stretched it until the
+        # estimate had drifted past what the codes' jump gate takes, and the position was lost
+        self.assertTrue(self.drop_link_for(1.0).success)
         self.wait_mode("navdata_silent", 3)
-        self.drop_link(False)
-        self.wait_mode("recovering", 3)
-        self.wait_mode("nominal", 3)
+        self.wait_mode("recovering", 5)
+        self.wait_mode("nominal", 5)
         self.drop_link(True)
         self.wait_mode("navdata_lost", 10)  # navdata_end_after (4 s here)
         self.assertTrue(self.status.values and self.mode_of(self.status) == "navdata_lost")
