@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dron_path.ros.launching import port_open, process_tree
+from dron_path.ros.launching import port_open, process_tree, stop_process_group
 
 pytestmark = pytest.mark.system
 
@@ -28,16 +28,6 @@ CAMPAIGN = {"seed": 5, "groups": [
 
 def _start(command, log):
     return subprocess.Popen(command, stdout=open(log, "w"), stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def _stop(process):
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGTERM)
-        try:
-            process.wait(20)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
 
 
 def _record(results, run_id):
@@ -122,4 +112,4 @@ def test_a_cluster_runs_every_run_once_and_a_killed_workers_mission_finishes_els
         assert {row["id"]: len(_record(results, row["id"])["attempts"]) for row in rows} == attempts
     finally:
         for process in reversed(processes):
-            _stop(process)
+            stop_process_group(process, grace=20.0)

@@ -32,6 +32,7 @@ import csv
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
+from functools import lru_cache
 from math import exp, pi
 from pathlib import Path
 
@@ -170,17 +171,24 @@ def fly_once(coverage_map, sim_config, gains, tolerances, stage, move, seed, rat
         sim.close()
 
 
+@lru_cache(maxsize=1)
+def _setting():
+    """(pid config, simulator config, map, tolerances, velocity stage), read once per worker process.
+    Each axis is flown by its own PID, as the thesis's per-axis experiment: no turn-and-advance
+    (§3.6), which would fly a 3 m move along y by turning and pitching."""
+    pid_config = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
+    sim_config = yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text())
+    tolerances = replace(FlightTolerances.from_dict(pid_config.get("tolerances")), advance_distance=float("inf"))
+    return pid_config, sim_config, load_map(default_map()), tolerances, \
+        VelocityStage.from_dict(pid_config.get("velocity_stage"))
+
+
 def _repetition(job):
     """Worker: one repetition of one constant of one table, (seconds or None, iterations)."""
     axis, term, value, seed = job
-    pid_config = yaml.safe_load((CONFIG_DIR / "pid.yaml").read_text())
-    sim_config = yaml.safe_load((CONFIG_DIR / "simulator.yaml").read_text())
+    pid_config, sim_config, coverage_map, tolerances, stage = _setting()
     gains = swept_gains(pid_config["pid"], axis, term, value)
-    # each axis flown by its own PID, as the thesis's per-axis experiment: no turn-and-advance (§3.6),
-    # which would fly a 3 m move along y by turning and pitching
-    tolerances = replace(FlightTolerances.from_dict(pid_config.get("tolerances")), advance_distance=float("inf"))
-    return fly_once(load_map(default_map()), sim_config, gains, tolerances,
-                    VelocityStage.from_dict(pid_config.get("velocity_stage")), MOVES[axis], seed)
+    return fly_once(coverage_map, sim_config, gains, tolerances, stage, MOVES[axis], seed)
 
 
 def sweep(table, repetitions=10, jobs=1):

@@ -150,8 +150,9 @@ def run_all(client, campaign, runs, flown_cores, out=sys.stdout):
                 records[run.id] = record
                 done += record.get("state") == store.DONE
                 failed += record.get("state") != store.DONE
-            running = sum(_started(campaign.results, futures[future].id, wall_began) for future in pending)
             if terminal or time.monotonic() - last >= PROGRESS_PERIOD or not pending:
+                # read from the runs' records only for a line printed (a record per pending run)
+                running = sum(_started(campaign.results, futures[future].id, wall_began) for future in pending)
                 line = _line(done, running, failed, len(runs), began, done + failed)
                 print(f"\r{line}   " if terminal else line, end="" if terminal and pending else "\n", file=out,
                       flush=True)

@@ -108,8 +108,9 @@ def main(argv=None):
                 cluster.close()
     text = table.write(results, campaign.runs)
     print(text)
-    failed = [(run.id, (store.read(results, run.id) or {}).get("reason") or "never ran")
-              for run in campaign.runs if (store.read(results, run.id) or {}).get("state") != store.DONE]
+    records = {run.id: store.read(results, run.id) or {} for run in campaign.runs}
+    failed = [(run_id, record.get("reason") or "never ran") for run_id, record in records.items()
+              if record.get("state") != store.DONE]
     for run_id, reason in failed:
         print(f"campaign: {run_id}: {reason}", file=sys.stderr)
     print(f"campaign: {len(campaign.runs) - len(failed)} of {len(campaign.runs)} runs done; replicates.csv, table.md "

@@ -11,7 +11,6 @@ import csv
 import json
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -23,7 +22,7 @@ from dron_path.campaign.offline import effective_config
 from dron_path.campaign.orphans import PARENT
 from dron_path.campaign.provenance import provenance
 from dron_path.mission.log import MissionRecordError, conclude, read_record
-from dron_path.ros.launching import claimed_port, master_env, process_tree
+from dron_path.ros.launching import claimed_port, master_env, stop_process_group
 
 STOP_GRACE = 30.0  # [s] a stopped run's launch has to end after its Ctrl-C, then SIGKILL
 POLL = 1.0         # [s] how often a running run looks at its process and the campaign's stop
@@ -34,38 +33,19 @@ def _guarded(command):
     return [sys.executable, "-m", "dron_path.campaign.orphans", *command]
 
 
-def _stop(process):
-    """Ctrl-C ``process``'s group, SIGKILL it after STOP_GRACE, then whatever it left."""
-    started = process_tree(process.pid)[1:]
-    if process.poll() is None:
-        try:
-            os.killpg(process.pid, signal.SIGINT)
-            process.wait(STOP_GRACE)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        except ProcessLookupError:
-            pass
-    for pid in started:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-
-
 def _wait(process, timeout, stopping):
     """Wait for ``process``: 'ended', 'timed out' after ``timeout`` [s], or 'stopped' when
     ``stopping()`` says so; the process is stopped in the two latter cases."""
     deadline = time.monotonic() + timeout
     while process.poll() is None:
         if stopping():
-            _stop(process)
+            stop_process_group(process, STOP_GRACE)
             return "stopped"
         if time.monotonic() > deadline:
-            _stop(process)
+            stop_process_group(process, STOP_GRACE)
             return "timed out"
         time.sleep(POLL)
-    _stop(process)  # anything it left behind
+    stop_process_group(process, STOP_GRACE)  # anything it left behind
     return "ended"
 
 

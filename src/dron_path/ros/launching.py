@@ -155,22 +155,30 @@ def start_launch(port, arguments, log):
     return launch, subprocess.Popen(["tee", str(log)], stdin=launch.stdout, stdout=subprocess.DEVNULL)
 
 
-def stop_launch(launch, copier):
-    """Ctrl-C the launch if it still runs (SIGKILL to its process group after 30 s), then SIGKILL
-    whatever it started that outlived it (a master left behind by a launch that died starting),
-    then its copier."""
-    started = process_tree(launch.pid)[1:]
-    if launch.poll() is None:
-        os.killpg(launch.pid, signal.SIGINT)
+def stop_process_group(process, grace=30.0):
+    """Ctrl-C ``process``'s process group if it still runs (SIGKILL to the group after ``grace``
+    [s]), then SIGKILL whatever it started that outlived it (a master left behind by a launch that
+    died starting).  ``process`` must have been started with ``start_new_session``."""
+    started = process_tree(process.pid)[1:]
+    if process.poll() is None:
         try:
-            launch.wait(30)
+            os.killpg(process.pid, signal.SIGINT)
+            process.wait(grace)
         except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+        except ProcessLookupError:
+            pass
     for pid in started:
         try:
             os.kill(pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+
+
+def stop_launch(launch, copier):
+    """``stop_process_group`` the launch, then its copier."""
+    stop_process_group(launch)
     copier.wait(10)
 
 
