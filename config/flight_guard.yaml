@@ -5,6 +5,10 @@ command_timeout: 1.0       # [s] the commander (server_waypoint, 10 Hz while fly
 navdata_timeout: 0.5       # [s] no navdata (200 Hz; 15 Hz in navdata_demo) this long: the link is down, send nothing
 recovery_hover: 1.0        # [s] navdata back: hover this long before the commander's commands pass again
 navdata_end_after: 10.0    # [s] navdata silent this long: request landing and end the mission
+odometry_timeout: 0.5      # [s] airborne, the dead-reckoning (the filter's velocities: simulador_odometry, 200 Hz)
+                           # silent this long: hover, then recovery_hover once it is back.  Without it the filter
+                           # keeps its last velocity and acceleration, and the commander chased that guess at 2 m/s
+odometry_end_after: 10.0   # [s] the dead-reckoning silent this long while airborne: land and end the mission
 min_battery: 15.0          # [%] navdata batteryPercent below this: land and end the mission (also before take-off)
 foreign_commands: land     # another node publishing /cmd_vel: land (and end the mission), or yield (stop
                            # commanding and end the mission: a manual take-over with a joystick or keyboard)

@@ -36,6 +36,8 @@
   </include>
   <include file="$(find dron_path)/launch/server_waypoint.launch">
     <arg name="map" value="$(arg map)" />
+    <!-- beside a real driver, ours is the filter's (localization.launch) -->
+    <arg unless="$(arg sim)" name="dead_reckoning" value="/simulador_odometry/odometry" />
   </include>
   <include file="$(find dron_path)/launch/points_acomulador.launch">
     <arg name="map" value="$(arg map)" />

@@ -6,6 +6,7 @@
   <arg name="ardrone" default="" doc="the drone's command limits and drag of your own (config/ardrone.yaml's layout), as the bridge was given" />
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate to follow (nav_msgs/Odometry)" />
   <arg name="frame_id" default="" doc="the frame goals are flown in" />
+  <arg name="dead_reckoning" default="/ardrone/odometry" doc="the filter's velocity source, which flight_guard watches" />
   <arg name="guard" default="true" doc="fly through flight_guard (the failsafes own /cmd_vel); false: /cmd_vel directly" />
 
   <node pkg="dron_path" type="server_waypoint" name="server_waypoint" output="screen" respawn="true" respawn_delay="1">
@@ -21,5 +22,6 @@
     <arg name="ardrone" value="$(arg ardrone)" />
     <arg name="odometry" value="$(arg odometry)" />
     <arg name="frame_id" value="$(arg frame_id)" />
+    <arg name="dead_reckoning" value="$(arg dead_reckoning)" />
   </include>
 </launch>

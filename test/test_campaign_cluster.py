@@ -20,8 +20,8 @@ pytestmark = pytest.mark.system
 ROOT = Path(__file__).resolve().parents[1]
 DASK = str(Path(sys.executable).parent / "dask")
 CAMPAIGN = {"seed": 5, "groups": [
-    {"name": "offline", "kind": "offline", "maps": ["square"], "methods": ["Powell", "greedy", "setcover"],
-     "replicates": 2, "config": {"optimizer": {"target": 0.3}}},
+    {"name": "offline", "kind": "offline", "maps": ["square"], "methods": ["Powell", "COBYLA", "greedy"],
+     "replicates": 2, "config": {"optimizer": {"target": 0.3}}},  # no offline setcover: its LP costs 15 s
     {"name": "flown", "kind": "flown", "maps": ["square"], "methods": ["setcover"], "replicates": 2,
      "arguments": {"target": 0.1}, "timeout": 600}]}
 
@@ -103,7 +103,7 @@ def test_a_cluster_runs_every_run_once_and_a_killed_workers_mission_finishes_els
         assert first[0] != first[1], "two missions on one host shared a port"
         assert float(killed["figures"]["coverage"]) >= 0.1
         table = (results / "table.md").read_text()
-        assert "| setcover | 2 of 2 |" in table and "| Powell | 2 of 2 |" in table
+        assert "| setcover | 2 of 2 |" in table and "| COBYLA | 2 of 2 |" in table
 
         attempts = {row["id"]: len(_record(results, row["id"])["attempts"]) for row in rows}
         again = subprocess.run(command, capture_output=True, text=True, timeout=120)

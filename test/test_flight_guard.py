@@ -21,6 +21,7 @@ class Flight:
         self.now, self.position, self.yaw, self.std = 0.0, np.array(position, float), yaw, std
         self.state, self.battery = FLYING, 80.0
         self.navdata = self.commands = self.landmarks = True
+        self.dead_reckoning = None  # None: no dead-reckoning in this setup; True/False: publishing or not
 
     def run(self, seconds):
         decision = None
@@ -32,6 +33,8 @@ class Flight:
                 self.guard.command(self.now)
             if self.landmarks:
                 self.guard.landmark(self.now)
+            if self.dead_reckoning:
+                self.guard.dead_reckoning(self.now)
             self.guard.estimate(self.now, self.position, self.yaw, np.zeros(3), self.std)
             decision = self.guard.decide(self.now)
         return decision
@@ -71,6 +74,48 @@ def test_navdata_silent_stops_commanding_then_hovers_when_it_is_back():
     decision = flight.run(0.5)
     assert decision.mode == Mode.RECOVERING and decision.action == Action.HOVER
     assert flight.run(1.0).mode == Mode.NOMINAL
+
+
+def test_a_silent_dead_reckoning_hovers_before_the_geofence_then_recovers():
+    """simulador_odometry killed: the filter's velocity is a guess, and the commander (or the
+    geofence, on an estimate drifting out of the bounds) would chase it: hover until it is back."""
+    flight = Flight()
+    flight.dead_reckoning = True
+    flight.run(1.0)
+    flight.dead_reckoning = False
+    assert flight.run(0.4).mode == Mode.NOMINAL  # within odometry_timeout (0.5 s)
+    flight.position = np.array([-1.0, 2.0, 1.5])  # the estimate drifts out of the bounds meanwhile
+    decision = flight.run(1.0)
+    assert decision.mode == Mode.ODOMETRY_SILENT and decision.action == Action.HOVER
+    assert "dead-reckoning silent for" in decision.reason
+    flight.dead_reckoning, flight.position = True, np.array([2.5, 2.0, 1.5])  # a fix set it right
+    decision = flight.run(0.5)
+    assert decision.mode == Mode.ODOMETRY_RECOVERING and decision.action == Action.HOVER
+    assert flight.run(1.0).mode == Mode.NOMINAL
+
+
+def test_a_dead_reckoning_silent_too_long_lands_and_never_one_is_not_judged():
+    flight = Flight()
+    flight.run(20.0)
+    assert flight.run(1.0).mode == Mode.NOMINAL  # never heard: a setup without it
+    flight.dead_reckoning = True
+    flight.run(1.0)
+    flight.dead_reckoning = False
+    assert flight.run(9.0).mode == Mode.ODOMETRY_SILENT
+    decision = flight.run(2.0)
+    assert decision.mode == Mode.ODOMETRY_LOST and decision.action == Action.LAND and decision.mode.final
+
+
+def test_a_dead_reckoning_silent_on_the_floor_counts_from_take_off():
+    flight = Flight()
+    flight.state = int(DroneState.LANDED)
+    flight.dead_reckoning = True
+    flight.run(1.0)
+    flight.dead_reckoning = False
+    assert flight.run(30.0).mode == Mode.NOMINAL  # landed: nothing to hover
+    flight.state = FLYING
+    decision = flight.run(1.0)
+    assert decision.mode == Mode.ODOMETRY_SILENT and decision.reason.startswith("dead-reckoning silent for 1.0 s")
 
 
 def test_navdata_silent_too_long_lands_and_ends_the_mission_until_reset():

@@ -11,15 +11,18 @@ driver and, by priority (the first that holds wins):
 2. battery below ``min_battery`` [%]: land and end the mission (also before take-off).
 3. a second node publishing /cmd_vel: land and end the mission (``foreign_commands: land``), or
    stop commanding and end the mission, leaving the drone to it (``yield``: a manual take-over).
-4. position lost (airborne, no landmark for ``landmark_timeout`` and the position's standard
+4. the dead-reckoning (the filter's velocities) silent for ``odometry_timeout`` while airborne:
+   hover, since the estimate's velocity is then a guess the commander would chase; when it comes
+   back, hover for ``recovery_hover``; silent for ``odometry_end_after``: land and end the mission.
+5. position lost (airborne, no landmark for ``landmark_timeout`` and the position's standard
    deviation above ``max_position_std``): hold position and climb or descend to
    ``reacquire_altitude``, where the bottom camera reads the floor codes (lower it sees no whole
    code, higher it resolves none); it is back when the filter's std is below the bound again (a
    fix arriving is not enough: a drifted filter refuses true fixes); not back within
    ``lost_land_after``: land, end.
-5. geofence (airborne, the estimate beyond the flight bounds by more than ``geofence_margin``):
+6. geofence (airborne, the estimate beyond the flight bounds by more than ``geofence_margin``):
    the commander's commands are dropped and the guard flies back inside the bounds.
-6. the commander silent for ``command_timeout`` while airborne: hover.
+7. the commander silent for ``command_timeout`` while airborne: hover.
 
 Every input is stamped with the caller's clock [s]; ``decide(now)`` returns what to do now; a final
 mode holds until ``reset`` with the drone landed (PX4's re-arming).  No ROS here: nodes/flight_guard
@@ -49,6 +52,9 @@ class Mode(Enum):
     POSITION_LOST = "position_lost"          # hold, descend to reacquire the codes
     NAVDATA_SILENT = "navdata_silent"        # send nothing
     RECOVERING = "recovering"                # navdata back: hover a moment
+    ODOMETRY_SILENT = "odometry_silent"      # hover
+    ODOMETRY_RECOVERING = "odometry_recovering"  # the dead-reckoning back: hover a moment
+    ODOMETRY_LOST = "odometry_lost"
     POSITION_LOST_LANDING = "position_lost_landing"
     NAVDATA_LOST = "navdata_lost"
     BATTERY_LOW = "battery_low"
@@ -59,7 +65,7 @@ class Mode(Enum):
         return self in FINAL
 
 
-FINAL = (Mode.POSITION_LOST_LANDING, Mode.NAVDATA_LOST, Mode.BATTERY_LOW, Mode.FOREIGN_COMMANDS)
+FINAL = (Mode.POSITION_LOST_LANDING, Mode.NAVDATA_LOST, Mode.ODOMETRY_LOST, Mode.BATTERY_LOW, Mode.FOREIGN_COMMANDS)
 
 
 class Action(Enum):
@@ -78,6 +84,37 @@ class Decision:
     command: tuple = (0.0, 0.0, 0.0, 0.0)  # (linear.x, linear.y, linear.z, angular.z) with Action.COMMAND
 
 
+class Silence:
+    """A stream that must keep arriving: when it was last heard, since when it is silent, since when
+    it is back.  Nothing is judged before its first message (a setup without it)."""
+
+    def __init__(self):
+        self.heard_at = self.silent_since = self.back_since = None
+
+    def heard(self, now):
+        self.heard_at = now
+
+    def reset(self):
+        self.silent_since = self.back_since = None
+
+    def check(self, now, timeout, recovery):
+        """("silent", seconds) while silent over ``timeout``; ("back", seconds) for ``recovery`` [s]
+        after it came back; (None, 0.0) otherwise."""
+        if self.heard_at is None:
+            return None, 0.0
+        if now - self.heard_at > timeout:
+            if self.silent_since is None:
+                self.silent_since = self.heard_at
+            return "silent", now - self.silent_since
+        if self.silent_since is not None:
+            self.silent_since, self.back_since = None, now
+        if self.back_since is not None:
+            if now - self.back_since < recovery:
+                return "back", now - self.back_since
+            self.back_since = None
+        return None, 0.0
+
+
 @dataclass(frozen=True)
 class GuardConfig:
     """config/flight_guard.yaml's thresholds; every time in seconds of the caller's clock."""
@@ -86,6 +123,8 @@ class GuardConfig:
     navdata_timeout: float = DEFAULTS["navdata_timeout"]
     recovery_hover: float = DEFAULTS["recovery_hover"]
     navdata_end_after: float = DEFAULTS["navdata_end_after"]
+    odometry_timeout: float = DEFAULTS["odometry_timeout"]
+    odometry_end_after: float = DEFAULTS["odometry_end_after"]
     min_battery: float = DEFAULTS["min_battery"]
     foreign_commands: str = DEFAULTS["foreign_commands"]
     landmark_timeout: float = DEFAULTS["landmark_timeout"]
@@ -124,8 +163,9 @@ class FlightGuard:
         self.bounds = np.asarray(bounds, dtype=float)[:3]
         self.vz_max = float(vz_max)
         self.mode, self.reason = Mode.NOMINAL, ""
-        self._command_at = self._navdata_at = self._landmark_at = None
-        self._lost_since = self._silent_since = self._recovering_since = None
+        self._command_at = self._landmark_at = None
+        self._navdata, self._odometry = Silence(), Silence()
+        self._lost_since = None
         self._airborne_at = None  # when the drone last became commandable (silences count from there)
         self._returning = False   # the geofence flies the drone back until it is inside the bounds
         self._state = self._battery = None
@@ -139,7 +179,12 @@ class FlightGuard:
 
     def navdata(self, now, state, battery):
         """One navdata: its ``state`` (DroneState value) and ``battery`` [%]."""
-        self._navdata_at, self._state, self._battery = now, state, battery
+        self._navdata.heard(now)
+        self._state, self._battery = state, battery
+
+    def dead_reckoning(self, now):
+        """The filter's velocity source (simulador_odometry) published."""
+        self._odometry.heard(now)
 
     def landmark(self, now):
         """A position fix from the floor codes."""
@@ -164,7 +209,9 @@ class FlightGuard:
             return False, f"the drone is not landed (state {state}): land first"
         was = self.mode
         self.mode, self.reason, self._foreign = Mode.NOMINAL, "", None
-        self._lost_since = self._silent_since = self._recovering_since = None
+        self._lost_since = None
+        self._navdata.reset()
+        self._odometry.reset()
         self._returning = False
         return True, f"re-armed (was {was.value})"
 
@@ -183,7 +230,7 @@ class FlightGuard:
         elif self._airborne_at is None:
             self._airborne_at = now
         decision = (self._navdata_decision(now) or self._battery_decision() or self._foreign_decision()
-                    or self._position_decision(now) or self._geofence_decision() or self._command_decision(now)
+                    or self._odometry_decision(now) or self._position_decision(now) or self._geofence_decision() or self._command_decision(now)
                     or Decision(Mode.NOMINAL, Action.FORWARD))
         self.mode, self.reason = decision.mode, decision.reason
         return decision
@@ -197,23 +244,32 @@ class FlightGuard:
         return self._state in COMMANDED
 
     def _navdata_decision(self, now):
-        if self._navdata_at is None:
-            return None  # nothing is flying yet
         config = self.config
-        if now - self._navdata_at > config.navdata_timeout:
-            if self._silent_since is None:
-                self._silent_since = self._navdata_at
-            silent = now - self._silent_since
-            if silent > config.navdata_end_after:
-                return Decision(Mode.NAVDATA_LOST, Action.LAND,
-                                f"navdata silent for {silent:.1f} s (over navdata_end_after {config.navdata_end_after:g} s)")
-            return Decision(Mode.NAVDATA_SILENT, Action.SILENT, f"navdata silent for {silent:.1f} s: not commanding")
-        if self._silent_since is not None:
-            self._silent_since, self._recovering_since = None, now
-        if self._recovering_since is not None:
-            if now - self._recovering_since < config.recovery_hover:
-                return Decision(Mode.RECOVERING, Action.HOVER, "navdata back: hovering")
-            self._recovering_since = None
+        state, seconds = self._navdata.check(now, config.navdata_timeout, config.recovery_hover)
+        if state == "silent" and seconds > config.navdata_end_after:
+            return Decision(Mode.NAVDATA_LOST, Action.LAND,
+                            f"navdata silent for {seconds:.1f} s (over navdata_end_after {config.navdata_end_after:g} s)")
+        if state == "silent":
+            return Decision(Mode.NAVDATA_SILENT, Action.SILENT, f"navdata silent for {seconds:.1f} s: not commanding")
+        if state == "back":
+            return Decision(Mode.RECOVERING, Action.HOVER, "navdata back: hovering")
+        return None
+
+    def _odometry_decision(self, now):
+        config = self.config
+        if not self._airborne():
+            self._odometry.reset()
+            return None
+        state, seconds = self._odometry.check(now, config.odometry_timeout, config.recovery_hover)
+        seconds = min(seconds, now - self._airborne_at)  # a silence on the floor counts from take-off
+        if state == "silent" and seconds > config.odometry_end_after:
+            return Decision(Mode.ODOMETRY_LOST, Action.LAND, f"dead-reckoning silent for {seconds:.1f} s "
+                            f"(over odometry_end_after {config.odometry_end_after:g} s): landing")
+        if state == "silent":
+            return Decision(Mode.ODOMETRY_SILENT, Action.HOVER,
+                            f"dead-reckoning silent for {seconds:.1f} s: hovering (the estimate's velocity is a guess)")
+        if state == "back":
+            return Decision(Mode.ODOMETRY_RECOVERING, Action.HOVER, "dead-reckoning back: hovering")
         return None
 
     def _battery_decision(self):
