@@ -13,6 +13,9 @@ jump_gate:                   # not in the thesis: a fix further from the estimat
   drift_speed: 0.05          # [m/s] how fast the estimate may drift without fixes (navdata's velocities: 0.02 m/s noise)
   agree: 0.3                 # [m] how close a second code's error of the estimate (fix - estimate) must come
                              # to a held one's to vouch for it (the error, not the position: the drone flies on)
-  filter_sigmas: 3.0         # a fix may also lie this many of the estimate's own horizontal position std away (0: off):
-                             # a filter that ran blind (the dead-reckoning killed, navdata lost) says so in its
-                             # covariance, and the first true code then sets it right (docs/missions.md, "Faults")
+  filter_sigmas: 0.0         # a fix may also lie this many of the estimate's own horizontal position std away (0: off).
+                             # Measured with 3 (docs/missions.md, "Faults"): a lying code got in 1 run of 5 (2.4 m)
+  blind_speed: 2.0           # [m/s] the dead-reckoning silent (simulador_odometry killed, navdata lost): the fixes may
+                             # lie this much further per second of it, until one is taken (the filter runs on its
+                             # last velocity and acceleration meanwhile: metres in seconds)
+  blind_after: 0.5           # [s] ... a silence longer than this (it publishes every 5 ms)

@@ -44,6 +44,7 @@
   <node pkg="dron_path" type="qr_marker" name="qr_marker" output="screen" respawn="true" respawn_delay="1">
     <param if="$(eval map != '')" name="map" value="$(arg map)" />
     <param if="$(arg real_driver)" name="odom_frame" value="$(arg start_frame)" />
+    <remap if="$(arg real_driver)" from="ardrone/odometry" to="/simulador_odometry/odometry" />  <!-- the filter's, watched for outages -->
   </node>
   <!-- a restarted EKF starts at odom's origin: the optimizer places it at the last estimate (set_pose) -->
   <node pkg="dron_path" type="ekf_localization" name="ekf_localization" output="screen" clear_params="true" respawn="true" respawn_delay="1">

@@ -124,3 +124,27 @@ def test_a_filter_that_knows_it_drifted_takes_the_one_code_it_sees():
     assert gate.check(20.1, corner, np.array([0.0, 0.0, 1.0]), drifted, spread=2.0)[0]
     with pytest.raises(ValueError, match="filter_sigmas -1"):
         JumpGate(base=0.5, drift_speed=0.05, agree=0.3, filter_sigmas=-1)
+
+
+def test_a_dead_reckoning_outage_lets_the_first_code_after_it_set_the_estimate_right():
+    """simulador_odometry killed for 5 s: the filter ran 3 m off on its last velocity.  The first
+    code after the outage (and during it) is taken alone; the allowance ends with that fix, and the
+    dead-reckoning's normal 5 ms gaps widen nothing."""
+    from dron_path.localization.landmarks import JumpGate
+
+    gate = JumpGate(base=0.5, drift_speed=0.05, agree=0.3, blind_speed=2.0, blind_after=0.5)
+    code, truth, drifted = (1.0, 1.0, 0.0), np.array([1.0, 1.0, 1.0]), np.array([4.0, 1.0, 1.0])
+    for step in range(201):  # a second of dead-reckoning every 5 ms, up to 10 s: no outage
+        gate.dead_reckoning(9.0 + step * 0.005)
+    assert gate.check(10.0, code, truth, truth)[0]
+    assert gate.allowed(10.0) == pytest.approx(0.5)
+    assert not gate.check(10.4, code, truth, drifted)[0]  # silent 0.4 s, within blind_after: a lie still
+    assert gate.check(12.0, code, truth, drifted)[0]  # silent 2 s so far: 0.5 + 0.1 + 4 m allowed
+    assert gate.allowed(12.0) == pytest.approx(0.5 + 4.0)  # taken at 12: only the silence goes on
+    gate.dead_reckoning(15.0)  # back after 5 s
+    assert gate.allowed(15.0) == pytest.approx(0.5 + 0.05 * 3.0 + 10.0)
+    assert gate.check(15.1, code, truth, drifted)[0]
+    assert gate.allowed(15.1) == pytest.approx(0.5)
+    assert not gate.check(15.2, code, truth, drifted)[0]  # the outage's allowance went with that fix
+    with pytest.raises(ValueError, match="blind_after 0"):
+        JumpGate(base=0.5, drift_speed=0.05, agree=0.3, blind_after=0.0)

@@ -230,7 +230,8 @@ class FlightGuard:
         elif self._airborne_at is None:
             self._airborne_at = now
         decision = (self._navdata_decision(now) or self._battery_decision() or self._foreign_decision()
-                    or self._odometry_decision(now) or self._position_decision(now) or self._geofence_decision() or self._command_decision(now)
+                    or self._odometry_decision(now) or self._position_decision(now) or self._geofence_decision()
+                    or self._command_decision(now)
                     or Decision(Mode.NOMINAL, Action.FORWARD))
         self.mode, self.reason = decision.mode, decision.reason
         return decision

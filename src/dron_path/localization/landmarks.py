@@ -77,25 +77,49 @@ class JumpGate:
     dead-reckoning restarting) says so in its covariance, and the first code it sees then sets it
     right even when no second code is in view (a corner code, seen alone from 1 m up).
 
+    The dead-reckoning's outages count too (``blind``): without its velocities the filter goes on
+    with its last velocity and acceleration, metres off in a few seconds, and its covariance says
+    too little of it.  Each outage adds ``blind_speed`` times its length to the allowance until the
+    next fix taken (and the silence so far, while it lasts), so the first code after it sets the
+    estimate right, alone.  A lie that comes during or right after an outage gets in the same way.
+
     ``base`` [m]: the jump always allowed (the fixes' and the estimate's own errors); ``drift_speed``
     [m/s]: how fast the estimate may drift without fixes; ``agree`` [m]: how close a second code's
     error of the estimate must come to a held one's (plus the drift between them) to vouch for it;
-    ``filter_sigmas``: how many of the estimate's own standard deviations a fix may lie away too.
+    ``filter_sigmas``: how many of the estimate's own standard deviations a fix may lie away too;
+    ``blind_speed`` [m/s]: how fast the estimate may run off while the dead-reckoning is silent for
+    longer than ``blind_after`` [s] (its messages come every 5 ms).
     """
 
-    def __init__(self, base, drift_speed, agree, filter_sigmas=0.0):
-        if not (base > 0 and drift_speed >= 0 and agree > 0 and filter_sigmas >= 0):
-            raise ValueError(f"jump gate: base {base} and agree {agree} must be positive, drift_speed {drift_speed} "
-                             f"and filter_sigmas {filter_sigmas} not negative")
+    def __init__(self, base, drift_speed, agree, filter_sigmas=0.0, blind_speed=0.0, blind_after=0.5):
+        if not (base > 0 and drift_speed >= 0 and agree > 0 and filter_sigmas >= 0 and blind_speed >= 0
+                and blind_after > 0):
+            raise ValueError(f"jump gate: base {base}, agree {agree} and blind_after {blind_after} must be positive, "
+                             f"drift_speed {drift_speed}, filter_sigmas {filter_sigmas} and blind_speed {blind_speed} "
+                             "not negative")
         self.base, self.drift_speed, self.agree = float(base), float(drift_speed), float(agree)
-        self.filter_sigmas = float(filter_sigmas)
+        self.filter_sigmas, self.blind_speed, self.blind_after = float(filter_sigmas), float(blind_speed), float(blind_after)
+        self.heard_at = None    # [s] the dead-reckoning's last message
         self.last_taken = None  # [s] the time of the last fix taken
         self.held = {}          # {code: (time, fix - estimate)} the latest fix of each code held back
+        self.blind_allowance = 0.0  # [m] from the dead-reckoning's outages since the last fix taken
+
+    def dead_reckoning(self, time):
+        """The dead-reckoning published at ``time`` [s]; a silence before it longer than ``blind_after``
+        lets the fixes lie ``blind_speed`` times its length further, until one is taken."""
+        if self.heard_at is not None:
+            self.blind_allowance += self._silence(time)
+        self.heard_at = time
+
+    def _silence(self, time):
+        silent = 0.0 if self.heard_at is None else time - self.heard_at
+        return self.blind_speed * silent if silent > self.blind_after else 0.0
 
     def allowed(self, time, spread=0.0):
         """[m] how far a fix at ``time`` [s] may lie from an estimate whose position standard
         deviation is ``spread`` [m]."""
-        return self.base + self.drift_speed * max(0.0, time - self.last_taken) + self.filter_sigmas * spread
+        return (self.base + self.drift_speed * max(0.0, time - self.last_taken) + self.filter_sigmas * spread
+                + self.blind_allowance + self._silence(time))
 
     def check(self, time, code, fix, estimate, spread=0.0):
         """(taken, why) for a ``fix`` (x, y, z [m] in world) from ``code`` (its payload's position) at
@@ -118,5 +142,5 @@ class JumpGate:
                        f"taken, the estimate's std {spread:.2f} m) held back until a second code agrees")
 
     def _take(self, time, why):
-        self.last_taken, self.held = time, {}
+        self.last_taken, self.held, self.blind_allowance = time, {}, 0.0
         return True, why

@@ -4,7 +4,8 @@ The commander (server_waypoint) publishes to ~cmd_vel; the guard passes each com
 (the driver's) while nothing is wrong, and otherwise hovers, flies back inside the flight bounds,
 descends to reacquire the floor codes, stops commanding or lands, as config/flight_guard.yaml says.
 Listens to ardrone/navdata (state and battery, read raw), landmark_odom (the code fixes' arrival),
-ardrone/odometry (the dead-reckoning's arrival: the filter's velocities), odometry/filtered (brought into ~frame_id through tf2) and cmd_vel itself (a second publisher there
+ardrone/odometry (the dead-reckoning's arrival: the filter's velocities), odometry/filtered
+(brought into ~frame_id through tf2) and cmd_vel itself (a second publisher there
 is a fault).  Publishes ~status (diagnostic_msgs/DiagnosticStatus, latched: level OK / WARN while
 overriding / ERROR once the mission must end; values ``mode`` and ``final``) on each change and
 every second, and ardrone/land when landing.  The geofence is the mission's flight bounds: the map's

@@ -7,7 +7,7 @@ ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  P
 (config/qr_marker.yaml): ~world_frame, ~odom_frame, ~base_frame, ~attitude_source (imu, as the
 thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m],
 ~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
-order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas} (a fix far from
+order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
 ~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or
 refused payload is dropped with a throttled warning and changes nothing.
@@ -58,10 +58,16 @@ class QrMarker:
         self.imu = LatestMessage("ardrone/imu", Imu)  # 200 Hz, read at the fixes' rate
         self.gate = JumpGate(**config["jump_gate"])
         self.estimate = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read at the fixes' rate
+        # the dead-reckoning's arrivals (200 Hz): its outages widen the jump gate (JumpGate.dead_reckoning)
+        rospy.Subscriber("ardrone/odometry", rospy.AnyMsg, self.on_dead_reckoning, queue_size=1)
         self.in_world = PoseInFrame(self.world_frame)
         self.publisher = Publisher("/landmark_odom", Odometry, queue_size=10)
         rospy.Subscriber("/visp_auto_tracker/code_message", String, self.on_code, queue_size=5)
         rospy.Subscriber("/visp_auto_tracker/object_position", PoseStamped, self.on_pose, queue_size=5)
+
+    def on_dead_reckoning(self, _message):
+        with self.lock:
+            self.gate.dead_reckoning(rospy.get_time())
 
     def on_code(self, message):
         if not message.data:
