@@ -35,6 +35,8 @@ BUILD_INPUTS := Makefile CMakeLists.txt package.xml setup.py $(wildcard msg/*.ms
 
 # Bench arguments, e.g. make bench BENCH_ARGS="--maps square --methods Powell"
 BENCH_ARGS ?=
+# Runs of each fault case in make bench: 18 cases of ~45 s each (docs/missions.md's table: FAULT_REPEAT=5)
+FAULT_REPEAT ?= 1
 # The methods of the coverage experiment's two runs: the thesis's three, and the set-cover planner flown beside them
 BENCH_METHODS ?= Powell COBYLA Nelder-Mead setcover
 # Mission arguments, e.g. make mission MISSION_ARGS="map:=L method:=setcover"
@@ -123,7 +125,7 @@ bench: $(STAMPS)/build
 	  --out $(RESULTS)/bench_ideal_flight $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
-	$(ROS) python scripts/fault_bench --out $(RESULTS)/bench
+	$(ROS) python scripts/fault_bench --repeat $(FAULT_REPEAT) --out $(RESULTS)/bench
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an
 # rviz picture of the end (rendered on Xvfb from the bag) land in results/<timestamp>/.

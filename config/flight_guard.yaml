@@ -5,9 +5,10 @@ command_timeout: 1.0       # [s] the commander (server_waypoint, 10 Hz while fly
 navdata_timeout: 0.5       # [s] no navdata (200 Hz; 15 Hz in navdata_demo) this long: the link is down, send nothing
 recovery_hover: 1.0        # [s] navdata back: hover this long before the commander's commands pass again
 navdata_end_after: 10.0    # [s] navdata silent this long: request landing and end the mission
-odometry_timeout: 0.5      # [s] airborne, the dead-reckoning (the filter's velocities: simulador_odometry, 200 Hz)
+odometry_timeout: 1.0      # [s] airborne, the dead-reckoning (the filter's velocities: simulador_odometry, 200 Hz)
                            # silent this long: hover, then recovery_hover once it is back.  Without it the filter
-                           # keeps its last velocity and acceleration, and the commander chased that guess at 2 m/s
+                           # keeps its last velocity and acceleration, and the commander chased that guess at 2 m/s.
+                           # The EKF's max_stamp_lag: 0.5 s fired on a starved process (0.15 s of wall time flat out)
 odometry_end_after: 10.0   # [s] the dead-reckoning silent this long while airborne: land and end the mission
 min_battery: 15.0          # [%] navdata batteryPercent below this: land and end the mission (also before take-off)
 foreign_commands: land     # another node publishing /cmd_vel: land (and end the mission), or yield (stop

@@ -18,4 +18,5 @@ jump_gate:                   # not in the thesis: a fix further from the estimat
   blind_speed: 2.0           # [m/s] the dead-reckoning silent (simulador_odometry killed, navdata lost): the fixes may
                              # lie this much further per second of it, until one is taken (the filter runs on its
                              # last velocity and acceleration meanwhile: metres in seconds)
-  blind_after: 0.5           # [s] ... a silence longer than this (it publishes every 5 ms)
+  blind_after: 1.0           # [s] ... a silence longer than this (it publishes every 5 ms; a starved process's
+                             # 0.5 s of simulated time, 0.15 s of wall time flat out, is not an outage: the EKF's max_stamp_lag)

@@ -7,7 +7,7 @@ from dron_path.ardrone import DroneState
 from dron_path.control.flight_guard import Action, FlightGuard, GuardConfig, Mode
 
 BOUNDS = [[0.0, 5.0], [0.0, 4.0], [0.5, 2.5]]
-CONFIG = GuardConfig(command_timeout=1.0, navdata_timeout=0.5, recovery_hover=1.0, navdata_end_after=10.0,
+CONFIG = GuardConfig(command_timeout=1.0, navdata_timeout=0.5, recovery_hover=1.0, navdata_end_after=10.0, odometry_timeout=0.5,
                      min_battery=15.0, landmark_timeout=5.0, max_position_std=0.5, reacquire_altitude=1.0,
                      descent_speed=0.35, lost_land_after=10.0, geofence_margin=0.3)
 FLYING = int(DroneState.FLYING)
