@@ -2,16 +2,21 @@
 """rostest: each failsafe of flight_guard against the simulated drone (test/flight_guard.test).
 
 The test is the commander (it publishes flight_guard/cmd_vel, as server_waypoint does in a mission)
-and the fault: the bridge drops its link, hides its codes and sets its battery.  The cases share
+and the fault: the bridge drops its link, hides its codes and sets its battery; simulador_odometry
+is killed by its pid (launch respawns it).  The cases share
 one drone and pass in any order: each starts by making the drone hover with every fault cleared
 and the guard re-armed (``ready``), whatever the case before left.
 """
+import os
+import signal
 import threading
 import time
 import unittest
+import xmlrpc.client
 
 import numpy as np
 import rosgraph
+import rosnode
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -184,6 +189,22 @@ class FlightGuardTest(unittest.TestCase):
             self.assertIn(self.state, AIRBORNE, f"drop {drop + 1}")
         lost = [mode for t, mode in self.modes if t >= since and mode == "navdata_lost"]
         self.assertEqual(lost, [])
+
+    def test_a_killed_dead_reckoning_is_hovered_until_it_is_back(self):
+        """kill -9 simulador_odometry, by the pid its own XML-RPC API gives (the launch respawns it):
+        the filter has no velocities meanwhile, so the guard hovers, then hands back once they return."""
+        self.ready()
+        type(self).command = twist(forward=0.2)
+        rospy.sleep(1.0)
+        api = rosnode.get_api_uri(rosgraph.Master(rospy.get_name()), "/simulador_odometry", skip_cache=True)
+        _, _, pid = xmlrpc.client.ServerProxy(api).getPid(rospy.get_name())
+        os.kill(pid, signal.SIGKILL)
+        self.wait_mode("odometry_silent", 3)
+        self.wait_for(lambda: self.speed() < 0.1, 5, "hovering")
+        self.wait_mode("odometry_recovering", 30)
+        type(self).command = twist()
+        self.wait_mode("nominal", 5)
+        self.assertIn(self.state, AIRBORNE)
 
     def test_a_flat_battery_lands(self):
         self.ready()
