@@ -41,3 +41,12 @@ def test_a_bad_data_case_without_an_estimate_does_not_survive():
 def test_repeats_are_counted_per_fault_with_median_and_largest():
     rows = [row("link drop", 0.1), row("link drop", 0.3, "no"), row("link drop", 0.2), row("none", 0.05)]
     assert fault_bench.repeated(rows) == [("link drop", 2, 3, 0.2, 0.3), ("none", 1, 1, 0.05, 0.05)]
+
+
+def test_a_table_with_bad_data_flies_its_fault_free_reference_enough_times():
+    from dron_path.ros.benches.fault_bench import REFERENCE_RUNS, planned_runs
+
+    assert planned_runs(["spoofed_landmark"], 1) == {"none": REFERENCE_RUNS, "spoofed_landmark": 1}
+    assert list(planned_runs(["link_drop", "none", "bad_imu"], 5)) == ["link_drop", "none", "bad_imu"]
+    assert planned_runs(["link_drop", "none", "bad_imu"], 5)["none"] == 5
+    assert planned_runs(["ekf_localization", "link_drop"], 1) == {"ekf_localization": 1, "link_drop": 1}

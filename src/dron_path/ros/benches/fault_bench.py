@@ -9,7 +9,9 @@ battery at 10 %, a second node flooding /cmd_vel at 1 kHz.  The table says, per 
 mission ended (summary.csv's ``ended``), whether it survived (reached its target, or ended in a
 defined state with its reason: the simulator's death, flight_guard's landing), whether the record
 is intact (cycles.csv reads back and agrees with summary.csv; the bag reopens), the coverage and cycles, the
-failed goals, and the estimate's error against the ground truth at the cycles' ends.
+failed goals, and the estimate's error against the ground truth at the cycles' ends.  A table
+with bad-data cases also flies the fault-free mission at least ``REFERENCE_RUNS`` times: they are
+judged against it (``judge_estimates``).
 
     rosrun dron_path fault_bench [--cases ekf_localization,pybullet_bridge] [--at 30] [--out results/bench]
 """
@@ -315,6 +317,22 @@ def largest_error(row):
         return None
 
 
+# Fault-free runs a table with bad-data cases holds at least: one run's largest error ranged 0.04-0.12 m
+# here, and a bad-data run (which must change nothing) judged against a single low one failed on noise
+REFERENCE_RUNS = 3
+
+
+def planned_runs(cases, repeat):
+    """{case: runs} in the order given: ``repeat`` each, and with a bad-data case among them the
+    fault-free mission (first, if it was not asked for) at least REFERENCE_RUNS times."""
+    runs = {case: repeat for case in cases}
+    if any(case in BAD_DATA for case in cases):
+        if "none" not in runs:
+            runs = {"none": 0, **runs}
+        runs["none"] = max(runs["none"], REFERENCE_RUNS)
+    return runs
+
+
 def judge_estimates(rows, bound):
     """No run survives with its estimate's largest error above ``bound`` [m], whatever the table
     holds.  A bad-data case is held to more: with fault-free runs in the table, also twice their
@@ -374,8 +392,8 @@ def main(argv=None):
     if args.repeat < 1:
         parser.error(f"--repeat must be at least 1, got {args.repeat}")
     rows = []
-    for case in cases:
-        for run in range(1, args.repeat + 1):
+    for case, count in planned_runs(cases, args.repeat).items():
+        for run in range(1, count + 1):
             rows.append({"run": run, **run_case(case, args.at, out, args.timeout)})
             print(f"fault bench: {rows[-1]}", flush=True)
     limit = judge_estimates(rows, args.max_error)
@@ -388,7 +406,7 @@ def main(argv=None):
     print("\n| " + " | ".join(columns) + " |\n|" + "---|" * len(columns))
     for row in rows:
         print("| " + " | ".join(str(row[column]) for column in columns) + " |")
-    print(f"\nestimate limit {limit:.2f} m; per fault, over {args.repeat} run(s) each:\n")
+    print(f"\nestimate limit {limit:.2f} m for bad data ({args.max_error:g} m for the rest); per fault:\n")
     print("| fault | survived | largest error, median / largest [m] |\n|---|---|---|")
     for fault, survived, runs, median, largest in repeated(rows):
         errors = "-" if median is None else f"{median:.3f} / {largest:.3f}"
