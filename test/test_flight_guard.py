@@ -106,6 +106,22 @@ def test_a_dead_reckoning_silent_too_long_lands_and_never_one_is_not_judged():
     assert decision.mode == Mode.ODOMETRY_LOST and decision.action == Action.LAND and decision.mode.final
 
 
+def test_a_link_drop_silences_the_dead_reckoning_without_counting_against_it():
+    """navdata gone 9.5 s (the dead-reckoning with it), back with the dead-reckoning a moment later:
+    navdata's recovery, never the dead-reckoning's landing."""
+    flight = Flight()
+    flight.dead_reckoning = True
+    flight.run(1.0)
+    flight.navdata = flight.dead_reckoning = False
+    assert flight.run(9.5).mode == Mode.NAVDATA_SILENT
+    flight.navdata = True
+    assert flight.run(0.4).mode == Mode.RECOVERING
+    modes = {flight.run(0.05).mode for _ in range(16)}  # recovery_hover ends, the dead-reckoning still late
+    flight.dead_reckoning = True
+    modes |= {flight.run(0.05).mode for _ in range(40)}
+    assert Mode.ODOMETRY_LOST not in modes and flight.guard.mode == Mode.NOMINAL
+
+
 def test_a_dead_reckoning_silent_on_the_floor_counts_from_take_off():
     flight = Flight()
     flight.state = int(DroneState.LANDED)

@@ -97,6 +97,12 @@ class Silence:
     def reset(self):
         self.silent_since = self.back_since = None
 
+    def excuse(self, now):
+        """Its silence until ``now`` does not count (what it comes from was silent itself)."""
+        if self.heard_at is not None:
+            self.heard_at = now
+        self.reset()
+
     def check(self, now, timeout, recovery):
         """("silent", seconds) while silent over ``timeout``; ("back", seconds) for ``recovery`` [s]
         after it came back; (None, 0.0) otherwise."""
@@ -229,7 +235,10 @@ class FlightGuard:
             self._airborne_at = None
         elif self._airborne_at is None:
             self._airborne_at = now
-        decision = (self._navdata_decision(now) or self._battery_decision() or self._foreign_decision()
+        navdata = self._navdata_decision(now)
+        if navdata is not None:  # the dead-reckoning integrates navdata: its silence counts once navdata is back
+            self._odometry.excuse(now)
+        decision = (navdata or self._battery_decision() or self._foreign_decision()
                     or self._odometry_decision(now) or self._position_decision(now) or self._geofence_decision()
                     or self._command_decision(now)
                     or Decision(Mode.NOMINAL, Action.FORWARD))
