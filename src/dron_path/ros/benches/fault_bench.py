@@ -319,7 +319,8 @@ def largest_error(row):
 
 # Fault-free runs a table with bad-data cases holds at least: one run's largest error ranged 0.04-0.12 m
 # here, and a bad-data run (which must change nothing) judged against a single low one failed on noise
-REFERENCE_RUNS = 3
+# (a spoof 0.165 m against 0.161); against the largest of 3 (0.086), bad navdata's 0.224 m still failed
+REFERENCE_RUNS = 5
 
 
 def planned_runs(cases, repeat):
