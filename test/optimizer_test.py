@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest: the optimizer covers a tenth of the square map through server_waypoint and lands."""
+import time
 import unittest
 
 import rospy
@@ -19,18 +20,20 @@ class OptimizerTest(unittest.TestCase):
         rospy.Subscriber("/points_acomulador/coverage", Float32, lambda m: coverage.update(value=m.data))
         states = []
         rospy.Subscriber("/ardrone/navdata", Navdata, lambda m: states.append(m.state), queue_size=1)
+        poses = {}  # latched, kept as it comes: the optimizer is required, so its end shuts the launch down
+        rospy.Subscriber("/optimizer/poses", MarkerArray, lambda m: poses.update(latest=m), queue_size=1)
         deadline = rospy.get_time() + 600.0  # sim seconds
         flew = False
         while rospy.get_time() < deadline and not rospy.is_shutdown():
             flew = flew or any(s != LANDED for s in states[-5:])
-            if coverage["value"] >= 0.1 and flew and states and states[-1] == LANDED:
+            if coverage["value"] >= 0.1 and flew and states and states[-1] == LANDED and "latest" in poses:
                 break
-            rospy.sleep(1.0)
+            time.sleep(0.2)  # wall time: rospy.sleep raises once that shutdown has begun
         self.assertGreaterEqual(coverage["value"], 0.1)
         self.assertTrue(flew, "the drone never took off")
         self.assertEqual(states[-1], LANDED)
-        poses = rospy.wait_for_message("/optimizer/poses", MarkerArray, timeout=10)
-        self.assertTrue(any(m.ns == "reached" for m in poses.markers))
+        self.assertIn("latest", poses, "no /optimizer/poses")
+        self.assertTrue(any(m.ns == "reached" for m in poses["latest"].markers))
 
 
 if __name__ == "__main__":
