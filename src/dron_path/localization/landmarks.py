@@ -77,7 +77,7 @@ class JumpGate:
     dead-reckoning restarting) says so in its covariance, and the first code it sees then sets it
     right even when no second code is in view (a corner code, seen alone from 1 m up).
 
-    The dead-reckoning's outages count too (``blind``): without its velocities the filter goes on
+    The dead-reckoning's outages count too (``dead_reckoning``): without its velocities the filter goes on
     with its last velocity and acceleration, metres off in a few seconds, and its covariance says
     too little of it.  Each outage adds ``blind_speed`` times its length to the allowance until the
     next fix taken (and the silence so far, while it lasts), so the first code after it sets the
