@@ -121,6 +121,21 @@ class Silence:
         return None, 0.0
 
 
+def _silence_decision(state, seconds, end_after, what, end_key, lost, silent, back):
+    """The Decision for a watched stream's Silence.check (``state``, ``seconds``): ``lost`` and
+    ``silent`` are (Mode, Action, the reason's tail), the first once silent over ``end_after`` [s]
+    (config key ``end_key``); ``back`` the Mode that hovers once it came back; None otherwise."""
+    if state == "silent" and seconds > end_after:
+        mode, action, tail = lost
+        return Decision(mode, action, f"{what} silent for {seconds:.1f} s (over {end_key} {end_after:g} s){tail}")
+    if state == "silent":
+        mode, action, tail = silent
+        return Decision(mode, action, f"{what} silent for {seconds:.1f} s{tail}")
+    if state == "back":
+        return Decision(back, Action.HOVER, f"{what} back: hovering")
+    return None
+
+
 @dataclass(frozen=True)
 class GuardConfig:
     """config/flight_guard.yaml's thresholds; every time in seconds of the caller's clock."""
@@ -256,14 +271,10 @@ class FlightGuard:
     def _navdata_decision(self, now):
         config = self.config
         state, seconds = self._navdata.check(now, config.navdata_timeout, config.recovery_hover)
-        if state == "silent" and seconds > config.navdata_end_after:
-            return Decision(Mode.NAVDATA_LOST, Action.LAND,
-                            f"navdata silent for {seconds:.1f} s (over navdata_end_after {config.navdata_end_after:g} s)")
-        if state == "silent":
-            return Decision(Mode.NAVDATA_SILENT, Action.SILENT, f"navdata silent for {seconds:.1f} s: not commanding")
-        if state == "back":
-            return Decision(Mode.RECOVERING, Action.HOVER, "navdata back: hovering")
-        return None
+        return _silence_decision(
+            state, seconds, config.navdata_end_after, "navdata", "navdata_end_after",
+            lost=(Mode.NAVDATA_LOST, Action.LAND, ""), silent=(Mode.NAVDATA_SILENT, Action.SILENT, ": not commanding"),
+            back=Mode.RECOVERING)
 
     def _odometry_decision(self, now):
         config = self.config
@@ -272,15 +283,11 @@ class FlightGuard:
             return None
         state, seconds = self._odometry.check(now, config.odometry_timeout, config.recovery_hover)
         seconds = min(seconds, now - self._airborne_at)  # a silence on the floor counts from take-off
-        if state == "silent" and seconds > config.odometry_end_after:
-            return Decision(Mode.ODOMETRY_LOST, Action.LAND, f"dead-reckoning silent for {seconds:.1f} s "
-                            f"(over odometry_end_after {config.odometry_end_after:g} s): landing")
-        if state == "silent":
-            return Decision(Mode.ODOMETRY_SILENT, Action.HOVER,
-                            f"dead-reckoning silent for {seconds:.1f} s: hovering (the estimate's velocity is a guess)")
-        if state == "back":
-            return Decision(Mode.ODOMETRY_RECOVERING, Action.HOVER, "dead-reckoning back: hovering")
-        return None
+        return _silence_decision(
+            state, seconds, config.odometry_end_after, "dead-reckoning", "odometry_end_after",
+            lost=(Mode.ODOMETRY_LOST, Action.LAND, ": landing"),
+            silent=(Mode.ODOMETRY_SILENT, Action.HOVER, ": hovering (the estimate's velocity is a guess)"),
+            back=Mode.ODOMETRY_RECOVERING)
 
     def _battery_decision(self):
         if self._battery is not None and self._battery < self.config.min_battery:
