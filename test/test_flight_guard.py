@@ -131,7 +131,9 @@ def test_a_dead_reckoning_silent_on_the_floor_counts_from_take_off():
     assert flight.run(30.0).mode == Mode.NOMINAL  # landed: nothing to hover
     flight.state = FLYING
     decision = flight.run(1.0)
-    assert decision.mode == Mode.ODOMETRY_SILENT and decision.reason.startswith("dead-reckoning silent for 1.0 s")
+    assert decision.mode == Mode.ODOMETRY_SILENT
+    seconds = float(decision.reason.split("silent for ")[1].split(" s")[0])
+    assert seconds == pytest.approx(0.95, abs=0.1)  # from take-off (a tick after it), not the floor's 30 s
 
 
 def test_navdata_silent_too_long_lands_and_ends_the_mission_until_reset():
