@@ -60,7 +60,7 @@ def test_reached_goals_mark_the_one_seen_set_and_its_mirror(square):
     assert flown.coverage.fraction == pytest.approx(np.mean(flown.coverage.seen))
 
 
-@pytest.mark.parametrize("outcome", [GoalOutcome.TIME_LIMIT, GoalOutcome.TIMED_OUT, GoalOutcome.ODOMETRY_SILENT])
+@pytest.mark.parametrize("outcome", [GoalOutcome.TIME_LIMIT, GoalOutcome.TIMED_OUT, GoalOutcome.LOST])
 def test_a_goal_that_fails_marks_from_where_the_drone_is(square, outcome):
     start = [2.5, 2.5, 1.0, 0.0]
     drone = FakeDrone(start, outcome=outcome, reach=False)
@@ -68,6 +68,33 @@ def test_a_goal_that_fails_marks_from_where_the_drone_is(square, outcome):
     assert cycle.outcome == f"{outcome.value} (the fake says so)"
     np.testing.assert_allclose(cycle.reached, start)
     assert cycle.new_points > 0  # the drone looked from where it stopped
+
+
+def test_a_goal_given_up_for_a_silent_estimate_marks_nothing_and_is_no_stall(square):
+    # the estimate of that moment is the last before the gap: the drone moved on unmeasured
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0], outcome=GoalOutcome.ODOMETRY_SILENT, reach=False)
+    flown = mission(square, drone)
+    for _ in range(4):  # more blind cycles than recommend_after: none of them is a stall
+        cycle = flown.step()
+        assert cycle.outcome.startswith("odometry_silent") and cycle.new_points == 0
+        assert np.all(np.isnan(cycle.reached)) and cycle.kind != "recommended"
+    assert not flown.coverage.seen.any() and not drone.mirrored
+    drone.outcome = GoalOutcome.SUCCEEDED  # the estimate is back: the next goal is marked
+    assert flown.step().new_points > 0 and len(drone.mirrored) == 1
+    summary = flown.log.summary()
+    assert summary["failed_goals"] == 4 and np.isfinite(summary["path_m"])
+
+
+def test_the_summary_leaves_unmarked_cycles_out_of_the_path_and_the_estimate_errors(square):
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0])
+    flown = FlownMission(Coverage(square), "greedy", config(), fly=drone.fly, where=drone.where,
+                         truth=lambda: drone.pose + [0.1, 0, 0, 0], clock=lambda: 0.0)  # the estimate 0.1 m off
+    flown.step()
+    drone.located = False
+    flown.step()  # no estimate: NaN reached, the truth known
+    summary = flown.log.summary()
+    assert np.isfinite(summary["path_m"]) and summary["path_m"] > 0
+    assert summary["estimate_error_max_m"] == pytest.approx(0.1, abs=1e-3)
 
 
 def test_an_ideal_flight_reaches_every_planned_pose_and_stops_at_the_target(square):

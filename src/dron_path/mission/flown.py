@@ -7,7 +7,9 @@ a pose stopped short of still sees what was planned) and whose bounds are the fl
 of the walls and their tops by the hull, above min_height where the bottom camera reads codes); the
 copy takes the seen set over after every mark.  points_acomulador holds a mirror, told through the
 injected ``mirror`` callable.  Flying and locating are injected too, so the cycle is tested without
-ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``.
+ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``.  A cycle with no pose to
+mark from (no estimate, or a goal given up because the estimate went silent) marks nothing and
+tells the method nothing: its reached pose is NaN in the log.
 """
 
 from dataclasses import replace
@@ -25,6 +27,7 @@ from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
 from dron_path.world.maps import flight_bounds
 
 NO_POSE = np.full(4, np.nan)
+BLIND = (GoalOutcome.ODOMETRY_SILENT,)  # goals whose end says the estimate was stale: never marked from
 
 
 class MissionError(RuntimeError):
@@ -93,7 +96,11 @@ class FlownMission:
             outcome, reason = GoalOutcome.NO_ROUTE, str(error)
         if outcome is GoalOutcome.TAKEOFF_FAILED:
             raise MissionError(f"the drone cannot take off ({reason})")
-        reached = self.where()
+        # a goal given up for the estimate's silence ended blind: the estimate of that moment is the
+        # last one before the gap, and the drone went on moving while nothing measured it, so what
+        # it marks is not what the sonar saw.  No pose, nothing marked, and the method is told
+        # nothing (a blind cycle is no stall of the plan); the next cycle waits for the estimate.
+        reached = None if outcome in BLIND else self.where()
         new = 0
         if reached is None:
             reached = NO_POSE
@@ -105,7 +112,7 @@ class FlownMission:
                 self.mirror(reached)
             except PoseInObstacle:  # an estimate inside an obstacle: neither copy marks anything
                 new = 0
-        self.method.observe(new)
+            self.method.observe(new)
         truth = self.truth()
         cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,
                              outcome.value if outcome.succeeded else f"{outcome.value} ({reason})", planned, reached,

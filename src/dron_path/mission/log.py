@@ -65,7 +65,7 @@ class MissionLog:
     def summary(self):
         """The mission's figures as a flat dict."""
         coverages = [c.coverage for c in self.cycles]
-        reached = [c.reached for c in self.cycles]
+        reached = [c.reached for c in self.cycles if np.all(np.isfinite(c.reached))]  # NaN: nothing marked
         truth = [c.truth for c in self.cycles if np.all(np.isfinite(c.truth))]
         sim_seconds = (self.cycles[-1].sim_time - self.sim_start) if self.cycles else 0.0
         # both to the last cycle, so a stopped mission's real-time factor is not diluted by the stop
@@ -87,7 +87,8 @@ class MissionLog:
     def _estimate_errors(self):
         """Median, 95th percentile and max [m] of the estimate's distance from the ground truth at the
         cycles' ends (None without a simulator): how well the localization held over the mission."""
-        pairs = [(c.reached[:3], c.truth[:3]) for c in self.cycles if np.all(np.isfinite(c.truth))]
+        pairs = [(c.reached[:3], c.truth[:3]) for c in self.cycles
+                 if np.all(np.isfinite(c.truth)) and np.all(np.isfinite(c.reached))]
         if not pairs:
             return {"estimate_error_median_m": None, "estimate_error_p95_m": None, "estimate_error_max_m": None}
         errors = position_errors(*map(np.array, zip(*pairs)))

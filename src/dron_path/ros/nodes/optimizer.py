@@ -36,7 +36,7 @@ from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
 from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile
-from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.mission.flown import BLIND, FlownMission, MissionError
 from dron_path.mission.log import read_record, write_failed
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
 from dron_path.resources import source_commit
@@ -155,8 +155,9 @@ class Optimizer:
         outcome, reason = outcome_of(handle.get_terminal_state(), None if result is None else result.error_code,
                                      handle.get_goal_status_text())
         if not outcome.succeeded:
-            rospy.logwarn("optimizer: goal %s %s (%s); marking from where the drone is",
-                          np.round(poses[-1], 2).tolist(), outcome.value, reason)
+            rospy.logwarn("optimizer: goal %s %s (%s); %s", np.round(poses[-1], 2).tolist(), outcome.value, reason,
+                          "nothing marked: the estimate was stale" if outcome in BLIND
+                          else "marking from where the drone is")
             self.events.send(GOAL, outcome.value, f"goal {np.round(poses[-1], 2).tolist()} {outcome.value} ({reason})")
         return outcome, reason
 
