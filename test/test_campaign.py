@@ -180,14 +180,20 @@ def test_every_shipped_campaign_reads(path):
     assert campaign.runs and str(campaign.results).startswith("results/campaigns/")
 
 
-def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path):
-    """A campaign stopped with SIGINT (Ctrl-C) while a long run runs: exit 130, the finished run
-    done, the long one still running in its record (its process gone), resumed by the next."""
+@pytest.mark.parametrize("stop", ["ctrl_c", "sigterm_in_background"])
+def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path, stop):
+    """A campaign stopped while a long run runs, with SIGINT to its process group (Ctrl-C) or with
+    SIGTERM to it alone, started with SIGINT ignored (as a non-interactive shell's `&` starts it):
+    exit 130, the finished run done, the long one still running in its record (its process gone),
+    resumed by the next."""
     import os
     import signal
     import subprocess
     import sys
     import time
+
+    def ignore_sigint():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     results = tmp_path / "results"
     path = write(tmp_path, {"results": str(results), "groups": [
@@ -196,14 +202,18 @@ def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path
          "methods": ["Powell"]}]})  # 640,000 points: many minutes
     script = ROOT / "scripts" / "campaign"
     campaign = subprocess.Popen([sys.executable, str(script), str(path), "--workers", "2", "--no-dashboard"],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                                preexec_fn=ignore_sigint if stop == "sigterm_in_background" else None)
     quick, long_run = "quick-none-thesis-square-greedy-r00", "long-none-thesis-square_0.0125-Powell-r00"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and (store.read(results, quick) or {}).get("state") != store.DONE:
         time.sleep(0.5)
     long_record = store.read(results, long_run)
     assert long_record and long_record["state"] == store.RUNNING, long_record
-    os.killpg(campaign.pid, signal.SIGINT)  # Ctrl-C reaches the terminal's whole process group
+    if stop == "ctrl_c":
+        os.killpg(campaign.pid, signal.SIGINT)  # Ctrl-C reaches the terminal's whole process group
+    else:
+        campaign.send_signal(signal.SIGTERM)  # a batch system's time limit, or kill <pid>
     output, _ = campaign.communicate(timeout=120)
     assert campaign.returncode == 130, output
     assert store.read(results, quick)["state"] == store.DONE

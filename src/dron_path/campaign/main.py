@@ -7,12 +7,14 @@
     rosrun dron_path campaign <file> --table                        # only the tables, from what ran
 
 Exits 0 when every run is done, 1 when some failed (each named with its reason), 2 for a campaign
-file or a cluster it cannot use, 130 on Ctrl-C (every finished run kept; run it again to go on).
+file or a cluster it cannot use, 130 on Ctrl-C or SIGTERM (every finished run kept; run it again to
+go on).
 """
 
 import argparse
 import os
 import shutil
+import signal
 import sys
 import time
 
@@ -60,8 +62,17 @@ def _throughput(records, wall):
               "included)")
 
 
+def stop_on_signals():
+    """SIGTERM (a batch system's time limit, a plain ``kill``) stops the campaign as Ctrl-C does; so
+    does SIGINT when the shell that started it in the background left it ignored (Python then
+    installs no handler of its own, and the campaign could not be stopped cleanly at all)."""
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.default_int_handler)
+
+
 def main(argv=None):
     args, tls = _arguments(argv)
+    stop_on_signals()
     try:
         campaign = spec.load(args.file, args.results)
     except spec.CampaignError as error:
