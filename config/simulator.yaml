@@ -14,7 +14,8 @@ max_lead: 0.1              # [s of sim time] with clock: sim, stepping waits whi
                            # of the newest odometry/filtered: flat out (real_time_factor 0) the drone must not outrun
                            # its own localization on a busy machine (0: never wait)
 lead_wait: 0.5             # [s of wall time] a wait longer than this stops waiting until the estimate moves again
-                           # (a dead or absent EKF does not freeze the simulation)
+                           # (a dead or absent EKF does not freeze the simulation); meanwhile the simulation keeps
+                           # the pace it had so far, not racing ahead of the nodes that watch the silence
 report_period: 60.0        # [s of sim time] between the console's progress lines (sim time, real-time factor)
 publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdata_demo, cameras their own rate
   clock: 50.0              # /clock with clock: sim.  Every node on sim time wakes for each message, so this is

@@ -162,7 +162,7 @@ class FlightGuardTest(unittest.TestCase):
         self.assertEqual(self.status.level, DiagnosticStatus.ERROR)
         self.wait_for(lambda: self.state == DroneState.LANDED, 20, "landed")
 
-    def test_a_dropped_link_stops_commanding_then_lands(self):
+    def test_a_dropped_link_hovers_then_lands(self):
         self.ready()
         # a short drop timed by the simulator: timed here, a loaded machine stretched it until the
         # estimate had drifted past what the codes' jump gate takes, and the position was lost

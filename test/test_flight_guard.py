@@ -64,12 +64,14 @@ def test_a_landed_drone_is_not_hovered():
     assert flight.run(5.0).mode == Mode.NOMINAL
 
 
-def test_navdata_silent_stops_commanding_then_hovers_when_it_is_back():
+def test_navdata_silent_hovers_and_goes_on_hovering_a_moment_when_it_is_back():
+    # hover, not silence: a silence on the guard's side (a starved process) left the drone flying
+    # its last command, a descent, to the floor; and the driver resends what it was last given
     flight = Flight()
     flight.run(1.0)
     flight.navdata = False
     decision = flight.run(1.0)
-    assert decision.mode == Mode.NAVDATA_SILENT and decision.action == Action.SILENT
+    assert decision.mode == Mode.NAVDATA_SILENT and decision.action == Action.HOVER
     flight.navdata = True
     decision = flight.run(0.5)
     assert decision.mode == Mode.RECOVERING and decision.action == Action.HOVER

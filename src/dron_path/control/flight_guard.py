@@ -5,9 +5,12 @@ command timeout.  ardrone_autonomy resends the last /cmd_vel for ever, so a comm
 leaves a real drone flying its last command: the guard stands between the commander and the
 driver and, by priority (the first that holds wins):
 
-1. navdata silent for ``navdata_timeout``: stop commanding (the link is down); when it comes back,
-   hover for ``recovery_hover`` before commands pass again; silent for ``navdata_end_after``: land
-   (the request waits in the driver for the link) and end the mission.
+1. navdata silent for ``navdata_timeout``: hover.  With the link down nothing reaches the drone
+   (its firmware hovers it), but the driver resends the last command it was given once the link is
+   back, and a silence on this side (a starved guard, a stalled stream) would leave the drone
+   flying its last command blind: hover covers both.  When it comes back, hover for
+   ``recovery_hover`` before commands pass again; silent for ``navdata_end_after``: land (the
+   request waits in the driver for the link) and end the mission.
 2. battery below ``min_battery`` [%]: land and end the mission (also before take-off).
 3. a second node publishing /cmd_vel: land and end the mission (``foreign_commands: land``), or
    stop commanding and end the mission, leaving the drone to it (``yield``: a manual take-over).
@@ -50,7 +53,7 @@ class Mode(Enum):
     COMMAND_SILENT = "command_silent"        # hover
     GEOFENCE = "geofence"                    # fly back inside the bounds
     POSITION_LOST = "position_lost"          # hold, descend to reacquire the codes
-    NAVDATA_SILENT = "navdata_silent"        # send nothing
+    NAVDATA_SILENT = "navdata_silent"        # hover
     RECOVERING = "recovering"                # navdata back: hover a moment
     ODOMETRY_SILENT = "odometry_silent"      # hover
     ODOMETRY_RECOVERING = "odometry_recovering"  # the dead-reckoning back: hover a moment
@@ -273,7 +276,7 @@ class FlightGuard:
         state, seconds = self._navdata.check(now, config.navdata_timeout, config.recovery_hover)
         return _silence_decision(
             state, seconds, config.navdata_end_after, "navdata", "navdata_end_after",
-            lost=(Mode.NAVDATA_LOST, Action.LAND, ""), silent=(Mode.NAVDATA_SILENT, Action.SILENT, ": not commanding"),
+            lost=(Mode.NAVDATA_LOST, Action.LAND, ""), silent=(Mode.NAVDATA_SILENT, Action.HOVER, ": hovering"),
             back=Mode.RECOVERING)
 
     def _odometry_decision(self, now):

@@ -6,7 +6,7 @@ simulator's keys (physics_rate, real_time_factor, navdata_demo, limits, firmware
 (sim: publish /clock and stamp with simulated time; wall: stamp with the wall clock at real time, no
 /clock, standing in for the real drone behind ardrone_autonomy), ~camera_streams (both, as
 tum_simulator; selected: only the camera chosen by togglecam / setcamchannel streams, as the real
-drone), ~max_lead and ~lead_wait (flat out, stepping waits for odometry/filtered).  Subscribes
+drone), ~max_lead and ~lead_wait (stepping waits for odometry/filtered: dron_path.sim.pacing).  Subscribes
 cmd_vel, ardrone/{takeoff,land,reset} and, with ~clock sim, odometry/filtered (only to pace itself).
 Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
 ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
@@ -49,6 +49,7 @@ from dron_path.ros.latest_message import LatestMessage, header_stamp
 from dron_path.ros.messages import odometry_msg, transform_stamped
 from dron_path.ros.publisher import Publisher
 from dron_path.sim import simulator
+from dron_path.sim.pacing import EstimatePacing
 from dron_path.sim.ardrone_driver import (
     CAMERA_TF_RATE,
     FLIGHT_ANIMATIONS,
@@ -132,10 +133,8 @@ class PyBulletBridge:
         self.sonar_schedule = Periodic(float(rates["sonar"]))
         self.clock_schedule = Periodic(float(rates["clock"]))
         # flat out, the simulation waits for the localization (see config/simulator.yaml max_lead)
-        self.max_lead, self.lead_wait = float(config["max_lead"]), float(config["lead_wait"])
-        self.lead_stamp = self.gave_up_at = None
-        self.waited = 0.0  # [s of wall time] spent waiting for the estimate, in the progress line
-        if self.clock == "sim" and self.max_lead > 0:
+        self.pacing = EstimatePacing(float(config["max_lead"]), float(config["lead_wait"]))
+        if self.clock == "sim" and self.pacing.max_lead > 0:
             # only the stamp matters: read from the raw bytes, the message is never decoded
             self.estimate = LatestMessage("odometry/filtered", Odometry, on_raw=self._on_estimate)
         self.report_schedule = Periodic(1.0 / float(config["report_period"]))
@@ -377,23 +376,14 @@ class PyBulletBridge:
         except ValueError as error:
             rospy.logwarn_throttle(10.0, f"pybullet_bridge: odometry/filtered: {error}")
             return
-        if self.gave_up_at is None or stamp > self.gave_up_at:  # waiting resumes once the estimate moves
-            self.lead_stamp, self.gave_up_at = stamp, None
+        self.pacing.estimate(stamp)
 
     def _wait_for_the_estimate(self):
-        """Hold the simulation while it is more than max_lead ahead of the newest estimate, for at
-        most lead_wait of wall time (then stop waiting until the estimate moves again)."""
-        if self.lead_stamp is None or self.sim.time - self.lead_stamp <= self.max_lead:
-            return
-        began = time.monotonic()
-        while self.lead_stamp is not None and self.sim.time - self.lead_stamp > self.max_lead:
-            if time.monotonic() - began > self.lead_wait or rospy.is_shutdown():
-                rospy.logwarn_throttle(10.0, "pybullet_bridge: the estimate is %.2f s behind; not waiting for it",
-                                       self.sim.time - self.lead_stamp)
-                self.gave_up_at, self.lead_stamp = self.lead_stamp, None
-                break
-            time.sleep(0.0005)
-        self.waited += time.monotonic() - began
+        """Hold the simulation for the estimate (dron_path.sim.pacing)."""
+        if self.pacing.before_step(self.sim.time, rospy.is_shutdown) == "silent":
+            rospy.logwarn_throttle(10.0, "pybullet_bridge: the estimate is %.2f s behind; not waiting for it, keeping "
+                                   "the pace so far (%.2f x real time) until it moves", self.sim.time -
+                                   self.pacing.gave_up_at, self.pacing.kept_pace or float("inf"))
 
     # --- the loop --------------------------------------------------------------------------
     def run(self):
@@ -414,7 +404,7 @@ class PyBulletBridge:
                 rospy.loginfo("pybullet_bridge: sim time %.0f s, real-time factor %.2f (%.0f %% of the wall time "
                               "waiting for the estimate), state %s, battery %.0f %%",
                               self.sim.time, (self.sim.time - sim_start) / max(elapsed, 1e-9),
-                              100 * self.waited / max(elapsed, 1e-9), self.sim.state.name, self.sim.battery)
+                              100 * self.pacing.waited / max(elapsed, 1e-9), self.sim.state.name, self.sim.battery)
         self.sim.close()
 
 
