@@ -49,7 +49,6 @@ from dron_path.ros.latest_message import LatestMessage, header_stamp
 from dron_path.ros.messages import odometry_msg, transform_stamped
 from dron_path.ros.publisher import Publisher
 from dron_path.sim import simulator
-from dron_path.sim.pacing import EstimatePacing
 from dron_path.sim.ardrone_driver import (
     CAMERA_TF_RATE,
     FLIGHT_ANIMATIONS,
@@ -58,6 +57,7 @@ from dron_path.sim.ardrone_driver import (
     DriverFrames,
     DriverOdometry,
 )
+from dron_path.sim.pacing import EstimatePacing
 from dron_path.sim.simulator import CALIBRATION_DIR, CameraSelection, Periodic, Simulator
 from dron_path.srv import (
     CamSelect,
