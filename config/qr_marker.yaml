@@ -3,6 +3,8 @@ world_frame: world           # the map's frame: a code's payload "x,y,z" is its 
 odom_frame: odom             # the frame of the IMU's heading (relative to the start pose)
 base_frame: ardrone_base_link  # the drone, child frame of /landmark_odom
 attitude_source: imu         # imu: the heading from the IMU, as the thesis; code: from the code's own orientation
+imu_agreement: 0.35          # [rad] with imu: an IMU attitude further than this from the estimate's (or no unit
+                             # quaternion: bad IMU data) places the fix with the estimate's attitude instead
 sigma_at_1m: 0.01            # [m] the fix's standard deviation at 1 m from the code (it grows with distance)
 max_message_age: 0.2         # [s] a code's pose and payload are paired when they arrive within this, in either order
 payload_tolerance: 0.05      # [m] a payload must name one of the map's codes within this: a code that lies about

@@ -52,6 +52,7 @@
   </node>
   <include file="$(find dron_path)/launch/optimizer.launch">
     <arg unless="$(arg sim)" name="preflight" value="true" />
+    <arg unless="$(arg sim)" name="dead_reckoning" value="/simulador_odometry/odometry" />
     <arg name="map" value="$(arg map)" />
     <arg name="method" value="$(arg method)" />
     <arg name="target" value="$(arg target)" />

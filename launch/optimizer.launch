@@ -6,6 +6,7 @@
   <arg name="target" default="" doc="coverage fraction at which the drone lands" />
   <arg name="max_cycles" default="" doc="cycles before giving up" />
   <arg name="odometry" default="/odometry/filtered" doc="the pose estimate the map is marked from" />
+  <arg name="dead_reckoning" default="/ardrone/odometry" doc="the filter's dead-reckoning (nav_msgs/Odometry): a restarted EKF is placed at its last estimate carried over the gap by it" />
   <arg name="results_dir" default="" doc="if set, the mission's CSVs and coverage plot are written there" />
   <arg name="resume" default="" doc="a results folder: go on from that mission's record (its cycles, its seen set)" />
   <arg name="config" default="" doc="a coverage YAML of your own (config/coverage.yaml's layout), loaded over the defaults" />
@@ -22,5 +23,6 @@
     <param if="$(eval resume != '')" name="resume" value="$(arg resume)" />
     <param if="$(eval preflight != '')" name="preflight" value="$(arg preflight)" />
     <remap from="odometry/filtered" to="$(arg odometry)" />
+    <remap from="ardrone/odometry" to="$(arg dead_reckoning)" />
   </node>
 </launch>

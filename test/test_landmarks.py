@@ -148,3 +148,22 @@ def test_a_dead_reckoning_outage_lets_the_first_code_after_it_set_the_estimate_r
     assert not gate.check(15.2, code, truth, drifted)[0]  # the outage's allowance went with that fix
     with pytest.raises(ValueError, match="blind_after 0"):
         JumpGate(base=0.5, drift_speed=0.05, agree=0.3, blind_after=0.0)
+
+
+def test_a_bad_imu_attitude_gives_way_to_the_estimates():
+    from math import cos, sin
+
+    from dron_path.localization.landmarks import trusted_attitude
+    level = [0.0, 0.0, 0.0, 1.0]
+    tilted = [sin(0.05), 0.0, 0.0, cos(0.05)]  # 0.1 rad of roll: within 0.35 rad
+    q, source = trusted_attitude(tilted, level, 0.35)
+    assert source == "imu" and np.allclose(q, tilted)
+    # the fault bench's bad IMU: a NaN, a valid quaternion 90 deg off, a zero quaternion
+    for bad in ([np.nan, 0.0, 0.0, 1.0], [0.0, 0.0, 0.7071, 0.7071], [0.0, 0.0, 0.0, 0.0]):
+        q, source = trusted_attitude(bad, level, 0.35)
+        assert source == "estimate" and np.allclose(q, level), bad
+    # the sign of a quaternion is no rotation: -q agrees with q
+    assert trusted_attitude([-v for v in tilted], level, 0.35)[1] == "imu"
+    # no estimate yet: a good IMU is taken, a bad one gives nothing
+    assert trusted_attitude(tilted, None, 0.35)[1] == "imu"
+    assert trusted_attitude([0.0, 0.0, 0.0, 0.0], None, 0.35) == (None, None)

@@ -15,6 +15,7 @@ heading) or from the code's own orientation (R_wb = R_wo R_co^T R_bc^T).
 import numpy as np
 
 OBJECT_IN_WORLD = np.diag([1.0, -1.0, -1.0])  # a floor code's object frame, in world
+UNIT_TOLERANCE = 1e-3  # |q| may differ from 1 by this much (float32 round trips) and still be a rotation
 
 
 def attitude_from_code(code_rotation, mount_rotation):
@@ -27,6 +28,30 @@ def base_position(code_world, code_translation, mount_rotation, mount_translatio
     camera mounting (R_bc, t_bc) and the body's attitude R_wb."""
     camera_to_code = np.asarray(mount_rotation) @ np.asarray(code_translation, float) + np.asarray(mount_translation, float)
     return np.asarray(code_world, float) - np.asarray(attitude) @ camera_to_code
+
+
+def trusted_attitude(imu_quaternion, estimate_quaternion, agreement):
+    """(the attitude quaternion (x, y, z, w) to place a fix with, "imu" | "estimate" | None).
+
+    The IMU's, unless it is no unit quaternion (a NaN, a zero) or lies further than ``agreement``
+    [rad] from the estimate's (a valid but wrong one: a burst of bad IMU data, which the filter's
+    gates refuse too); then the estimate's, which fused the good ones; None when neither is usable.
+    A fix placed with a wrong heading lands metres off at 1.5 m up, and a NaN one raised."""
+    def unit(q):
+        if q is None:
+            return None
+        q = np.asarray(q, dtype=float)
+        norm = float(np.linalg.norm(q)) if np.all(np.isfinite(q)) else 0.0
+        return q / norm if abs(norm - 1.0) <= UNIT_TOLERANCE else None
+    imu, estimate = unit(imu_quaternion), unit(estimate_quaternion)
+    if imu is not None and (estimate is None or _angle_between(imu, estimate) <= agreement):
+        return imu, "imu"
+    return (estimate, "estimate") if estimate is not None else (None, None)
+
+
+def _angle_between(a, b):
+    """[rad] the rotation from unit quaternion ``a`` to ``b`` (either sign of either)."""
+    return 2.0 * float(np.arccos(min(1.0, abs(float(np.dot(a, b))))))
 
 
 def position_variance(distance, sigma_at_1m=0.01):

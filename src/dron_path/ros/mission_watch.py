@@ -7,14 +7,17 @@ Everything here runs on wall time: simulated time stops when the simulator dies.
   estimate are there (a respawned node comes back within seconds), so no cycle is flown blind.
 - A restarted EKF starts at the origin of odom: when the estimate comes back after ``estimate_gap``
   from a node with a new XML-RPC address (a new process), the filter is placed at the last
-  estimate before the gap through its set_pose service (robot_localization's), its variance grown
-  by the time it was gone; until then no pose is given out.
+  estimate before the gap, carried over it by the dead-reckoning's displacement
+  (``localization.placement``; the last estimate alone when the dead-reckoning is silent or
+  restarted too), through its set_pose service (robot_localization's), its variance grown by the
+  time it was gone; until then no pose is given out.
 - Simulated time standing still for ``clock_timeout`` (the simulator died; a real driver's /clock
   does not exist and time is wall time) ends the mission: ``on_clock_stopped(reason)`` is called once.
 - flight_guard's status turning final (battery low, position or navdata lost, a second node on
   /cmd_vel: the guard lands the drone) ends the mission: ``on_guard_final(reason)`` is called once.
 """
 
+import copy
 import threading
 import time
 
@@ -24,13 +27,18 @@ import rospy
 from actionlib_msgs.msg import GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from nav_msgs.msg import Odometry
 
+from dron_path.localization.placement import carried_forward
 from dron_path.mission.events import PLACED, WAITED
+from dron_path.poses import pose_from_position_quaternion
 from dron_path.srv import SetPose
 
 SERVER_SILENCE = 2.0  # [s wall] server_waypoint publishes its status at 5 Hz: this long without is gone
 ESTIMATE_STALE = 0.25  # [s wall] no estimate this long holds the next cycle (it comes at 50 Hz of sim time)
 DRIFT_SPEED = 0.1     # [m/s] how fast a hovering drone may drift while its EKF is gone (the placement's sigma)
+TOP_SPEED = 5.0       # [m/s] the AR.Drone 2.0's: a dead-reckoning that moved faster over the gap restarted meanwhile
+DEAD_RECKONING_STALE = 0.5  # [s wall] a dead-reckoning silent this long carries no placement
 
 
 class MissionWatch:
@@ -49,6 +57,8 @@ class MissionWatch:
         self.guard_final = None  # the reason flight_guard ended the mission with
         self._heard = {}
         self._last_estimate = None
+        self._dead_reckoning = None       # (x, y, z, yaw) of the newest ardrone/odometry, in its frame
+        self._dead_reckoning_then = None  # ... when the last estimate came
         self._estimator_uri = None
         self.placing = False  # a restarted EKF is being placed at the last estimate
         self._master = rosgraph.Master(node_name or rospy.get_name())
@@ -56,6 +66,9 @@ class MissionWatch:
         rospy.Subscriber("server_waypoint/status", GoalStatusArray, lambda _: self._beat("server_waypoint"),
                          queue_size=1)
         rospy.Subscriber("flight_guard/status", DiagnosticStatus, self._guard_status, queue_size=1)
+        # the filter's dead-reckoning (simulador_odometry's; the real driver's is beside it, remapped),
+        # which runs on while the EKF is gone and carries its placement over the gap
+        rospy.Subscriber("ardrone/odometry", Odometry, self._on_dead_reckoning, queue_size=1)
 
     def _guard_status(self, status):
         values = {pair.key: pair.value for pair in status.values}
@@ -87,8 +100,18 @@ class MissionWatch:
         if uri is not None:
             self._estimator_uri = uri
         if not self.placing:
-            self._last_estimate = odometry
+            self._last_estimate, self._dead_reckoning_then = odometry, self._dead_reckoning
             self.on_estimate(odometry)
+
+    def _on_dead_reckoning(self, odometry):
+        pose = odometry.pose.pose
+        try:
+            self._dead_reckoning = pose_from_position_quaternion(
+                (pose.position.x, pose.position.y, pose.position.z),
+                (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
+        except ValueError:  # bad navdata's pose: simulador_odometry refuses it, this keeps the last good one
+            return
+        self._beat("dead_reckoning")
 
     def _uri_of(self, node):
         try:
@@ -97,19 +120,37 @@ class MissionWatch:
             return None
 
     def _place(self, last, node):
-        """Put the restarted EKF back at ``last`` (an Odometry), the variance grown by the gap."""
+        """Put the restarted EKF back at ``last`` (an Odometry) carried over the gap by the
+        dead-reckoning, the variance grown by the gap."""
         gone = max(0.0, rospy.get_time() - last.header.stamp.to_sec())
         placement = PoseWithCovarianceStamped()
         placement.header.frame_id = last.header.frame_id
-        placement.pose.pose = last.pose.pose
+        placement.pose.pose = copy.deepcopy(last.pose.pose)
+        p = placement.pose.pose.position
+        then, now = self._dead_reckoning_then, self._dead_reckoning
+        if self.silent_for("dead_reckoning") > DEAD_RECKONING_STALE:
+            now = None
+        try:
+            was = pose_from_position_quaternion((p.x, p.y, p.z), (placement.pose.pose.orientation.x,
+                                                                  placement.pose.pose.orientation.y,
+                                                                  placement.pose.pose.orientation.z,
+                                                                  placement.pose.pose.orientation.w))
+        except ValueError:
+            was = None
+        carried = None if was is None else carried_forward(was, then, now, gone, TOP_SPEED)
+        if carried is not None:
+            moved = float(np.linalg.norm(carried - was[:3]))
+            p.x, p.y, p.z = (float(v) for v in carried)
+            how = f"its last estimate carried {moved:.2f} m by the dead-reckoning"
+        else:
+            how = "its last estimate (no dead-reckoning over the gap)"
         covariance = np.reshape(np.asarray(last.pose.covariance, float), (6, 6)).copy()
         covariance[[0, 1, 2], [0, 1, 2]] += (DRIFT_SPEED * gone) ** 2
         placement.pose.covariance = covariance.ravel().tolist()
         try:
             self._set_pose.wait_for_service(timeout=self.server_timeout)
             self._set_pose(placement)
-            p = last.pose.pose.position
-            reason = (f"{node} restarted; placed at its last estimate ({p.x:.2f}, {p.y:.2f}, {p.z:.2f}) in "
+            reason = (f"{node} restarted; placed at {how}, ({p.x:.2f}, {p.y:.2f}, {p.z:.2f}) in "
                       f"{placement.header.frame_id}, {gone:.1f} s old")
             rospy.logwarn("optimizer: %s", reason)
             self._send(PLACED, node, reason)

@@ -13,7 +13,8 @@ ardrone/land.  Goals are flown around the walls
 (dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
 (MarkerArray: poses planned and reached, the path).  Lands and exits when done.
 Faults (dron_path.ros.mission_watch): each cycle waits for its servers and a fresh estimate; a
-restarted EKF is placed at the last estimate (its set_pose service); the mission ends, its record
+restarted EKF is placed at the last estimate carried over the gap by the dead-reckoning
+(ardrone/odometry; its set_pose service); the mission ends, its record
 written with the reason, when a server stays away for server_timeout, simulated time stops or
 flight_guard ends it (its status final: it is landing the drone).
 """

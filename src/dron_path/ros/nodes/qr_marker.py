@@ -5,7 +5,9 @@ Subscribes /visp_auto_tracker/object_position (the code's pose in the camera fra
 ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  Publishes
 /landmark_odom (nav_msgs/Odometry in ~world_frame, child ~base_frame).  Parameters
 (config/qr_marker.yaml): ~world_frame, ~odom_frame, ~base_frame, ~attitude_source (imu, as the
-thesis uses the heading; or code, from the code's own orientation), ~sigma_at_1m [m],
+thesis uses the heading; or code, from the code's own orientation), ~imu_agreement [rad] (an IMU
+attitude that is no rotation or lies this far from odometry/filtered's places the fix with the
+estimate's: localization.landmarks.trusted_attitude), ~sigma_at_1m [m],
 ~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
 order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
@@ -24,7 +26,14 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
 from dron_path import settings
-from dron_path.localization.landmarks import JumpGate, MapCodes, attitude_from_code, base_position, position_variance
+from dron_path.localization.landmarks import (
+    JumpGate,
+    MapCodes,
+    attitude_from_code,
+    base_position,
+    position_variance,
+    trusted_attitude,
+)
 from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame, lookup_transform
 from dron_path.ros.latest_message import LatestMessage
@@ -49,6 +58,7 @@ class QrMarker:
         self.base_frame = config["base_frame"]
         self.attitude_source = settings.choice(config["attitude_source"], ("imu", "code"), "~attitude_source")
         self.sigma_at_1m = config["sigma_at_1m"]
+        self.imu_agreement = float(config["imu_agreement"])
         self.max_message_age = config["max_message_age"]
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
@@ -102,6 +112,23 @@ class QrMarker:
         t = transform.translation
         return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
 
+    def _imu_attitude(self):
+        """The attitude (x, y, z, w) in odom to place a fix with: the IMU's, or the estimate's while the
+        IMU's is no rotation or disagrees with it by over imu_agreement (trusted_attitude); None: neither."""
+        def quaternion(message):
+            q = None if message is None else message.orientation
+            return None if q is None else [q.x, q.y, q.z, q.w]
+        imu = self.imu.message
+        estimate = self.estimate.message
+        if estimate is not None and estimate.header.frame_id.lstrip("/") != self.odom_frame:
+            estimate = None  # the IMU's heading is in odom: another frame's attitude is no reference
+        chosen, source = trusted_attitude(quaternion(imu), quaternion(estimate and estimate.pose.pose),
+                                          self.imu_agreement)
+        if source == "estimate" and imu is not None:
+            rospy.logwarn_throttle(5.0, "qr_marker: the IMU's attitude is no rotation or over %g rad from the "
+                                   "estimate's: placing the fix with the estimate's", self.imu_agreement)
+        return chosen
+
     def _estimate(self):
         """(the estimate's position in world, its horizontal position std [m]), or (None, 0) (none
         yet, or not in world)."""
@@ -128,11 +155,11 @@ class QrMarker:
             if self.attitude_source == "code":
                 attitude = attitude_from_code(rotation_of(stamped.pose.orientation).as_matrix(), mount_rotation)
             else:
-                imu = self.imu.message
-                if imu is None:
+                quaternion = self._imu_attitude()
+                if quaternion is None:
                     return
                 world_odom, _ = self._lookup(self.world_frame, self.odom_frame, rospy.Time(0))
-                attitude = world_odom @ rotation_of(imu.orientation).as_matrix()
+                attitude = world_odom @ Rotation.from_quat(quaternion).as_matrix()
         except tf2_ros.TransformException as error:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
