@@ -138,11 +138,11 @@ def test_a_frozen_estimate_does_not_freeze_the_simulation(master):
         lines, deadline = [], time.monotonic() + 90
         while time.monotonic() < deadline and bridge.poll() is None:
             lines.append(bridge.stdout.readline())
-            if "sim time 10 s" in lines[-1]:
+            if "sim time 5 s" in lines[-1]:  # 4 s past the frozen estimate, at the pace kept since
                 break
         output = "".join(lines)
-        assert "sim time 10 s" in output, output[-3000:]
-        assert "not waiting for it" in output, output[-3000:]
+        assert "sim time 5 s" in output, output[-3000:]
+        assert "not waiting for it, keeping the pace so far" in output, output[-3000:]
     finally:
         for process in (bridge, estimate):
             process.terminate()
