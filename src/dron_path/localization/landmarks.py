@@ -14,8 +14,9 @@ heading) or from the code's own orientation (R_wb = R_wo R_co^T R_bc^T).
 
 import numpy as np
 
+from dron_path.poses import UNIT_TOLERANCE
+
 OBJECT_IN_WORLD = np.diag([1.0, -1.0, -1.0])  # a floor code's object frame, in world
-UNIT_TOLERANCE = 1e-3  # |q| may differ from 1 by this much (float32 round trips) and still be a rotation
 
 
 def attitude_from_code(code_rotation, mount_rotation):

@@ -31,7 +31,7 @@ from nav_msgs.msg import Odometry
 
 from dron_path.localization.placement import carried_forward
 from dron_path.mission.events import PLACED, WAITED
-from dron_path.poses import pose_from_position_quaternion
+from dron_path.ros.conversions import pose_of
 from dron_path.srv import SetPose
 
 SERVER_SILENCE = 2.0  # [s wall] server_waypoint publishes its status at 5 Hz: this long without is gone
@@ -104,11 +104,8 @@ class MissionWatch:
             self.on_estimate(odometry)
 
     def _on_dead_reckoning(self, odometry):
-        pose = odometry.pose.pose
         try:
-            self._dead_reckoning = pose_from_position_quaternion(
-                (pose.position.x, pose.position.y, pose.position.z),
-                (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
+            self._dead_reckoning = pose_of(odometry.pose.pose)
         except ValueError:  # bad navdata's pose: simulador_odometry refuses it, this keeps the last good one
             return
         self._beat("dead_reckoning")
@@ -131,10 +128,7 @@ class MissionWatch:
         if self.silent_for("dead_reckoning") > DEAD_RECKONING_STALE:
             now = None
         try:
-            was = pose_from_position_quaternion((p.x, p.y, p.z), (placement.pose.pose.orientation.x,
-                                                                  placement.pose.pose.orientation.y,
-                                                                  placement.pose.pose.orientation.z,
-                                                                  placement.pose.pose.orientation.w))
+            was = pose_of(placement.pose.pose)
         except ValueError:
             was = None
         carried = None if was is None else carried_forward(was, then, now, gone, TOP_SPEED)
