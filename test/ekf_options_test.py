@@ -94,6 +94,7 @@ def odometry(x, y=0.0, frame="odom", child="", variance=1e-4, stamp=None):
 
 
 CLOCK = None  # one /clock for both test cases
+FILTERS = {"tf_wait": {"/tf_wait/ekf", "/tf_wait/ekf_no_wait"}}  # the namespaces with more than one
 
 
 def sim_clock():
@@ -373,8 +374,13 @@ class MoreKeysTest(unittest.TestCase):
         cls.rosout = Latest("/rosout", Log)
 
     def odom_publisher(self, ns):
+        """A publisher on /<ns>/odom, once every filter of the namespace is connected to it (a case may
+        send one message only)."""
         publisher = rospy.Publisher(f"/{ns}/odom", Odometry, queue_size=10)
-        time.sleep(1.0)
+        filters, deadline = FILTERS.get(ns, {f"/{ns}/ekf"}), time.monotonic() + 30.0
+        while not filters <= subscribers(publisher):
+            self.assertLess(time.monotonic(), deadline, f"{filters - subscribers(publisher)} not on /{ns}/odom")
+            time.sleep(0.05)
         return publisher
 
     def test_permit_corrected_publication_publishes_a_state_corrected_by_a_lagged_measurement(self):
@@ -417,8 +423,10 @@ class MoreKeysTest(unittest.TestCase):
         publisher = self.odom_publisher("tf_wait")
         broadcaster = tf2_ros.TransformBroadcaster()
         # the one late transform is sent once: both filters' tf listeners must hear this new publisher
-        deadline = time.monotonic() + 20.0
-        while broadcaster.pub_tf.get_num_connections() < 2 and time.monotonic() < deadline:
+        # (named: every filter of the launch listens to /tf, and any two of them are not these two)
+        listeners, deadline = FILTERS["tf_wait"], time.monotonic() + 30.0
+        while not listeners <= subscribers(broadcaster.pub_tf):
+            self.assertLess(time.monotonic(), deadline, f"{listeners - subscribers(broadcaster.pub_tf)} not on /tf")
             time.sleep(0.05)
         stamp = rospy.Time.now()
         publisher.publish(odometry(1.0, frame="late_frame", stamp=stamp))  # its frame not yet known
@@ -453,6 +461,11 @@ def all_tests():
     """Both cases, in one run on one /clock."""
     return unittest.TestSuite([unittest.defaultTestLoader.loadTestsFromTestCase(case)
                                for case in (InterfacesTest, MoreKeysTest, EkfOptionsTest)])  # the time jump last
+
+
+def subscribers(publisher):
+    """The caller ids of the nodes this publisher is connected to."""
+    return {connection.endpoint_id for connection in publisher.impl.connections}
 
 
 def nodelay(publisher):

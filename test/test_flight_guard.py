@@ -165,6 +165,19 @@ def test_low_battery_lands_even_before_take_off(state):
     assert "battery 14 % below min_battery 15 %" in decision.reason
 
 
+def test_a_reset_after_a_flat_battery_judges_the_battery_of_the_navdata_after_it():
+    flight = Flight()
+    flight.state, flight.battery = int(DroneState.LANDED), 10.0
+    assert flight.run(0.5).mode == Mode.BATTERY_LOW
+    flight.battery = 100.0  # a new battery, not yet in any navdata when the reset comes
+    done, _ = flight.guard.reset()
+    assert done and flight.guard.decide(flight.now).mode == Mode.NOMINAL
+    assert flight.run(0.5).mode == Mode.NOMINAL
+    flight.battery = 10.0  # re-armed on the flat one: its next navdata ends the mission again
+    flight.guard.reset()
+    assert flight.run(0.1).mode == Mode.BATTERY_LOW
+
+
 def test_the_battery_threshold_is_a_strict_below():
     flight = Flight()
     flight.battery = 15.5

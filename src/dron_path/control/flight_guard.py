@@ -233,6 +233,9 @@ class FlightGuard:
             return False, f"the drone is not landed (state {state}): land first"
         was = self.mode
         self.mode, self.reason, self._foreign = Mode.NOMINAL, "", None
+        # the battery is judged again on the navdata after the reset: the one before may be the flat
+        # battery's, heard before the new one was put in (it ended the mission again at once)
+        self._battery = None
         self._lost_since = None
         self._navdata.reset()
         self._odometry.reset()

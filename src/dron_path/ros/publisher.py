@@ -3,6 +3,8 @@
 import warnings
 
 import rospy
+import tf2_ros
+from tf2_msgs.msg import TFMessage
 
 
 class Publisher(rospy.Publisher):
@@ -31,3 +33,11 @@ class Publisher(rospy.Publisher):
         except rospy.ROSException:
             if not rospy.is_shutdown():
                 raise
+
+
+class TransformBroadcaster(tf2_ros.TransformBroadcaster):
+    """tf2_ros's broadcaster on the Publisher above: a timer that sends a transform while the node
+    shuts down ends quietly instead of with "topic was closed during publish()"."""
+
+    def __init__(self):  # tf2_ros's own makes the same publisher with rospy's class
+        self.pub_tf = Publisher("/tf", TFMessage, queue_size=100)

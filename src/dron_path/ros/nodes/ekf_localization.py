@@ -57,7 +57,7 @@ from dron_path.localization.pipeline import LocalizationFilter
 from dron_path.poses import quaternion_from_rpy, quaternion_product, rotation_matrix
 from dron_path.ros import node
 from dron_path.ros.messages import odometry_msg
-from dron_path.ros.publisher import Publisher
+from dron_path.ros.publisher import Publisher, TransformBroadcaster
 from dron_path.srv import SetPose, SetPoseResponse, ToggleFilterProcessing, ToggleFilterProcessingResponse
 
 KINDS = {"odom": Odometry, "pose": PoseWithCovarianceStamped, "twist": TwistWithCovarianceStamped, "imu": Imu}
@@ -168,7 +168,7 @@ class EkfLocalization:
         self.previous_rates = None  # (time, body rates) of the last output, for the angular acceleration
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
-        self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+        self.tf_broadcaster = TransformBroadcaster()
         self.odometry_pub = Publisher("odometry/filtered", Odometry, synchronous=True)
         self.accel_pub = Publisher("accel/filtered", AccelWithCovarianceStamped, queue_size=1) \
             if self.publish_acceleration else None

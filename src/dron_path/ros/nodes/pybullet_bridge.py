@@ -47,7 +47,7 @@ from dron_path.msg import Navdata
 from dron_path.ros import node
 from dron_path.ros.latest_message import LatestMessage, header_stamp
 from dron_path.ros.messages import odometry_msg, transform_stamped
-from dron_path.ros.publisher import Publisher
+from dron_path.ros.publisher import Publisher, TransformBroadcaster
 from dron_path.sim import simulator
 from dron_path.sim.ardrone_driver import (
     CAMERA_TF_RATE,
@@ -162,7 +162,7 @@ class PyBulletBridge:
         if self.driver:  # what the real driver adds: its odometry, its odom frame, camera frames on /tf
             self.odometry = DriverOdometry()
             self.odometry_pub = Publisher("ardrone/odometry", Odometry, synchronous=True)
-            self.tf = tf2_ros.TransformBroadcaster()
+            self.tf = TransformBroadcaster()
             self.camera_tf_schedule = Periodic(CAMERA_TF_RATE)
         else:  # tum_simulator's URDF: the cameras fixed on the body, once
             self.static_tf = tf2_ros.StaticTransformBroadcaster()
