@@ -5,8 +5,9 @@ The candidates are a grid over the room's free space (x, y every ``spacing`` met
 headings), plus, for the points no grid pose sees, the poses facing them as recommend_pose builds
 them (§4.4.4) where the drone fits, and for any point still missed the pose that found it coverable
 (dron_path.coverage.coverable), so the set sees every coverable point.  Every
-candidate's sonar view is computed in vectorised batches and stored as a CSR matrix
-(candidates x points), so a planner's gain is a sparse product.
+candidate's sonar view is computed through a cell index of the points (dron_path.coverage.cone_index:
+the exact test on the pairs whose cells meet the cone) and stored as a CSR matrix (candidates x
+points), so a planner's gain is a sparse product.
 """
 
 from dataclasses import dataclass
@@ -15,11 +16,9 @@ import numpy as np
 from scipy import sparse
 
 from dron_path import settings
+from dron_path.coverage.cone_index import ConeIndex, visibility_matrix
 from dron_path.coverage.coverable import coverable_points
 from dron_path.coverage.recommend import facing_poses
-from dron_path.coverage.sonar import sonar_cone_visible
-
-_BATCH = 500  # poses per visibility batch: 500 x 10,000 booleans, 5 MB at a time
 
 
 @dataclass(frozen=True)
@@ -60,16 +59,6 @@ def grid_poses(coverage_map, grid):
     return np.column_stack([np.repeat(xyz, len(yaws), axis=0), np.tile(yaws, len(xyz))])
 
 
-def visibility_matrix(points, normals, poses, cone, surfaces=None):
-    """CSR (P, N) bool: which points each pose's sonar cone sees (hidden by ``surfaces`` when the
-    cone occludes), built batch by batch."""
-    blocks = [sparse.csr_matrix(sonar_cone_visible(points, normals, poses[first:first + _BATCH], cone, surfaces))
-              for first in range(0, len(poses), _BATCH)]
-    if not blocks:
-        return sparse.csr_matrix((0, len(points)), dtype=bool)
-    return sparse.vstack(blocks, format="csr")
-
-
 class CandidateSet:
     """Candidate poses (P, 4) and their visibility (CSR P x N) over a Coverage's map."""
 
@@ -77,7 +66,8 @@ class CandidateSet:
         grid = CandidateGrid.from_dict() if grid is None else grid
         cmap = coverage.map
         poses = grid_poses(cmap, grid)
-        visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone, coverage.surfaces)
+        index = ConeIndex(cmap.points)
+        visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone, coverage.surfaces, index)
         self.grid_count = len(poses)
         missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
         if len(missed):  # the points the grid misses get their own facing poses (§4.4.4), where they fit
@@ -85,14 +75,14 @@ class CandidateSet:
             facing = facing[cmap.surfaces.is_free(facing[:, :3], grid.clearance)]
             poses = np.vstack([poses, facing])
             visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, facing,
-                                                                      coverage.cone, coverage.surfaces)], format="csr")
+                                                                      coverage.cone, coverage.surfaces, index)], format="csr")
             missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
         if len(missed) and cmap.obstacles:  # a facing pose in or near an obstacle: the coverable's witness
             _, witnesses = coverable_points(cmap, coverage.cone, grid.clearance, witnesses=True)
             extra = np.unique(witnesses[missed][np.all(np.isfinite(witnesses[missed]), axis=1)], axis=0)
             poses = np.vstack([poses, extra])
             visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, extra,
-                                                                      coverage.cone, coverage.surfaces)], format="csr")
+                                                                      coverage.cone, coverage.surfaces, index)], format="csr")
         self.poses = poses
         self.visibility = visibility
         self.coverable = np.asarray(visibility.sum(axis=0)).ravel() > 0

@@ -1,0 +1,71 @@
+"""The cell index's visibility (dron_path.coverage.cone_index) is the exact all-pairs one
+(sonar.sonar_cone_visible), pair for pair, on every shipped map and under each reading of the
+cone's limits: the cells only skip pairs that cannot be seen."""
+import numpy as np
+import pytest
+
+from dron_path.coverage.candidates import CandidateGrid, grid_poses
+from dron_path.coverage.cone_index import ConeIndex, visibility_matrix
+from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
+from dron_path.world.maps import load_map
+
+STRICT = dict(cone_limit="strict", range_limit="strict", incidence_limit="strict")
+
+
+def _poses(coverage_map):
+    """Every 11th grid pose (every height and heading still present, many of them on a limit: the
+    grid's 22.5 deg headings put walls at exactly the 45 deg incidence, and poses at whole metres
+    from them), and the first 200 whole."""
+    poses = grid_poses(coverage_map, CandidateGrid.from_dict())
+    return np.vstack([poses[:200], poses[200::11]])
+
+
+@pytest.mark.parametrize("limits", [{}, STRICT], ids=["inclusive", "strict"])
+@pytest.mark.parametrize("name", ["square", "L", "H", "office"])
+def test_the_index_sees_exactly_what_every_pair_tested_sees(name, limits):
+    coverage_map = load_map(name)
+    cone = SonarCone(occlusion=True, **limits)
+    poses = _poses(coverage_map)
+    exact = sonar_cone_visible(coverage_map.points, coverage_map.normals, poses, cone, coverage_map.surfaces)
+    indexed = visibility_matrix(coverage_map.points, coverage_map.normals, poses, cone, coverage_map.surfaces)
+    assert indexed.shape == exact.shape and indexed.dtype == bool
+    assert exact.sum() > 0
+    np.testing.assert_array_equal(indexed.toarray(), exact)
+
+
+@pytest.mark.parametrize("cell", [0.05, 0.25, 1.0, 10.0])
+def test_any_cell_size_gives_the_same_answer(cell):
+    """The cell size trades the cell test against the pairs left; it never changes the answer (a
+    cell as big as the room leaves every pair)."""
+    coverage_map = load_map("L")
+    cone = SonarCone(occlusion=False)
+    poses = _poses(coverage_map)[::3]
+    exact = sonar_cone_visible(coverage_map.points, coverage_map.normals, poses, cone)
+    indexed = visibility_matrix(coverage_map.points, coverage_map.normals, poses, cone,
+                                index=ConeIndex(coverage_map.points, cell))
+    np.testing.assert_array_equal(indexed.toarray(), exact)
+
+
+def test_yaw_read_in_degrees_is_indexed_as_the_cone_reads_it():
+    coverage_map = load_map("square")
+    cone = SonarCone(occlusion=False, yaw_units="degrees")
+    poses = _poses(coverage_map)[::4].copy()
+    poses[:, 3] = np.degrees(poses[:, 3])
+    exact = sonar_cone_visible(coverage_map.points, coverage_map.normals, poses, cone)
+    indexed = visibility_matrix(coverage_map.points, coverage_map.normals, poses, cone)
+    assert exact.sum() > 0
+    np.testing.assert_array_equal(indexed.toarray(), exact)
+
+
+def test_no_pose_or_no_point_gives_an_empty_matrix_of_the_right_shape():
+    cone = SonarCone(occlusion=False)
+    points, normals = np.array([[1.0, 0.0, 1.0]]), np.array([[-1.0, 0.0, 0.0]])
+    assert visibility_matrix(points, normals, np.zeros((0, 4)), cone).shape == (0, 1)
+    empty = visibility_matrix(np.zeros((0, 3)), np.zeros((0, 3)), np.array([[0.0, 0.0, 1.0, 0.0]]), cone)
+    assert empty.shape == (1, 0) and empty.nnz == 0
+    assert visibility_matrix(points, normals, np.array([[0.0, 0.0, 1.0, 0.0]]), cone).toarray().tolist() == [[True]]
+
+
+def test_a_cell_size_that_is_not_positive_is_refused():
+    with pytest.raises(ValueError, match="cell must be positive"):
+        ConeIndex(np.zeros((3, 3)), cell=0.0)
