@@ -5,15 +5,20 @@
 Cases, side by side in one run: one pose over the 10,000-point square map; 1,000 poses in one batch
 over it; one pose over a 1,000,000-point square room (the same walls sampled 10 x finer each way).
 The loop is §4.4.3's algorithm in plain Python; for the batch it is timed on ``--loop-poses`` poses
-and scaled, since 1,000 looped poses would take minutes.
+and scaled, since 1,000 looped poses would take minutes.  Then occlusion's cost per map, and the
+candidate grid's visibility (23,120 poses, occluded) on the square at 10,000, 40,000 and 160,000
+points, all pairs against the cell index (dron_path.coverage.cone_index), checked equal.
 """
 
 import argparse
 import time
 
 import numpy as np
+from scipy import sparse
 
-from dron_path.coverage.candidates import CandidateSet
+from dron_path import resources
+from dron_path.coverage.candidates import CandidateGrid, CandidateSet, grid_poses
+from dron_path.coverage.cone_index import visibility_matrix
 from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.neighbours import neighbour_graph
 from dron_path.coverage.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_loop
@@ -63,6 +68,29 @@ def occlusion_rows(rng):
               f"{hidden_s * 1e3:>13.0f}{hidden_s / plain_s:>7.2f}{times[0]:>20.1f} / {times[1]:.1f}")
 
 
+def all_pairs_matrix(points, normals, poses, cone, surfaces, batch=500):
+    """The candidate visibility as it was computed before the cell index: every pose against every
+    point, ``batch`` poses at a time (the reference the index is timed and checked against)."""
+    return sparse.vstack([sparse.csr_matrix(sonar_cone_visible(points, normals, poses[first:first + batch], cone,
+                                                               surfaces))
+                          for first in range(0, len(poses), batch)], format="csr")
+
+
+def index_rows(maps=("square.yaml", "density/square_0.05.yaml", "density/square_0.025.yaml")):
+    """The candidate grid's visibility, all pairs and through the cell index, side by side."""
+    print("\ncandidate visibility, occluded: all pairs against the cell index (the same matrix); times in s")
+    print(f"{'map':<40}{'points':>9}{'poses':>8}{'visible pairs':>15}{'all pairs':>11}{'index':>8}{'ratio':>8}")
+    cone = SonarCone(occlusion=True)
+    for name in maps:
+        room = load_map(resources.config_path("maps", name))
+        poses = grid_poses(room, CandidateGrid.from_dict())
+        pairs_s, every = _best_time(lambda: all_pairs_matrix(room.points, room.normals, poses, cone, room.surfaces), 1)
+        index_s, indexed = _best_time(lambda: visibility_matrix(room.points, room.normals, poses, cone, room.surfaces), 1)
+        assert (every != indexed).nnz == 0, f"{name}: the cell index and all pairs disagree"
+        print(f"{name:<40}{len(room):>9,}{len(poses):>8,}{every.nnz:>15,}{pairs_s:>11.1f}{index_s:>8.1f}"
+              f"{pairs_s / index_s:>7.1f}x")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--loop-poses", type=int, default=5, help="poses the loop is timed on for the batch case")
@@ -96,6 +124,7 @@ def main(argv=None):
     _row("one pose, 1,000,000-point room", len(fine_points), 1, vector_s, loop_s)
 
     occlusion_rows(rng)
+    index_rows()
 
     print("\nneighbour graph and recommend_pose (§4.4.4), square map; times in ms")
     graph_s, graph = _best_time(lambda: neighbour_graph(points), 3)
