@@ -111,6 +111,24 @@ def test_blocked_lines_of_sight_and_their_boundaries(tmp_path):
     # equivalent inputs decide alike: the segment reversed, and translated by a tiny amount
     assert surfaces.blocked([through], [origin]).tolist() == [True]
     assert surfaces.blocked([origin + 1e-12], [past_corner]).tolist() == [False]
+    # the loop over the faces, which many segments take, decides these as the product does
+    assert surfaces._blocked_by_face(np.tile(origin, (4, 1)), np.array([through, on_face, past_corner, beside])
+                                     ).tolist() == [True, False, False, False]
+
+
+@pytest.mark.parametrize("name", ["square", "L", "H", "office"])
+def test_many_segments_are_decided_face_by_face_as_few_are_all_at_once(name):
+    """blocked() takes the loop over the faces from 1,000 segments on, the (segments x faces)
+    product below: the same expressions element by element, so the same answers, on segments from
+    free poses to the map's points (ending on their own faces) and to the drone's other poses."""
+    cmap = load_map(name)
+    rng = np.random.default_rng(7)
+    origins = rng.uniform(cmap.bounds[:3, 0], cmap.bounds[:3, 1], size=(6000, 3))
+    targets = np.vstack([cmap.points[rng.integers(0, len(cmap), 3000)], origins[::-1][:3000]])
+    product = cmap.surfaces._blocked_block(origins, targets)
+    assert product.sum() < len(product) and (product.any() or name == "square")  # a convex room hides nothing
+    np.testing.assert_array_equal(cmap.surfaces._blocked_by_face(origins, targets), product)
+    np.testing.assert_array_equal(cmap.surfaces.blocked(origins, targets), product)
 
 
 # --- occlusion --------------------------------------------------------------------------------------

@@ -23,6 +23,11 @@ BLOCK_TOLERANCE = 1e-6  # [m] a crossing this close to the segment's end or a fa
 # from a face (x = 7.0 by the table's 6.7), where the last bit of the distance would decide
 CLEARANCE_TOLERANCE = 1e-9
 _PAIR_FACES = 2_000_000  # segment x face elements per vectorised block
+# From this many segments, a loop over the faces (each a pass over every segment still unblocked)
+# beats one (segments x faces) product: measured on H (12 faces), 1,700 against 620 us at 2,000
+# segments and 5.3 against 0.7 s at 2,000,000; the product wins below ~1,000 (130 against 620 us at 50)
+_BY_FACE = 1_000
+_SEGMENTS = 1_000_000  # segments per pass of the loop over the faces
 
 
 class Surfaces:
@@ -117,10 +122,38 @@ class Surfaces:
         out = np.zeros(len(origins), dtype=bool)
         if not len(self):
             return out
-        block = max(1, _PAIR_FACES // len(self))
+        by_face = len(origins) >= _BY_FACE  # both ways compute the same expressions, element by element
+        block = _SEGMENTS if by_face else max(1, _PAIR_FACES // len(self))
+        test = self._blocked_by_face if by_face else self._blocked_block
         for first in range(0, len(origins), block):
-            out[first:first + block] = self._blocked_block(origins[first:first + block], targets[first:first + block])
+            out[first:first + block] = test(origins[first:first + block], targets[first:first + block])
         return out
+
+    def _blocked_by_face(self, origins, targets):
+        """``_blocked_block``'s test a face at a time: each face's crossing is found on the segments no
+        face before it blocked, and its position along the face and height only where it crosses."""
+        ray = targets[:, :2] - origins[:, :2]
+        length = np.maximum(np.linalg.norm(ray, axis=1), 1e-12)
+        face_length = np.linalg.norm(self.direction, axis=1)
+        blocked = np.zeros(len(origins), dtype=bool)
+        for face in range(len(self)):
+            sx, sy = self.direction[face]
+            qx, qy = self.start[face, 0] - origins[:, 0], self.start[face, 1] - origins[:, 1]
+            denominator = ray[:, 0] * sy - ray[:, 1] * sx
+            parallel = np.abs(denominator) < 1e-12
+            denominator[parallel] = 1.0
+            t = (qx * sy - qy * sx) / denominator
+            crossing = np.flatnonzero(~parallel & ~blocked & (t * length > BLOCK_TOLERANCE)
+                                      & ((1.0 - t) * length > BLOCK_TOLERANCE))
+            if not len(crossing):
+                continue
+            t = t[crossing]
+            u = (qx[crossing] * ray[crossing, 1] - qy[crossing] * ray[crossing, 0]) / denominator[crossing]
+            z = origins[crossing, 2] + t * (targets[crossing, 2] - origins[crossing, 2])
+            hit = (u * face_length[face] > BLOCK_TOLERANCE) & ((1.0 - u) * face_length[face] > BLOCK_TOLERANCE) \
+                & (z < self.top[face] - BLOCK_TOLERANCE) & (z > BLOCK_TOLERANCE)
+            blocked[crossing[hit]] = True
+        return blocked
 
     def _blocked_block(self, origins, targets):
         ray = targets[:, :2] - origins[:, :2]                         # (K, 2)
