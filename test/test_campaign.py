@@ -151,6 +151,21 @@ def test_the_table_aggregates_replicates_and_marks_the_thesis_figure():
     assert "| Powell | 4 of 4 | 8 | 20 | 40 | 167.5 [150-never] | 8/28*/44*/169 |" in text
 
 
+def test_the_comparison_with_the_thesis_names_the_closest_group_per_figure():
+    rows = [_row(r, c, group="near") for r, c in enumerate((165, 169, 180))]
+    rows += [_row(r, c, group="far") for r, c in enumerate((300, 320, ""))]
+    for row in rows[3:]:
+        row["id"], row["cycles_to_50"] = "far-" + row["id"], 28  # "far" is the thesis's to 50 %
+    text = table.thesis_comparison(table.aggregate(rows))
+    # near: 25 % (8) and 100 % (169) inside, 50 % (20 against 28) and 75 % (40 against 44) not
+    assert "| near | 2 of 4 |" in text and "| far | 2 of 4 |" in text
+    assert "| square | Powell | 100 % | 169 | 169 (near) | near |" in text
+    assert "| square | Powell | 50 % | 28 | 28 (far) | far |" in text
+    assert table.distance(math.inf, math.inf) == 0.0 and table.distance(200.0, math.inf) == math.inf
+    assert table.distance(338.0, 169.0) == pytest.approx(math.log(2.0))
+    assert table.thesis_comparison(table.aggregate([dict(rows[0], map="office")])) == ""  # no thesis cell
+
+
 def test_a_record_is_written_whole_and_read_back(tmp_path):
     store.write(tmp_path, "a-run", {"state": store.RUNNING, "attempts": [{"attempt": 1}]})
     assert store.read(tmp_path, "a-run")["state"] == store.RUNNING

@@ -2,7 +2,8 @@
 every figure over the replicates (the IQR too from 10 replicates), the thesis's figure beside it
 with a mark saying whether it lies inside the replicates' range; every replicate in a CSV; coverage
 against cycle with the replicates' band; the thesis's Figure 5.5 in its layout with the range, and
-Figures 5.6-5.7 (the first poses) of each offline cell's replicate 0.
+Figures 5.6-5.7 (the first poses) of each offline cell's replicate 0; and how close each group
+comes to the thesis's figures, and per figure which group comes closest (a campaign of readings).
 
 A cycle count a replicate never reached (its cap, or a stopped run) counts as infinitely many: the
 median and range say "never" where it decides them, and a thesis figure "not reached in 500" lies
@@ -164,6 +165,51 @@ def markdown(table):
     return "\n".join(lines) + "\n"
 
 
+def distance(median, figure):
+    """How far a median lies from the thesis's figure, as |log(median / figure)| (0: the figure; a
+    cycle count never reached equals only another never, and is infinitely far from any number)."""
+    if math.isinf(median) or math.isinf(figure):
+        return 0.0 if math.isinf(median) and math.isinf(figure) else math.inf
+    return abs(math.log(median / figure))
+
+
+def _factor(value):
+    return "never" if math.isinf(value) else f"{math.exp(value):.2f}x"
+
+
+def thesis_comparison(table):
+    """Markdown comparing each group with the thesis's Tables 5.1-5.3 (empty when no cell has a
+    thesis figure): per group, the figures inside its replicates' range and how far its medians lie
+    (a factor: 1.00x is the figure); with more than one group, per figure the group whose median
+    lies closest and the groups whose range holds it."""
+    cells = [cell for cell in table if cell["thesis"] and cell["n"]]
+    if not cells:
+        return ""
+    groups = list(dict.fromkeys(cell["group"] for cell in cells))
+    lines = ["### Against the thesis", "",
+             "| group | thesis figures inside the range | median off by | largest off by |", "|---|---|---|---|"]
+    for group in groups:
+        pairs = [(cell["thesis"][key], cell["figures"][key]["median"]) for cell in cells if cell["group"] == group
+                 for key in LEVEL_KEYS if key in cell["thesis"]]
+        off = sorted(distance(median, figure) for (figure, _), median in pairs)
+        held = sum(1 for (_, ok), _ in pairs if ok)
+        lines.append(f"| {group} | {held} of {len(pairs)} | {_factor(float(np.median(off)))} | {_factor(off[-1])} |")
+    lines += ["", "Off by: the factor between a cell's median and the thesis's figure (1.00x: equal; a "
+              "figure or median never reached is off by \"never\" unless both are).", ""]
+    if len(groups) > 1:
+        lines += ["| map | method | to | thesis | closest median (group) | ranges holding it |", "|---|---|---|---|---|---|"]
+        figures = dict.fromkeys((cell["map"], cell["method"], key) for cell in cells for key in cell["thesis"])
+        for map_name, method, key in figures:
+            here = [cell for cell in cells if (cell["map"], cell["method"]) == (map_name, method) and key in cell["thesis"]]
+            figure = here[0]["thesis"][key][0]
+            best = min(here, key=lambda cell: distance(cell["figures"][key]["median"], figure))
+            holding = [cell["group"] for cell in here if cell["thesis"][key][1]]
+            lines.append(f"| {map_name} | {method} | {key.rsplit('_', 1)[1]} % | {_number(figure)} | "
+                         f"{_number(best['figures'][key]['median'])} ({best['group']}) | {', '.join(holding) or '-'} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def write_replicates(path, rows):
     with open(path, "w", newline="") as stream:
         writer = csv.DictWriter(stream, REPLICATE_COLUMNS)
@@ -242,7 +288,8 @@ def write(results, runs):
     rows = replicate_rows(results, runs)
     write_replicates(Path(results) / "replicates.csv", rows)
     cells = aggregate(rows)
-    text = markdown(cells)
+    comparison = thesis_comparison(cells)
+    text = markdown(cells) + ("\n" + comparison if comparison else "")
     (Path(results) / "table.md").write_text(text)
     plot_bands(results, rows, results)
     plot_figures(results, cells, rows, results)
