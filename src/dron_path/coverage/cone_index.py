@@ -20,7 +20,7 @@ from scipy import sparse
 
 from dron_path.coverage.sonar import sonar_cone_visible_pairs
 
-CELL = 0.25       # [m] cell side: ~1,500 occupied cells in the square, ~7 points each at 10,000 points
+CELL = 0.25       # [m] cell side: 960 occupied cells in the square, ~10 points each at 10,000 points
 MARGIN = 1e-6     # [m] added to every cell test's radius: far beyond the exact test's tolerance (1e-9)
 _PAIRS = 4_000_000  # candidate (pose, point) pairs per exact-test block
 _CELL_PAIRS = 2_000_000  # (pose, cell) elements per cell-test block
@@ -33,7 +33,6 @@ class ConeIndex:
         points = np.asarray(points, dtype=float)
         if not cell > 0:
             raise ValueError(f"cell must be positive, got {cell}")
-        self.points = points
         low = points.min(axis=0) if len(points) else np.zeros(3)
         ijk = np.floor((points - low) / cell).astype(np.int64)
         shape = ijk.max(axis=0) + 1 if len(points) else np.ones(3, dtype=np.int64)
