@@ -9,7 +9,6 @@ campaign's stop Event: every running run stops its process tree and stays ``runn
 record, to be resumed by the next invocation.
 """
 
-import asyncio
 import os
 import signal
 import sys
@@ -24,6 +23,7 @@ from dron_path.campaign.runs import execute
 
 LOOPBACK = "127.0.0.1"
 PROGRESS_PERIOD = 5.0  # [s] between progress lines when output is not a terminal
+POLL = 0.5  # [s] between looks for finished runs
 
 
 class EngineError(RuntimeError):
@@ -119,7 +119,7 @@ def _started(results, run_id, since):
 def run_all(client, campaign, runs, flown_cores, out=sys.stdout):
     """Run ``runs`` (spec.Run) on ``client``; returns {run id: record}.  Ctrl-C stops them (each run
     keeps its record) and re-raises."""
-    from distributed import Event, wait
+    from distributed import Event, as_completed
 
     stop = f"dron_path-campaign-stop-{uuid.uuid4().hex[:8]}"
     event = Event(stop, client=client)
@@ -132,13 +132,16 @@ def run_all(client, campaign, runs, flown_cores, out=sys.stdout):
     records, began, wall_began, failed, done = {}, time.monotonic(), time.time(), 0, 0
     terminal = out.isatty()
     pending = set(futures)
+    # as_completed, not distributed.wait(timeout=): every wait that timed out left ~2.6 kB per pending
+    # future behind (4.7 GB after 41 minutes of a 990-run campaign polling once a second)
+    completed = as_completed(list(futures))
     last = 0.0
     try:
         while pending:
-            try:
-                finished, pending = wait(list(pending), timeout=1.0, return_when="FIRST_COMPLETED")
-            except (TimeoutError, asyncio.TimeoutError):  # nothing finished in the second (3.8: asyncio's own)
-                finished = ()
+            finished = completed.next_batch(block=False) if completed.has_ready() else []
+            if not finished:
+                time.sleep(POLL)
+            pending.difference_update(finished)
             for future in finished:
                 run = futures[future]
                 try:
