@@ -13,6 +13,7 @@ heading) or from the code's own orientation (R_wb = R_wo R_co^T R_bc^T).
 """
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from dron_path.poses import UNIT_TOLERANCE
 
@@ -52,7 +53,7 @@ def trusted_attitude(imu_quaternion, estimate_quaternion, agreement):
 
 def _angle_between(a, b):
     """[rad] the rotation from unit quaternion ``a`` to ``b`` (either sign of either)."""
-    return 2.0 * float(np.arccos(min(1.0, abs(float(np.dot(a, b))))))
+    return float((Rotation.from_quat(a).inv() * Rotation.from_quat(b)).magnitude())
 
 
 def position_variance(distance, sigma_at_1m=0.01):
