@@ -69,3 +69,17 @@ def test_no_pose_or_no_point_gives_an_empty_matrix_of_the_right_shape():
 def test_a_cell_size_that_is_not_positive_is_refused():
     with pytest.raises(ValueError, match="cell must be positive"):
         ConeIndex(np.zeros((3, 3)), cell=0.0)
+
+
+def test_a_heading_written_two_pi_apart_is_indexed_alike():
+    """yaw and yaw +- 2 pi: the cells' test and the exact one decide the same pairs (the grid's
+    headings put many walls exactly at the incidence limit, where the last bit of cos/sin differs)."""
+    coverage_map = load_map("H")
+    cone = SonarCone(occlusion=True)
+    poses = _poses(coverage_map)[::3]
+    plain = visibility_matrix(coverage_map.points, coverage_map.normals, poses, cone, coverage_map.surfaces)
+    for turn in (2 * np.pi, -2 * np.pi):
+        turned = poses.copy()
+        turned[:, 3] += turn
+        again = visibility_matrix(coverage_map.points, coverage_map.normals, turned, cone, coverage_map.surfaces)
+        assert (again != plain).nnz == 0
