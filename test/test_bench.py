@@ -44,6 +44,21 @@ def test_bench_takes_a_reading(tmp_path, capsys):
         assert next(csv.DictReader(stream))["reading"] == "thesis_figures"
 
 
+def test_bench_takes_a_map_file_and_names_its_files_by_its_stem(tmp_path, capsys):
+    from dron_path.resources import config_path as package_config
+
+    config = load_config()
+    config["optimizer"].update(max_cycles=2, maxiter=100)
+    config_path = tmp_path / "coverage.yaml"
+    config_path.write_text(yaml.safe_dump(config))
+    square = str(package_config("maps", "square.yaml"))
+    bench_coverage.main(["--maps", square, "--methods", "Powell", "--config", str(config_path), "--out",
+                         str(tmp_path), "--jobs", "1"])
+    assert (tmp_path / "coverage_square_Powell.png").is_file() and (tmp_path / "figure_5_6_square_Powell.png").is_file()
+    with open(tmp_path / "summary.csv") as stream:
+        assert next(csv.DictReader(stream))["map"] == square
+
+
 def test_bench_flies_the_flown_cycle_ideally(tmp_path, capsys):
     config = load_config()
     config["optimizer"].update(max_cycles=12, target=0.2, maxiter=200)

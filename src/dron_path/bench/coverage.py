@@ -40,7 +40,7 @@ from dron_path.planning.experiment import (
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
 from dron_path.plots import coverage_plot, levels_plot, pose_sequence_plot
-from dron_path.world.maps import load_map
+from dron_path.world.maps import load_map, map_label
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
@@ -135,7 +135,7 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
         return label, [r["cycle"] for r in rows], [r["coverage"] for r in rows], "-"
 
     for (map_name, method), r in results.items():
-        coverage_plot(out / f"coverage_{map_name}_{method}.png", [curve(r["rows"], method)],
+        coverage_plot(out / f"coverage_{map_label(map_name)}_{method}.png", [curve(r["rows"], method)],
                       f"{method} on the {map_name} map")
     for method in methods:  # Figure 5.5: one method over every map, as coverage curves and the thesis's layout
         coverage_plot(out / f"figure_5_5_{method}.png",
@@ -146,7 +146,7 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
                     f"{method}: cycles to each share of the map (thesis Figure 5.5's layout)")
     for (map_name, method), r in results.items():  # Figures 5.6-5.7: the first poses chosen
         rows = r["rows"][:8]
-        pose_sequence_plot(out / f"figure_5_6_{map_name}_{method}.png", load_map(map_name).walls,
+        pose_sequence_plot(out / f"figure_5_6_{map_label(map_name)}_{method}.png", load_map(map_name).walls,
                            [[row["x"], row["y"], row["z"], row["yaw"]] for row in rows], [row["coverage"] for row in rows],
                            f"{method}, {map_name}: the first poses\n(thesis Figures 5.6-5.7)")
 

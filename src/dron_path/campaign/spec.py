@@ -35,7 +35,7 @@ from dron_path import settings
 from dron_path.mission import arguments as mission_arguments
 from dron_path.planning import registry
 from dron_path.resources import share_dir
-from dron_path.world.maps import MapFileError, load_map
+from dron_path.world.maps import MapFileError, load_map, map_label
 
 KINDS = ("offline", "flown")
 FLIGHTS = ("none", "ideal")
@@ -130,11 +130,6 @@ def _names(where, value):
     return list(value)
 
 
-def _label(map_name):
-    """A map's name in a run id: a shipped map's, or a map file's stem (no folders)."""
-    return Path(map_name).stem if "/" in map_name or map_name.endswith((".yaml", ".yml")) else map_name
-
-
 def _group(where, group, index, campaign_seed):
     if not isinstance(group, dict):
         raise CampaignError(f"{where} must be a mapping, got {group!r}")
@@ -192,9 +187,9 @@ def _group(where, group, index, campaign_seed):
         if common["timeout"] <= 0:
             raise CampaignError(f"{where}/timeout must be positive [s], got {common['timeout']}")
     tag = "" if kind == "flown" else f"{common['flight']}-{common['sonar']}-"
-    return [Run(id=f"{name}-{tag}{_label(map_name)}-{method.replace(':', '.')}-r{replicate:02d}", group=name, kind=kind,
+    return [Run(id=f"{name}-{tag}{map_label(map_name)}-{method.replace(':', '.')}-r{replicate:02d}", group=name, kind=kind,
                 map=map_name, method=method, replicate=replicate,
-                seed=run_seed(campaign_seed, _label(map_name), replicate), **common)
+                seed=run_seed(campaign_seed, map_label(map_name), replicate), **common)
             for map_name in maps for method in methods for replicate in range(replicates)]
 
 

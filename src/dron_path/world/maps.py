@@ -115,6 +115,13 @@ def flight_bounds(room, flight_margin=None):
     return inset_bounds(room.bounds, margin["wall_clearance"], margin["min_height"])
 
 
+def map_label(name_or_path):
+    """A map's short name for ids and file names: a shipped map's name, or a map file's stem (no
+    folders), so ``config/maps/density/square_0.05.yaml`` is ``square_0.05``."""
+    text = str(name_or_path)
+    return Path(text).stem if "/" in text or text.endswith((".yaml", ".yml", ".ply", ".pcd")) else text
+
+
 def resolve_map_path(name_or_path):
     """A shipped map's name (``square``, ``L``, ``H``) or a file path -> an existing Path."""
     path = Path(name_or_path)
