@@ -32,6 +32,13 @@ mission:               # the optimizer node's flight around the cycles [s of ROS
   server_timeout: 60.0   # a server (server_waypoint, points_acomulador) or the estimate gone this long ends the mission
   estimate_gap: 1.0      # odometry/filtered silent this long, then back from a restarted EKF: placed at its last estimate
   clock_timeout: 3.0     # simulated time standing still this long (the simulator died) ends the mission; 0 = never
+sensing:               # what marks the map (dron_path.mission.flown; docs/missions.md "Sensing")
+  mode: at_pose        # at_pose: the sonar's cone at each pose reached, the thesis's (§4.3) | continuous: every
+                       # forward-sonar reading along the flight, from the pose at its stamp (§6.2's future work)
+  rate: 10.0           # [Hz] the forward sonar's readings (continuous sensing; the ideal flight's)
+ideal_flight:          # the ideal drone's pace (--flight ideal, dron_path.mission.ideal_flight): its simulated
+  speed: 0.5           # time and where its readings fall: [m/s] along each leg of a route (the flown
+  yaw_rate: 0.5        # velocity stage caps its set-point at 1 m/s) ... and [rad/s] turning
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

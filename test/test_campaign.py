@@ -59,6 +59,8 @@ def test_a_good_file_gives_every_run_once_with_its_seed(tmp_path):
     (changed(g0__replicates=1.5), "groups[1]/replicates must be a whole number"),
     (changed(g0__flight="perfect"), "groups[1]/flight must be one of none, ideal"),
     (changed(g0__config={"optimizer": {"max_cycle": 3}}), "unknown parameter(s) max_cycle"),
+    (changed(g0__config={"sensing": {"mode": "continuous"}}), "groups[1]/config/sensing/mode: continuous marks the "
+                                                               "readings of a flight, and flight none flies none"),
     (changed(g0__arguments={"target": 0.1}), "groups[1]/arguments: a offline group has no arguments"),
     (changed(g1__arguments={"target": 1.5}), "groups[2]/arguments: target:=1.5: the coverage fraction"),
     (changed(g1__arguments={"colour": "red"}), "groups[2]/arguments: unknown key 'colour'"),

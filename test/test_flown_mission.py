@@ -6,7 +6,8 @@ import pytest
 from dron_path import settings
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
-from dron_path.mission.flown import FlownMission, MissionError, fly_ideally
+from dron_path.mission.flown import FlownMission, MissionError
+from dron_path.mission.ideal_flight import fly_ideally
 from dron_path.world.maps import load_map
 
 

@@ -4,7 +4,7 @@ import pytest
 
 from dron_path import settings
 from dron_path.coverage.coverage import Coverage
-from dron_path.mission.flown import fly_ideally
+from dron_path.mission.ideal_flight import fly_ideally
 from dron_path.planning import listing, registry
 from dron_path.planning.experiment import load_config, make_method
 from dron_path.planning.optimization import PoseOptimization

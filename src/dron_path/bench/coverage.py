@@ -2,13 +2,17 @@
 
     python -m dron_path.bench.coverage [--maps square L H] [--methods Powell COBYLA Nelder-Mead|all]
                                        [--occlusion off|on] [--flight none|ideal]
+                                       [--sensing at_pose|continuous]
 
 The sonar sees through walls here by default (``--occlusion off``: the thesis's model, so its
 tables compare); ``on`` is what the package flies (walls and obstacles hide what is behind them).
 ``--flight none`` (the default) is the thesis's loop: each pose counts as planned.  ``ideal`` runs
 the flown mission's cycle (dron_path.mission.flown: the cone shrunk by the flight margin, the
 flight bounds, routes around the walls) with a drone that flies every route perfectly, so a flown
-run's figures can be told apart into the envelope's share and the flight's.
+run's figures can be told apart into the envelope's share and the flight's; its drone keeps the
+pace of config/coverage.yaml's ``ideal_flight``, so its table adds simulated seconds and the path.
+``--sensing continuous`` marks the map from every forward-sonar reading of that flight, not only at
+the poses reached (config/coverage.yaml ``sensing``).
 
 Prints, per map, the Table 5.x layout with the thesis's figure beside each of ours, and writes
 ``cycles.csv`` (every cycle of every run), ``summary.csv``, one PNG of coverage against cycle per run
@@ -27,7 +31,7 @@ import numpy as np
 import scipy
 
 from dron_path.coverage.reading import PRESETS, Reading
-from dron_path.mission.flown import fly_ideally
+from dron_path.mission.ideal_flight import fly_ideally
 from dron_path.planning import registry
 from dron_path.planning.experiment import (
     DEFAULT_CONFIG,
@@ -39,21 +43,24 @@ from dron_path.planning.experiment import (
     run_experiment,
 )
 from dron_path.planning.optimization import ALL_METHODS, THESIS_METHODS, cycles_to_reach
+from dron_path.planning.tour import path_length
 from dron_path.plots import coverage_plot, levels_plot, pose_sequence_plot
 from dron_path.world.maps import load_map, map_label
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "start_z", "start_yaw",
-                "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds")
+                "x", "y", "z", "yaw", "new_points", "coverage", "evaluations", "seconds", "sim_time")
 
 
-def _run(map_name, method, config_path, occlusion=False, flight="none", reading=None):
+def _run(map_name, method, config_path, occlusion=False, flight="none", reading=None, sensing=None):
     """Worker: one run, returned as plain rows (picklable) with its wall time."""
     began = time.perf_counter()
     config = load_config(config_path)
     config["sonar"]["occlusion"] = occlusion
     if reading:
         config["reading"]["preset"] = reading
+    if sensing:
+        config["sensing"]["mode"] = sensing
     rows, points = run_rows(map_name, method, config, flight)
     return map_name, method, rows, points, time.perf_counter() - began
 
@@ -61,12 +68,17 @@ def _run(map_name, method, config_path, occlusion=False, flight="none", reading=
 def run_rows(map_name, method, config, flight="none"):
     """One run of ``method`` on ``map_name`` under ``config`` (config/coverage.yaml's sections): its
     cycles as rows of CYCLE_FIELDS, and the map's points.  ``flight``: none (the thesis's loop) or
-    ideal (the flown cycle with a perfect drone)."""
+    ideal (the flown cycle with a perfect drone; config's sensing says what marks the map).
+    ValueError for continuous sensing without a flight: the thesis's loop has no readings between
+    its poses."""
+    if flight != "ideal" and config["sensing"]["mode"] != "at_pose":
+        raise ValueError(f"sensing/mode: {config['sensing']['mode']} marks the readings of a flight, and the "
+                         "thesis's loop (flight none) flies none: take flight ideal")
     if flight == "ideal":
         return _run_ideal_flight(map_name, method, config)
     optimization, cycles = run_experiment(map_name, method, config)
     rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.index, c.start_kind, *c.start.round(4), *c.pose.round(4),
-                                    c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4))))
+                                    c.new_points, round(c.coverage, 6), c.evaluations, round(c.seconds, 4), "")))
             for c in cycles]
     return rows, len(optimization.coverage.map)
 
@@ -81,7 +93,8 @@ def _run_ideal_flight(map_name, method, config):
                       on_cycle=lambda _cycle: stamps.append(time.perf_counter()))
     starts = [coverage.map.start_pose] + [c.reached for c in log.cycles[:-1]]
     rows = [dict(zip(CYCLE_FIELDS, (map_name, method, c.cycle, c.kind, *np.round(start, 4), *np.round(c.reached, 4),
-                                    c.new_points, round(c.coverage, 6), "", round(stamps[i + 1] - stamps[i], 4))))
+                                    c.new_points, round(c.coverage, 6), "", round(stamps[i + 1] - stamps[i], 4),
+                                    round(c.sim_time, 3))))
             for i, (c, start) in enumerate(zip(log.cycles, starts))]
     return rows, len(coverage.map)
 
@@ -105,9 +118,28 @@ def print_tables(results, maps, methods, max_cycles):
                 cells.append(f"{cell} ({_cycles_text(thesis[i], THESIS_CAP)})" if thesis else cell)
             print(f"{int(level * 100):>9}" + "".join(f"{c:>16}" for c in cells))
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
+        if all(_flown(results[(map_name, m)]["rows"]) for m in methods):  # the ideal flight's own figures
+            print(f"{'sim [s]':>9}" + "".join(f"{_sim_seconds(results[(map_name, m)]['rows']):>16.1f}" for m in methods))
+            print(f"{'path [m]':>9}" + "".join(f"{_path(results[(map_name, m)]['rows'], map_name):>16.1f}"
+                                             for m in methods))
 
 
-def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", reading="ours"):
+def _flown(rows):
+    return bool(rows) and rows[-1]["sim_time"] != ""
+
+
+def _sim_seconds(rows):
+    """The simulated seconds an ideal flight took to its last cycle (None for the thesis's loop)."""
+    return float(rows[-1]["sim_time"]) if _flown(rows) else None
+
+
+def _path(rows, map_name):
+    """[m] the path from the map's start pose through every cycle's pose, as the tables give it."""
+    poses = np.array([[r["x"], r["y"], r["z"], r["yaw"]] for r in rows], dtype=float).reshape(-1, 4)
+    return path_length(np.vstack([load_map(map_name).start_pose, poses]))
+
+
+def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", reading="ours", sensing="at_pose"):
     """cycles.csv, summary.csv and the PNGs under ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "cycles.csv", "w", newline="") as stream:
@@ -118,8 +150,8 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
                 writer.writerows(results[(map_name, method)]["rows"])
     with open(out / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "flight", "reading", "scipy", "points", "cycles", "coverage",
-                         "wall_seconds"]
+        writer.writerow(["map", "method", "sonar", "flight", "sensing", "reading", "scipy", "points", "cycles",
+                         "coverage", "wall_seconds", "sim_seconds", "path_m"]
                         + [f"cycles_to_{int(level * 100)}" for level in LEVELS]
                         + [f"thesis_cycles_to_{int(level * 100)}" for level in LEVELS])
         for map_name in maps:
@@ -127,9 +159,11 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
                 r = results[(map_name, method)]
                 thesis = THESIS_TABLES.get(map_name, {}).get(method, (None,) * 4)
                 coverage = r["rows"][-1]["coverage"] if r["rows"] else 0
-                writer.writerow([map_name, method, sonar, flight, reading, scipy.__version__, r["points"], len(r["rows"]),
-                                 coverage,
-                                 round(r["seconds"], 2), *r["reached"], *thesis])
+                sim_seconds = _sim_seconds(r["rows"])
+                writer.writerow([map_name, method, sonar, flight, sensing, reading, scipy.__version__, r["points"],
+                                 len(r["rows"]), coverage, round(r["seconds"], 2),
+                                 "" if sim_seconds is None else round(sim_seconds, 1),
+                                 round(_path(r["rows"], map_name), 2), *r["reached"], *thesis])
 
     def curve(rows, label):
         return label, [r["cycle"] for r in rows], [r["coverage"] for r in rows], "-"
@@ -165,6 +199,10 @@ def main(argv=None):
     parser.add_argument("--flight", choices=("none", "ideal"), default="none",
                         help="none: the thesis's loop, poses counted as planned; ideal: the flown mission's "
                              "cycle (flight margin, bounds, routes) with a drone that flies every route perfectly")
+    parser.add_argument("--sensing", choices=("at_pose", "continuous"), default=None,
+                        help="what marks the map (config/coverage.yaml sensing/mode): at_pose, the thesis's, the cone "
+                             "at each pose reached; continuous, every forward-sonar reading of the flight (with "
+                             "--flight ideal)")
     parser.add_argument("--reading", choices=list(PRESETS), default=None,
                         help="how the thesis is read where it is open (config/coverage.yaml's reading: preset; "
                              "docs/reproduction.md): ours, thesis (the listing literally), thesis_figures")
@@ -177,6 +215,9 @@ def main(argv=None):
             parser.error(str(error))
     config = load_config(args.config)
     max_cycles = config["optimizer"]["max_cycles"]
+    sensing = args.sensing or config["sensing"]["mode"]
+    if sensing != "at_pose" and args.flight != "ideal":
+        parser.error(f"--sensing {sensing} marks the readings of a flight: take --flight ideal")
 
     from tqdm import tqdm
 
@@ -185,7 +226,8 @@ def main(argv=None):
     runs = [(m, meth) for m in args.maps for meth in methods]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, \
             tqdm(total=len(runs), desc="coverage runs", unit="run") as bar:
-        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on", args.flight, args.reading)
+        futures = [pool.submit(_run, m, meth, args.config, args.occlusion == "on", args.flight, args.reading,
+                               args.sensing)
                    for m, meth in runs]
         for future in as_completed(futures):
             map_name, method, rows, points, seconds = future.result()
@@ -197,11 +239,12 @@ def main(argv=None):
     reading = Reading.from_dict(dict(config["reading"], **({"preset": args.reading} if args.reading else {}))).label()
     print(f"\nreading {reading}, scipy {scipy.__version__}; sonar occlusion {args.occlusion}"
           + (" (the thesis's model)" if args.occlusion == "off" else "")
-          + ("; the flown cycle with an ideal flight" if args.flight == "ideal" else ""))
+          + ("; the flown cycle with an ideal flight" if args.flight == "ideal" else "")
+          + ("; sensing continuous" if sensing == "continuous" else ""))
     print_tables(results, args.maps, methods, max_cycles)
     out = Path(args.out)
     write_outputs(results, out, args.maps, methods, "occluded" if args.occlusion == "on" else "thesis", args.flight,
-                  reading)
+                  reading, sensing)
     print(f"\n{len(runs)} runs in {wall:.1f} s wall time with {args.jobs} job(s); CSVs and PNGs in {out}/")
 
 

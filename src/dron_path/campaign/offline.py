@@ -43,7 +43,9 @@ def figures(run, rows, points, config, seconds):
     poses = np.array([[row["x"], row["y"], row["z"], row["yaw"]] for row in rows], dtype=float).reshape(-1, 4)
     reached = cycles_to_reach(coverages, LEVELS)
     return {"cycles": len(rows), "coverage": coverages[-1] if coverages else 0.0, "points": points,
-            "path_m": round(path_length(np.vstack([start, poses])), 2), "sim_seconds": None,
+            "path_m": round(path_length(np.vstack([start, poses])), 2),
+            "sim_seconds": float(rows[-1]["sim_time"]) if rows and rows[-1].get("sim_time") not in ("", None) else None,
+            "sensing": config["sensing"]["mode"],
             "wall_seconds": round(seconds, 2), "max_cycles": config["optimizer"]["max_cycles"],
             "reading": Reading.from_dict(config["reading"]).label(), "scipy": scipy.__version__,
             **dict(zip(LEVEL_KEYS, reached))}

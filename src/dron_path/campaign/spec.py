@@ -170,9 +170,12 @@ def _group(where, group, index, campaign_seed):
                 raise CampaignError(f"{where}/{key} must be one of {', '.join(allowed)}, got {common[key]!r}")
         common["config"] = group.get("config", {})
         try:
-            settings.merged(settings.defaults("coverage.yaml"), common["config"], f"{where}/config")
+            merged = settings.merged(settings.defaults("coverage.yaml"), common["config"], f"{where}/config")
         except settings.ConfigError as error:
             raise CampaignError(str(error)) from None
+        if merged["sensing"]["mode"] != "at_pose" and common["flight"] != "ideal":
+            raise CampaignError(f"{where}/config/sensing/mode: {merged['sensing']['mode']} marks the readings of a "
+                                "flight, and flight none flies none: set flight: ideal")
         if "perturbation" in common["config"] and "seed" in (common["config"]["perturbation"] or {}):
             raise CampaignError(f"{where}/config/perturbation/seed: the campaign sets each replicate's seed itself")
     else:

@@ -24,6 +24,7 @@ class PoseInObstacle(ValueError):
 
 
 _CLEARANCE = settings.defaults("coverage.yaml")["candidates"]["clearance"]
+_MARK_BLOCK = 4_000_000  # readings x unseen points visibility flags held at once by mark_readings
 
 
 class Coverage:
@@ -126,6 +127,33 @@ class Coverage:
             self.seen[newly] = True
             self._refresh_unseen()
         return newly
+
+    def mark_readings(self, poses):
+        """Mark what the sonar sees from each of ``poses`` (S, 4), in order: the readings of a flight.
+        Returns (indices newly seen, (S,) how many each reading saw first); a pose inside an obstacle
+        marks nothing (its count is -1).  Readings go in blocks, so a long flight over a big map never
+        holds every reading's visibility at once."""
+        poses = np.asarray(poses, float).reshape(-1, 4)
+        firsts = np.zeros(len(poses), dtype=int)
+        inside = ~self.surfaces.clear_of_obstacles(poses[:, :3]) if len(poses) else np.zeros(0, dtype=bool)
+        firsts[inside] = -1
+        newly = []
+        clear = np.flatnonzero(~inside)
+        begin = 0
+        while begin < len(clear) and self.unseen_count:
+            rows = clear[begin:begin + max(1, _MARK_BLOCK // self.unseen_count)]
+            begin += len(rows)
+            visible = self.visible(self._unseen_points, self._unseen_normals, poses[rows])
+            seen_by_any = visible.any(axis=0)
+            if not seen_by_any.any():
+                continue
+            first = np.argmax(visible[:, seen_by_any], axis=0)  # the reading that saw each point first
+            firsts[rows] += np.bincount(first, minlength=len(rows))
+            index = self._unseen_index[seen_by_any]
+            self.seen[index] = True
+            newly.append(index)
+            self._refresh_unseen()
+        return (np.sort(np.concatenate(newly)) if newly else np.zeros(0, dtype=int)), firsts
 
     def reset(self):
         self.seen[:] = False

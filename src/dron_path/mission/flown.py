@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 import scipy
 
+from dron_path import settings
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage, PoseInObstacle
 from dron_path.coverage.reading import Reading
@@ -27,6 +28,7 @@ from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
 from dron_path.world.maps import flight_bounds
 
 NO_POSE = np.full(4, np.nan)
+SENSING = ("at_pose", "continuous")
 BLIND = (GoalOutcome.ODOMETRY_SILENT,)  # goals whose end says the estimate was stale: never marked from
 
 
@@ -43,12 +45,21 @@ class FlownMission:
 
     config: config/coverage.yaml's sections (flight_margin, and what ``make_method`` reads);
     fly, where: the injected flight and estimate; truth: the ground truth (None without a
-    simulator); mirror(pose): tell the map node what was marked; clock(): the time [s] logged.
+    simulator); mirror(pose): tell the map node what was marked (each reading's pose that saw
+    something new, with continuous sensing); clock(): the time [s] logged; sensed(): the readings'
+    poses (S, 4) since the last call (continuous sensing only).
     """
 
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
-                 clock=_nothing):
+                 clock=_nothing, sensed=None):
         margin = config["flight_margin"]
+        # a config without the section (the optimizer node's: no forward sonar flown yet) senses at_pose
+        self.sensing = (config.get("sensing") or settings.defaults("coverage.yaml")["sensing"])["mode"]
+        if self.sensing not in SENSING:
+            raise ValueError(f"sensing/mode must be one of {', '.join(SENSING)}, got {self.sensing!r}")
+        if self.sensing == "continuous" and sensed is None:
+            raise ValueError("sensing/mode: continuous marks the forward sonar's readings, and this mission has none "
+                             "(no sensed callable)")
         if coverage.cone.yaw_units != "radians":
             raise ValueError("reading/yaw_units: degrees is the listing's offline loop's reading; a flown cycle's yaw "
                              "is the drone's heading, in radians")
@@ -67,11 +78,13 @@ class FlownMission:
         self.config = config
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
+        self.sensed = sensed
         self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose, points=len(coverage.map),
                               coverable_points=int(np.count_nonzero(coverage.coverable)),
                               settings={"sonar": "occluded" if coverage.cone.occlusion else "thesis",
                                         "wall_clearance": margin["wall_clearance"], "min_height": margin["min_height"],
                                         "reading": Reading.from_dict(config.get("reading")).label(),
+                                        "sensing": self.sensing,
                                         "scipy": scipy.__version__})
 
     def route(self, goal):
@@ -101,34 +114,64 @@ class FlownMission:
         # it marks is not what the sonar saw.  No pose, nothing marked, and the method is told
         # nothing (a blind cycle is no stall of the plan); the next cycle waits for the estimate.
         reached = None if outcome in BLIND else self.where()
-        new = 0
-        if reached is None:
-            reached = NO_POSE
+        readings = None
+        if self.sensing == "continuous":
+            # each reading comes with its own estimate (the flown node drops one with none near its
+            # stamp), so a blind goal's readings still count: only its end pose is unknown
+            readings = np.asarray(self.sensed(), float).reshape(-1, 4)
+            new = self._mark_readings(readings)
+        elif reached is not None:
+            new = self._mark_at(self.coverage.clip(reached))
         else:
-            reached = self.coverage.clip(reached)
-            try:
-                new = len(self.coverage.mark(reached))
-                self.planning.assign_seen(self.coverage.seen)
-                self.mirror(reached)
-            except PoseInObstacle:  # an estimate inside an obstacle: neither copy marks anything
-                new = 0
-            self.method.observe(new)
+            new = 0
+        reached = NO_POSE if reached is None else self.coverage.clip(reached)
         truth = self.truth()
         cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,
                              outcome.value if outcome.succeeded else f"{outcome.value} ({reason})", planned, reached,
                              NO_POSE if truth is None else np.asarray(truth, float), new, self.coverage.fraction,
                              self.clock())
-        self.log.add(cycle)
+        self.log.add(cycle, readings)
         return cycle
 
+    def _mark_at(self, pose):
+        """Mark from one pose (at_pose sensing); the points new, told to the method and the mirror."""
+        try:
+            new = len(self.coverage.mark(pose))
+        except PoseInObstacle:  # an estimate inside an obstacle: neither copy marks anything
+            new = 0
+        else:
+            self.planning.assign_seen(self.coverage.seen)
+            self.mirror(pose)
+        self.method.observe(new)
+        return new
+
+    def _mark_readings(self, readings):
+        """Mark from a flight's readings (continuous sensing); the points new, told to the method."""
+        readings = self.coverage.clip(readings)
+        newly, firsts = self.coverage.mark_readings(readings)
+        self.planning.assign_seen(self.coverage.seen)
+        for pose in readings[firsts > 0]:
+            self.mirror(pose)
+        self.method.observe(len(newly))
+        return len(newly)
+
     def resume(self, record):
-        """Go on from an earlier mission's Record (``mission.log.read_record``): its reached poses
-        are marked again in order, which rebuilds its seen set exactly, and its cycles stay in the
-        log, so the count goes on.  The method starts afresh from that seen set.  ValueError when
-        the record is of another map or its coverage does not come out the same."""
+        """Go on from an earlier mission's Record (``mission.log.read_record``): what it marked is
+        marked again in order (its reached poses, or with continuous sensing its readings), which
+        rebuilds its seen set exactly, and its cycles stay in the log, so the count goes on.  The
+        method starts afresh from that seen set.  ValueError when the record is of another map or
+        sensing, or its coverage does not come out the same."""
+        if record.sensing != self.sensing:
+            raise ValueError(f"the record was marked with sensing {record.sensing}, this mission's is {self.sensing}: "
+                             "it would not come out the same")
         for cycle in record.cycles:
-            if np.all(np.isfinite(cycle.reached)):
-                self.coverage.mark(self.coverage.clip(cycle.reached))
+            if self.sensing == "continuous":
+                self.coverage.mark_readings(self.coverage.clip(record.readings.get(cycle.cycle, np.empty((0, 4)))))
+            elif np.all(np.isfinite(cycle.reached)):
+                try:
+                    self.coverage.mark(self.coverage.clip(cycle.reached))
+                except PoseInObstacle:  # marked nothing then either
+                    pass
         if record.cycles and abs(self.coverage.fraction - record.cycles[-1].coverage) > 1e-4:
             raise ValueError(f"the record's poses cover {100 * self.coverage.fraction:.2f} % of map "
                              f"{self.coverage.map.name}, the record says {100 * record.cycles[-1].coverage:.2f} %: "
@@ -140,32 +183,3 @@ class FlownMission:
     def done(self, target, max_cycles):
         """True once ``target`` coverage is reached or ``max_cycles`` cycles are flown."""
         return self.coverage.fraction >= target or len(self.log.cycles) >= max_cycles
-
-
-class IdealFlight:
-    """A drone that flies every route to its last pose and knows exactly where it is: the flown
-    cycle offline, so the flight envelope's share of a flown run's figures can be told apart from
-    the flight's (python -m dron_path.bench.coverage --flight ideal)."""
-
-    def __init__(self, start):
-        self.pose = np.asarray(start, float)
-
-    def fly(self, poses):
-        self.pose = np.asarray(poses[-1], float)
-        return GoalOutcome.SUCCEEDED, "flown ideally"
-
-    def where(self):
-        return self.pose.copy()
-
-
-def fly_ideally(coverage, method_name, config, target, max_cycles, on_cycle=_nothing):
-    """The MissionLog of a FlownMission over ``coverage`` flown by an IdealFlight from the map's
-    start pose until ``target`` coverage or ``max_cycles``; ``on_cycle(cycle)`` after each."""
-    drone = IdealFlight(coverage.map.start_pose)
-    mission = FlownMission(coverage, method_name, config, fly=drone.fly, where=drone.where)
-    while not mission.done(target, max_cycles):
-        cycle = mission.step()
-        if cycle is None:
-            break
-        on_cycle(cycle)
-    return mission.log

@@ -25,9 +25,9 @@ from dron_path.world.maps import load_map
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 # What produced a run, recorded in its summary so that tables compare like with like: the sonar
 # model (occluded, or the thesis's, which sees through walls), the coverage target, the flight
-# margins the planner keeps, the simulator (or the real drone), the package's commit, the reading of
+# margins the planner keeps, what marked the map (at_pose or continuous sensing), the simulator (or the real drone), the package's commit, the reading of
 # the thesis (dron_path.coverage.reading) and scipy's version (its methods change between versions).
-SETTINGS = ("sonar", "target", "wall_clearance", "min_height", "drone", "commit", "reading", "scipy")
+SETTINGS = ("sonar", "sensing", "target", "wall_clearance", "min_height", "drone", "commit", "reading", "scipy")
 
 
 @dataclass
@@ -57,9 +57,14 @@ class MissionLog:
     points: Optional[int] = None      # the map's points, and those some pose can see (coverage counts
     coverable_points: Optional[int] = None  # these: the rest are behind obstacles or too close to them)
     settings: dict = field(default_factory=dict)  # what produced the run (SETTINGS), for the tables
+    readings: dict = field(default_factory=dict)  # cycle -> (S, 4) poses its forward-sonar readings marked
+                                                  # from (continuous sensing; readings.csv)
 
-    def add(self, cycle):
+    def add(self, cycle, readings=None):
+        """Log a MissionCycle, and with continuous sensing the (S, 4) readings it marked from."""
         self.cycles.append(cycle)
+        if readings is not None:
+            self.readings[cycle.cycle] = np.asarray(readings, float).reshape(-1, 4)
         self.wall_end = time.monotonic()
 
     def summary(self):
@@ -100,6 +105,7 @@ class MissionLog:
         """Take over an earlier Record's cycles, wall and simulated time: the cycle count and the
         summary's figures go on from them (the clock logged must go on from the last cycle's)."""
         self.cycles = list(record.cycles)
+        self.readings = dict(record.readings)
         self.wall_before = record.wall_seconds
         self.sim_start = (self.cycles[-1].sim_time - record.sim_seconds) if self.cycles else 0.0
 
@@ -118,6 +124,12 @@ class MissionLog:
                 # the map again from these poses and must see the very points seen, boundary ones too
                 writer.writerow([c.cycle, c.kind, c.outcome, *np.round(c.planned, 4), *(float(v) for v in c.reached),
                                  *np.round(c.truth, 4), c.new_points, round(c.coverage, 6), round(c.sim_time, 3)])
+        if self.settings.get("sensing") == "continuous":  # what a resumed mission marks again
+            with open(folder / "readings.csv", "w", newline="") as stream:
+                writer = csv.writer(stream)
+                writer.writerow(READING_COLUMNS)
+                for number, poses in self.readings.items():
+                    writer.writerows([number, *(float(v) for v in pose)] for pose in poses)
         summary = self.summary()
         with open(folder / "summary.csv", "w", newline="") as stream:
             writer = csv.writer(stream)
@@ -136,6 +148,8 @@ CYCLE_COLUMNS = ["cycle", "kind", "outcome", "planned_x", "planned_y", "planned_
                  "reached_y", "reached_z", "reached_yaw", "truth_x", "truth_y", "truth_z", "truth_yaw", "new_points",
                  "coverage", "sim_time"]
 
+READING_COLUMNS = ["cycle", "x", "y", "z", "yaw"]
+
 
 class MissionRecordError(ValueError):
     """A mission record that cannot be resumed from, with the file and the fault named."""
@@ -148,6 +162,8 @@ class Record:
     cycles: list
     wall_seconds: float
     sim_seconds: float
+    sensing: str = "at_pose"                       # what marked its map
+    readings: dict = field(default_factory=dict)   # cycle -> (S, 4): continuous sensing's readings
 
 
 def write_failed(folder, map_name, method, reason):
@@ -202,6 +218,7 @@ def read_record(folder):
             raise MissionRecordError(f"{path}, line {number}: cycle {cycle.cycle} follows cycle {len(cycles)}")
         cycles.append(cycle)
     wall_seconds = sim_seconds = 0.0
+    sensing = "at_pose"
     summary = Path(folder) / "summary.csv"
     if summary.exists():
         try:
@@ -211,7 +228,32 @@ def read_record(folder):
             wall_seconds, sim_seconds = float(figures["wall_seconds"]), float(figures["sim_seconds"])
         except (OSError, ValueError, KeyError):
             raise MissionRecordError(f"{summary}: no wall_seconds and sim_seconds to resume from") from None
-    return Record(cycles, wall_seconds, sim_seconds)
+        sensing = figures.get("sensing") or "at_pose"  # a record from before continuous sensing: at_pose
+    readings = _read_readings(Path(folder) / "readings.csv", len(cycles)) if sensing == "continuous" else {}
+    return Record(cycles, wall_seconds, sim_seconds, sensing, readings)
+
+
+def _read_readings(path, cycles):
+    """readings.csv's poses per cycle; MissionRecordError naming the file and line when it cannot be read."""
+    try:
+        with open(path, newline="") as stream:
+            rows = list(csv.reader(stream))
+    except OSError as error:
+        raise MissionRecordError(f"{path}: a continuous-sensing record needs its readings ({error.strerror})") from None
+    if not rows or rows[0] != READING_COLUMNS:
+        raise MissionRecordError(f"{path}: not a mission's readings.csv (its header is not {','.join(READING_COLUMNS)})")
+    readings = {}
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            if len(row) != len(READING_COLUMNS):
+                raise ValueError(f"{len(row)} columns, not {len(READING_COLUMNS)}")
+            cycle, pose = int(row[0]), np.array(row[1:], dtype=float)
+            if not 1 <= cycle <= cycles:
+                raise ValueError(f"cycle {cycle} is not one of the record's {cycles}")
+        except ValueError as error:
+            raise MissionRecordError(f"{path}, line {number}: {error}") from None
+        readings.setdefault(cycle, []).append(pose)
+    return {cycle: np.array(poses) for cycle, poses in readings.items()}
 
 
 def resume_pose(folder, start_pose):

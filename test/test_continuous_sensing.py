@@ -1,0 +1,177 @@
+"""Continuous sensing (config/coverage.yaml sensing: continuous): the forward sonar's readings along
+a flight mark the map, offline through the ideal flight; the record keeps them for a resume."""
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from dron_path.angles import wrap_angle
+from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.sonar import SonarCone
+from dron_path.mission.flown import FlownMission
+from dron_path.mission.ideal_flight import IdealFlight, fly_ideally, sample_route
+from dron_path.mission.log import MissionRecordError, read_record
+from dron_path.planning.experiment import load_config
+from dron_path.world.maps import load_map
+
+FACING_WALL_1 = -math.pi / 2  # wall 1 of the square lies along y = 0, its normal +y
+
+
+def continuous(**optimizer):
+    config = load_config()
+    config["sensing"]["mode"] = "continuous"
+    config["optimizer"].update(optimizer)
+    return config
+
+
+def test_a_route_is_sampled_at_the_sonars_rate_and_ends_on_its_last_pose():
+    start = np.array([0.0, 0.0, 1.0, 0.0])
+    route = np.array([[1.0, 0.0, 1.0, 0.0], [1.0, 0.0, 1.0, math.pi / 2]])
+    stamps, poses, duration = sample_route(start, route, rate=10.0, speed=0.5, yaw_rate=0.5)
+    # 1 m at 0.5 m/s, then a quarter turn at 0.5 rad/s: the longer of distance and turn per leg
+    assert duration == pytest.approx(2.0 + math.pi)
+    assert np.allclose(np.diff(stamps[:-1]), 0.1) and stamps[-1] == pytest.approx(duration)
+    assert np.array_equal(poses[-1], route[-1])
+    assert np.allclose(poses[9], [0.5, 0.0, 1.0, 0.0])  # 1 s out: half way along the first leg
+    assert np.allclose(poses[24], [1.0, 0.0, 1.0, 0.25])  # 0.5 s into the turn
+    # a turn goes the shorter way round: from 350 to 10 degrees through 0
+    _, turning, _ = sample_route([0, 0, 1, math.radians(350)], [[0, 0, 1, math.radians(10)]], 10.0, 0.5, 0.5)
+    assert np.all(np.abs(wrap_angle(turning[:, 3])) <= math.radians(10) + 1e-9)
+
+
+def test_sample_route_refuses_a_pace_that_is_not_positive():
+    with pytest.raises(ValueError, match="positive"):
+        sample_route([0, 0, 1, 0], [[1, 0, 1, 0]], rate=0.0, speed=0.5, yaw_rate=0.5)
+
+
+def _pass_along_wall_1(coverage, x_from=1.5, x_to=3.5, height=1.5, standoff=1.0):
+    """The readings of a straight pass facing wall 1 at ``standoff``, and what they marked."""
+    _, readings, _ = sample_route([x_from, standoff, height, FACING_WALL_1], [[x_to, standoff, height, FACING_WALL_1]],
+                                  rate=10.0, speed=0.5, yaw_rate=0.5)
+    newly, firsts = coverage.mark_readings(readings)
+    return readings, newly, firsts
+
+
+def test_a_pass_facing_a_wall_marks_the_band_its_cone_gives():
+    coverage = Coverage(load_map("square"), SonarCone())
+    _, newly, firsts = _pass_along_wall_1(coverage)
+    points = coverage.map.points
+    # by hand: 1 m off the wall the cone's 15 degree half-angle reaches tan(15) = 0.268 m up and down
+    # the wall (slant 1.04 m, inside the 3 m range; incidence 15 degrees, inside 45), so the pass
+    # sees the band |z - 1.5| <= 0.268 between x = 1.5 and 3.5; rows lie every 0.06 m, so the band
+    # holds the rows 1.26 .. 1.74 (0.24 m off: inside by 0.028 m even between readings 5 cm apart)
+    # and not 1.20 or 1.80 (0.30 m off)
+    reach = math.tan(math.radians(15.0))
+    on_wall_1 = np.abs(points[:, 1]) < 1e-9
+    band = on_wall_1 & (np.abs(points[:, 2] - 1.5) <= 0.241) & (points[:, 0] >= 1.5 - 1e-9) & (points[:, 0] <= 3.5 + 1e-9)
+    seen = np.zeros(len(points), dtype=bool)
+    seen[newly] = True
+    assert np.array_equal(seen & band, band)  # all the band
+    assert not np.any(seen & ~on_wall_1)  # nothing off wall 1
+    dx = points[:, 0] - np.clip(points[:, 0], 1.5, 3.5)
+    assert np.all(np.hypot(dx, points[:, 2] - 1.5)[seen] <= reach + 1e-6)  # nothing outside the swept discs
+    assert np.count_nonzero(band) == 21 * 9 and firsts.sum() == len(newly) and coverage.seen[newly].all()
+
+
+def test_a_pass_marks_nothing_behind_an_obstacle(tmp_path):
+    spec = yaml.safe_load(open(load_map("square").source))
+    spec["name"] = "square_with_a_pillar"
+    # a pillar 0.4 m wide between the pass (y = 1) and wall 1 (y = 0), at y 0.4 .. 0.6
+    spec["obstacles"] = [{"walls": [{"from": [2.3, 0.4], "to": [2.3, 0.6]}, {"from": [2.3, 0.6], "to": [2.7, 0.6]},
+                                    {"from": [2.7, 0.6], "to": [2.7, 0.4]}, {"from": [2.7, 0.4], "to": [2.3, 0.4]}]}]
+    path = tmp_path / "pillar.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    coverage = Coverage(load_map(str(path)), SonarCone())
+    _, newly, _ = _pass_along_wall_1(coverage)
+    points = coverage.map.points[newly]
+    # by hand: a reading sees the wall point x = 2.5 only from x within 0.268 of it, and every such
+    # line of sight crosses y = 0.5 at x in 2.37 .. 2.63, inside the pillar: the wall behind it stays unseen
+    behind = (np.abs(points[:, 1]) < 1e-9) & (np.abs(points[:, 0] - 2.5) <= 0.05 + 1e-9)
+    assert not behind.any()
+    assert np.any(np.abs(points[:, 1] - 0.6) < 1e-9)  # the pillar's own face toward the pass is seen
+    assert np.any((np.abs(points[:, 1]) < 1e-9) & (points[:, 0] < 2.0))  # and the wall beside it
+
+
+def test_a_reading_inside_an_obstacle_marks_nothing(tmp_path):
+    coverage = Coverage(load_map("office"), SonarCone())
+    inside = np.array([[2.3, 2.3, 1.0, 0.0]])  # pillar A's middle
+    newly, firsts = coverage.mark_readings(inside)
+    assert len(newly) == 0 and firsts.tolist() == [-1]
+    newly, firsts = coverage.mark_readings(np.empty((0, 4)))
+    assert len(newly) == 0 and len(firsts) == 0
+
+
+def test_continuous_needs_the_readings():
+    with pytest.raises(ValueError, match="no sensed callable"):
+        FlownMission(Coverage(load_map("square")), "Powell", continuous(), fly=None, where=lambda: None)
+    config = load_config()
+    config["sensing"]["mode"] = "sideways"
+    with pytest.raises(ValueError, match="sensing/mode must be one of at_pose, continuous, got 'sideways'"):
+        FlownMission(Coverage(load_map("square")), "Powell", config, fly=None, where=lambda: None)
+
+
+def test_continuous_sensing_sees_more_per_cycle_than_at_pose_and_says_so():
+    at_pose = fly_ideally(Coverage(load_map("square")), "greedy", load_config(), target=0.5, max_cycles=60)
+    along = fly_ideally(Coverage(load_map("square")), "greedy", continuous(), target=0.5, max_cycles=60)
+    assert along.summary()["sensing"] == "continuous" and at_pose.summary()["sensing"] == "at_pose"
+    assert len(along.cycles) < len(at_pose.cycles)
+    # the flight's own time: the ideal drone's pace, every cycle later than the one before
+    times = [c.sim_time for c in along.cycles]
+    assert times[0] > 0 and np.all(np.diff(times) > 0)
+
+
+def test_a_continuous_record_resumes_from_its_readings(tmp_path):
+    config = continuous()
+    first = fly_ideally(Coverage(load_map("square")), "Powell", config, target=0.3, max_cycles=100)
+    first.write(tmp_path, plot=False)
+    record = read_record(tmp_path)
+    assert record.sensing == "continuous" and set(record.readings) == {c.cycle for c in first.cycles}
+    drone = IdealFlight.from_config(first.cycles[-1].reached, config)
+    mission = FlownMission(Coverage(load_map("square")), "Powell", config, fly=drone.fly, where=drone.where,
+                           clock=drone.clock, sensed=drone.sensed)
+    mission.resume(record)
+    assert mission.coverage.fraction == pytest.approx(first.cycles[-1].coverage, abs=1e-6)
+    cycle = mission.step()
+    assert cycle.cycle == len(first.cycles) + 1 and cycle.coverage >= first.cycles[-1].coverage
+    # an at_pose mission refuses it: its poses would not mark the same points
+    at_pose = FlownMission(Coverage(load_map("square")), "Powell", load_config(), fly=drone.fly, where=drone.where)
+    with pytest.raises(ValueError, match="sensing continuous"):
+        at_pose.resume(record)
+
+
+def test_a_continuous_record_without_its_readings_is_refused(tmp_path):
+    fly_ideally(Coverage(load_map("square")), "Powell", continuous(), target=0.05, max_cycles=5).write(tmp_path, plot=False)
+    (tmp_path / "readings.csv").unlink()
+    with pytest.raises(MissionRecordError, match="readings.csv: a continuous-sensing record needs its readings"):
+        read_record(tmp_path)
+    (tmp_path / "readings.csv").write_text("cycle,x,y,z,yaw\n99,1,1,1,0\n")
+    with pytest.raises(MissionRecordError, match="line 2: cycle 99 is not one of"):
+        read_record(tmp_path)
+
+
+def test_the_bench_flies_continuous_sensing_and_refuses_it_without_a_flight(tmp_path, capsys):
+    import csv
+
+    from dron_path.bench import coverage as bench_coverage
+
+    config = load_config()
+    config["optimizer"].update(max_cycles=6, target=0.2)
+    config_path = tmp_path / "coverage.yaml"
+    config_path.write_text(yaml.safe_dump(config))
+    with pytest.raises(SystemExit):
+        bench_coverage.main(["--maps", "square", "--methods", "greedy", "--sensing", "continuous", "--out",
+                             str(tmp_path)])
+    assert "--sensing continuous marks the readings of a flight: take --flight ideal" in capsys.readouterr().err
+    bench_coverage.main(["--maps", "square", "--methods", "greedy", "--config", str(config_path), "--out",
+                         str(tmp_path), "--jobs", "1", "--occlusion", "on", "--flight", "ideal", "--sensing", "continuous"])
+    printed = capsys.readouterr().out
+    assert "sensing continuous" in printed and "sim [s]" in printed and "path [m]" in printed
+    with open(tmp_path / "summary.csv") as stream:
+        (row,) = list(csv.DictReader(stream))
+    assert row["sensing"] == "continuous" and float(row["sim_seconds"]) > 0 and float(row["path_m"]) > 0
+    from dron_path.bench.coverage import run_rows
+
+    config["sensing"]["mode"] = "continuous"
+    with pytest.raises(ValueError, match="take flight ideal"):
+        run_rows("square", "greedy", config, flight="none")
