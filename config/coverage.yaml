@@ -48,6 +48,12 @@ candidates:            # the candidate poses of the greedy and setcover planners
   z_levels: [0.5, 1.0, 1.5, 2.0, 2.5]   # heights [m]
   yaw_steps: 16        # headings per full turn (22.5 deg apart)
   standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
+sweep:                 # the sweep planner (method sweep, dron_path.planning.sweep): rings of stations facing the surfaces
+  standoffs: [2.5, 2.0, 1.5, 1.0, 0.6]  # [m] a station's distance off its surface: a column takes the furthest
+                       #     that fits (in the flight bounds, clear of every surface, seeing its point at mid
+                       #     height); further sweeps a taller band, 2 d tan(half_angle)
+  spacing: 0.5         # [m] between a ring's stations (the forward sonar sweeps the stretch between them)
+  overlap: 0.25        # fraction of a ring's band the next ring up shares, so the bands meet despite a flight's error
 planner: null          # an outside planner's own keys (method:=module:Class or an entry point's name; docs/planners.md),
                        # read strictly against its class's defaults; null: it takes them all
 reading:               # how the thesis is read where it is open or says two things (dron_path.coverage.reading,

@@ -13,7 +13,8 @@ from dron_path.mission.table import TableInputError, build_tables, markdown, rea
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "mission_table"
 SETTINGS_OF = {"sonar": "occluded", "target": "1.0", "wall_clearance": "0.3", "min_height": "0.5",
-               "drone": "simulated", "commit": "abc123", "reading": "ours", "scipy": "1.10.1"}
+               "drone": "simulated", "commit": "abc123", "reading": "ours", "scipy": "1.10.1",
+               "sensing": "at_pose"}
 
 
 def write_run(folder, method="Powell", map_name="square", coverages=(0.3, 0.6, 0.8, 1.0), **settings):

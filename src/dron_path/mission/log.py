@@ -24,9 +24,10 @@ from dron_path.world.maps import load_map
 
 LEVELS = (0.25, 0.5, 0.75, 1.0)
 # What produced a run, recorded in its summary so that tables compare like with like: the sonar
-# model (occluded, or the thesis's, which sees through walls), the coverage target, the flight
-# margins the planner keeps, what marked the map (at_pose or continuous sensing), the simulator (or the real drone), the package's commit, the reading of
-# the thesis (dron_path.coverage.reading) and scipy's version (its methods change between versions).
+# model (occluded, or the thesis's, which sees through walls), what marked the map (at_pose or
+# continuous sensing), the coverage target, the flight margins the planner keeps, the simulator (or
+# the real drone), the package's commit, the reading of the thesis (dron_path.coverage.reading) and
+# scipy's version (its methods change between versions).
 SETTINGS = ("sonar", "sensing", "target", "wall_clearance", "min_height", "drone", "commit", "reading", "scipy")
 
 

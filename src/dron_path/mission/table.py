@@ -127,9 +127,10 @@ def read_offline(path):
 
 def _offline_label(row):
     """An offline column's label ("Powell offline"), qualified by what is not the thesis's loop: the
-    occluded sonar, the ideal flight."""
+    occluded sonar, the ideal flight, continuous sensing."""
     qualifiers = (["occluded"] if row.get("sonar") == "occluded" else []) \
-        + (["ideal flight"] if row.get("flight") == "ideal" else [])
+        + (["ideal flight"] if row.get("flight") == "ideal" else []) \
+        + (["continuous sensing"] if row.get("sensing") == "continuous" else [])
     return f"{row['method']} offline" + "".join(f", {q}" for q in qualifiers)
 
 

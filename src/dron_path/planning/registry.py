@@ -2,7 +2,7 @@
 coverage bench and the ideal flight.
 
 The built-ins register here, in code (a catkin devel space has no package metadata): every scipy
-method of the thesis's loop (§4.3) and the greedy and setcover planners.  An outside planner comes in
+method of the thesis's loop (§4.3) and the greedy, setcover and sweep planners.  An outside planner comes in
 by ``module:Class`` (importable from the node's PYTHONPATH), or by name through an entry point of
 the group ``dron_path.planners`` of a package installed with pip.  It is a CycleLoop subclass
 built as ``Class(coverage, settings)``: ``coverage`` the Coverage to plan over (its map's bounds the
@@ -30,6 +30,7 @@ from dron_path.planning.optimization import (
 )
 from dron_path.planning.perturbation import Perturbation
 from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
+from dron_path.planning.sweep import SweepPlanner, SweepSettings
 
 ENTRY_POINTS = "dron_path.planners"
 OUTSIDE_SECTION = "planner"  # the configuration section an outside planner reads (its own keys)
@@ -81,12 +82,21 @@ def _setcover(coverage, config):
                            yaw_weight=setcover["yaw_weight"])
 
 
+def _sweep(coverage, config):
+    return SweepPlanner(coverage, lambda: _candidates(coverage, config), SweepSettings.from_dict(config["sweep"]),
+                        yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"])
+
+
 BUILT_IN = {registration.name: registration for registration in (
     *(_scipy(method) for method in ALL_METHODS),
     Registration("greedy", _greedy, {"candidates": None, "perturbation": None}, "the candidate pose that sees the "
                  "most unseen points, each cycle", "built-in"),
     Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
                  "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
+    Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight",),
+                                   "perturbation": None},
+                 "rings facing the surfaces at overlapping heights, swept by the forward sonar between the "
+                 "stops (sensing: continuous); greedy finishes", "built-in"),
 )}
 
 

@@ -1,0 +1,159 @@
+"""The sweep planner (``method:=sweep``): rings along the surfaces, facing them, flown so that the
+forward sonar sweeps the walls between the stops (``sensing: continuous``).
+
+A station stands ``standoff`` off a surface column along its normal, facing it, at one of the ring
+heights; the heights are spaced so that the bands the cone sweeps on a surface overlap (a band is
+``2 * standoff * tan(half_angle)`` tall, ``overlap`` of it shared with the next ring's).  Stations lie
+``spacing`` apart along each ring: a cell grid over the stations keeps one per cell and heading.
+A station must be inside the flight bounds, ``clearance`` clear of every wall and obstacle, and see its
+own column's point at its height (the occluded cone); where the first standoff does not fit (a pillar
+near a wall, the H's door) the next, closer one is tried.  The rings are flown bottom up, each a short
+tour (``dron_path.planning.tour``) from where the last ended.  Whatever the sweep leaves unseen (the
+bands' edges a flight misses, points only another view sees) is finished greedily over the candidate
+set, as setcover's plan is, so the planner reaches every coverable point.  With ``sensing: at_pose``
+only the stations mark, and the sweep is a plan of stops like any other.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dron_path import settings
+from dron_path.coverage.sonar import sonar_cone_visible_pairs
+from dron_path.planning.optimization import CycleLoop, Proposal
+from dron_path.planning.planners import LazyGreedy
+from dron_path.planning.tour import tour_order
+
+YAW_SECTORS = 16  # headings a station cell tells apart: one station per cell and heading
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """config/coverage.yaml's ``sweep`` section, validated."""
+
+    standoffs: tuple = tuple(settings.defaults("coverage.yaml")["sweep"]["standoffs"])
+    spacing: float = settings.defaults("coverage.yaml")["sweep"]["spacing"]
+    overlap: float = settings.defaults("coverage.yaml")["sweep"]["overlap"]
+
+    def __post_init__(self):
+        standoffs = tuple(float(s) for s in self.standoffs)
+        if not standoffs or any(s <= 0 for s in standoffs):
+            raise ValueError(f"sweep/standoffs must be positive distances [m], got {list(self.standoffs)}")
+        object.__setattr__(self, "standoffs", standoffs)
+        if not self.spacing > 0:
+            raise ValueError(f"sweep/spacing must be positive [m], got {self.spacing}")
+        if not 0 <= self.overlap < 1:
+            raise ValueError(f"sweep/overlap must be in [0, 1), got {self.overlap}")
+
+    @classmethod
+    def from_dict(cls, values=None):
+        return cls(**(values or {}))
+
+
+def ring_heights(point_z, bounds_z, band_half, overlap):
+    """Heights [m] of the rings sweeping surfaces from ``point_z``'s lowest to highest point, each
+    band ``2 * band_half`` tall sharing ``overlap`` of it with the next, clipped into ``bounds_z``."""
+    low, high = float(np.min(point_z)), float(np.max(point_z))
+    step = 2 * band_half * (1 - overlap)
+    first, last = low + band_half * (1 - overlap), high - band_half * (1 - overlap)
+    count = max(1, int(np.ceil((last - first) / step - 1e-9)) + 1)
+    heights = first + step * np.arange(count)
+    return np.unique(np.clip(heights, bounds_z[0], bounds_z[1]))
+
+
+def sweep_rings(coverage, sweep=SweepSettings(), clearance=0.3):
+    """The rings of stations (a list of (K, 4) arrays, bottom up, unordered within a ring) sweeping
+    ``coverage``'s surfaces under its cone and bounds.
+
+    Each surface column takes the furthest standoff whose station fits at the bounds' middle height
+    (a further station sweeps a taller band); each standoff's columns get their own ring heights,
+    and a station that does not fit at a height (over a low obstacle, say) is left out there."""
+    cmap, cone = coverage.map, coverage.cone
+    bounds = cmap.bounds
+    # the surface columns: the map's points grouped by (x, y) and horizontal normal
+    columns, column_of = np.unique(np.round(np.column_stack([cmap.points[:, :2], cmap.normals[:, :2]]), 6), axis=0,
+                                   return_inverse=True)
+    column_of = column_of.ravel()
+    normal = columns[:, 2:4] / np.maximum(np.hypot(columns[:, 2], columns[:, 3]), 1e-12)[:, None]
+    facing = np.arctan2(-normal[:, 1], -normal[:, 0])
+    flat = np.hypot(columns[:, 2], columns[:, 3]) > 0.5  # faces a horizontal sonar meets
+
+    def stations(todo, standoff, height):
+        """(K, 4) the stations of columns ``todo`` at ``standoff`` and ``height``, and which fit."""
+        order = np.lexsort((np.abs(cmap.points[:, 2] - height), column_of))
+        nearest = order[np.r_[True, np.diff(column_of[order]) != 0]]  # each column's point nearest the height
+        pose = np.column_stack([columns[todo, :2] + standoff * normal[todo], np.full(len(todo), height), facing[todo]])
+        fits = np.all((pose[:, :3] >= bounds[:3, 0]) & (pose[:, :3] <= bounds[:3, 1]), axis=1)
+        fits &= cmap.surfaces.is_free(pose[:, :3], clearance)
+        target = nearest[todo[fits]]
+        fits[fits] = sonar_cone_visible_pairs(cmap.points[target], cmap.normals[target], pose[fits], cone,
+                                              coverage.surfaces)
+        return pose, fits
+
+    middle = 0.5 * (bounds[2, 0] + bounds[2, 1])
+    todo = np.flatnonzero(flat)
+    rings = []
+    for standoff in sorted(sweep.standoffs, reverse=True):
+        if not len(todo):
+            break
+        _, fits = stations(todo, standoff, middle)
+        mine, todo = todo[fits], todo[~fits]
+        if not len(mine):
+            continue
+        reach = min(standoff, cone.range * np.cos(cone.half_angle))
+        for height in ring_heights(cmap.points[:, 2], bounds[2], reach * np.tan(cone.half_angle), sweep.overlap):
+            pose, fits = stations(mine, standoff, height)
+            if fits.any():
+                rings.append(_thin(pose[fits], sweep.spacing))
+    return sorted(rings, key=lambda ring: ring[0, 2])  # bottom up (stable: further standoffs first)
+
+
+def _thin(stations, spacing):
+    """One station per ``spacing`` cell and heading sector (the first in cell order)."""
+    cells = np.floor(stations[:, :2] / spacing).astype(int)
+    sector = np.floor(np.mod(stations[:, 3], 2 * np.pi) / (2 * np.pi / YAW_SECTORS)).astype(int) % YAW_SECTORS
+    _, keep = np.unique(np.column_stack([cells, sector]), axis=0, return_index=True)
+    return stations[np.sort(keep)]
+
+
+class SweepPlanner(CycleLoop):
+    """Rings facing the surfaces at overlapping heights, flown station by station bottom up (the
+    forward sonar sweeps between them with continuous sensing); greedy over the candidates finishes."""
+
+    method = "sweep"
+
+    def __init__(self, coverage, candidates, sweep=SweepSettings(), start=None, yaw_weight=None, clearance=0.3):
+        """``candidates``: the CandidateSet to finish over, or a callable making it when first needed
+        (seconds for a room: a sweep that sees everything needs none)."""
+        super().__init__(coverage)
+        yaw_weight = settings.defaults("coverage.yaml")["setcover"]["yaw_weight"] if yaw_weight is None else yaw_weight
+        self._candidates = candidates
+        self.greedy = None
+        here = coverage.map.start_pose if start is None else np.asarray(start, float)
+        queue = []
+        for ring in sweep_rings(coverage, sweep, clearance):
+            ordered = ring[tour_order(here, ring, yaw_weight)]
+            queue.extend(ordered)
+            here = ordered[-1]
+        self.stations = np.array(queue).reshape(-1, 4)
+        self.queue = list(self.stations)
+
+    @property
+    def candidates(self):
+        if callable(self._candidates):
+            self._candidates = self._candidates()
+        return self._candidates
+
+    def propose(self):
+        while self.queue:
+            pose = self.queue.pop(0)
+            # a station whose view is all seen is passed over: the sweep that saw it went by already
+            if self.coverage.new_points(pose) > 0:
+                return Proposal(pose.copy(), pose.copy(), "sweep", 1)
+        if self.greedy is None:
+            self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
+        index, _, recomputed = self.greedy.pick(self.coverage.seen)
+        if index is None:
+            return None
+        pose = self.candidates.poses[index].copy()
+        return Proposal(pose, pose, "greedy", recomputed)
