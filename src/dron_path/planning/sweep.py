@@ -6,9 +6,9 @@ heights; the heights are spaced so that the bands the cone sweeps on a surface o
 ``2 * standoff * tan(half_angle)`` tall, ``overlap`` of it shared with the next ring's).  Stations lie
 ``spacing`` apart along each ring: a cell grid over the stations keeps one per cell and heading.
 A station must be inside the flight bounds, ``clearance`` clear of every wall and obstacle, and see its
-own column's point at its height (the occluded cone); where the first standoff does not fit (a pillar
-near a wall, the H's door) the next, closer one is tried.  The rings are flown bottom up, each a short
-tour (``dron_path.planning.tour``) from where the last ended.  Whatever the sweep leaves unseen (the
+own column's point at its height (the occluded cone); each column takes the furthest standoff that
+fits (a pillar near a wall, the H's door take closer ones).  Every station of every ring is flown in
+one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, turns costed).  Whatever the sweep leaves unseen (the
 bands' edges a flight misses, points only another view sees) is finished greedily over the candidate
 set, as setcover's plan is, so the planner reaches every coverable point.  With ``sensing: at_pose``
 only the stations mark, and the sweep is a plan of stops like any other.
@@ -117,7 +117,7 @@ def _thin(stations, spacing):
 
 
 class SweepPlanner(CycleLoop):
-    """Rings facing the surfaces at overlapping heights, flown station by station bottom up (the
+    """Rings facing the surfaces at overlapping heights, flown station by station in one tour (the
     forward sonar sweeps between them with continuous sensing); greedy over the candidates finishes."""
 
     method = "sweep"
@@ -130,12 +130,12 @@ class SweepPlanner(CycleLoop):
         self._candidates = candidates
         self.greedy = None
         here = coverage.map.start_pose if start is None else np.asarray(start, float)
-        queue = []
-        for ring in sweep_rings(coverage, sweep, clearance):
-            ordered = ring[tour_order(here, ring, yaw_weight)]
-            queue.extend(ordered)
-            here = ordered[-1]
-        self.stations = np.array(queue).reshape(-1, 4)
+        rings = sweep_rings(coverage, sweep, clearance)
+        stations = np.vstack(rings) if rings else np.empty((0, 4))
+        # one tour over every ring's stations: measured against flying the rings one after the other
+        # bottom up, it flies the ideal flight's square in 177 s instead of 228, the office in 566
+        # instead of 942 (a face swept up and down before the next, not the room ringed at each height)
+        self.stations = stations[tour_order(here, stations, yaw_weight)]
         self.queue = list(self.stations)
 
     @property
