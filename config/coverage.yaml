@@ -35,10 +35,12 @@ mission:               # the optimizer node's flight around the cycles [s of ROS
 sensing:               # what marks the map (dron_path.mission.flown; docs/missions.md "Sensing")
   mode: at_pose        # at_pose: the sonar's cone at each pose reached, the thesis's (§4.3) | continuous: every
                        # forward-sonar reading along the flight, from the pose at its stamp (§6.2's future work)
-  rate: 10.0           # [Hz] the forward sonar's readings (continuous sensing; the ideal flight's)
-ideal_flight:          # the ideal drone's pace (--flight ideal, dron_path.mission.ideal_flight): its simulated
-  speed: 0.5           # time and where its readings fall: [m/s] along each leg of a route (the flown
-  yaw_rate: 0.5        # velocity stage caps its set-point at 1 m/s) ... and [rad/s] turning
+  stamp_tolerance: 0.05  # [s] flown, continuous: a /sonar_front reading is marked from the estimate nearest its
+                       # stamp within this, else dropped and counted (the EKF's 50 Hz puts one within 10 ms)
+ideal_flight:          # the ideal drone (--flight ideal, dron_path.mission.ideal_flight): its simulated time and
+  speed: 0.5           # where its readings fall: [m/s] along each leg of a route (the flown velocity stage caps
+  yaw_rate: 0.5        # its set-point at 1 m/s) ... [rad/s] turning ...
+  sonar_rate: 10.0     # ... and [Hz] its forward sonar's readings (the simulated drone's publish_rates/sonar_front)
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]

@@ -23,7 +23,8 @@ publish_rates:             # [Hz of sim time]; navdata and the IMU follow navdat
                            # next tick, 30 Hz on average), not the physics' 200 Hz; a message is stamped at most
                            # one clock period (20 ms) ahead of /clock, inside the nodes' max_future gates (0.25 s)
   ground_truth: 100.0      # 0: no /ground_truth/state (as with a real drone)
-  sonar: 25.0
+  sonar: 25.0              # /sonar_height, the downward sonar
+  sonar_front: 10.0        # /sonar_front, the thesis's forward sonar (continuous sensing reads it); 0: none
 seed: 0                    # random seed of the sensor noise (a run is repeatable)
 drone:
   mass: 0.42               # [kg], with the indoor hull
@@ -49,6 +50,11 @@ sonar:                     # the downward ultrasound range finder behind altd an
   min_range: 0.03          # [m]
   max_range: 3.0           # [m] (the thesis's 3 m limit)
   field_of_view: 0.35      # [rad]
+front_sonar:               # the thesis's forward sonar (§4.4.1; no AR.Drone has one): /sonar_front, sensor_msgs/Range.
+                           # Its cone and range are config/coverage.yaml's sonar (the coverage model's); it reads
+                           # the nearest surface a bundle of rays inside that cone meets (inf: none within range)
+  xyz: [0.27, 0.0, 0.065]  # [m] in ardrone_base_link: on the hull's front edge, at its middle height
+  min_range: 0.03          # [m]
 cameras:                   # calibration files are in config/cameras/; xyz [m], rpy [rad] in ardrone_base_link
   bottom:
     calibration: bottom.yaml

@@ -4,7 +4,8 @@
        mission ends (and every node with it) when the optimizer lands the drone.  An argument left
        empty takes the nodes' default (config/nodes.yaml, config/coverage.yaml, config/simulator.yaml). -->
   <arg name="map" default="" doc="a shipped map (square, L, H, office) or a path to a map YAML" />
-  <arg name="method" default="" doc="a planner: a scipy method (Powell, COBYLA, Nelder-Mead, ...), greedy, setcover, an entry point's name or module:Class (rosrun dron_path planners; docs/planners.md)" />
+  <arg name="method" default="" doc="a planner: a scipy method (Powell, COBYLA, Nelder-Mead, ...), greedy, setcover, sweep, an entry point's name or module:Class (rosrun dron_path planners; docs/planners.md)" />
+  <arg name="sensing" default="" doc="what marks the map: at_pose (the thesis's: the cone at each pose reached) or continuous (every /sonar_front reading, from the estimate at its stamp)" />
   <arg name="target" default="" doc="coverage fraction at which the drone lands" />
   <arg name="max_cycles" default="" doc="cycles before giving up" />
   <arg name="config" default="" doc="a coverage YAML of your own for the optimizer (config/coverage.yaml's layout; planner: holds an outside planner's keys)" />
@@ -20,7 +21,7 @@
 
   <!-- every argument checked first, at parse time: a wrong one stops the launch before anything
        starts, with one line saying what is allowed (dron_path.mission.arguments) -->
-  <param name="/mission_arguments" command="rosrun dron_path check_mission map:=$(arg map) method:=$(arg method)
+  <param name="/mission_arguments" command="rosrun dron_path check_mission map:=$(arg map) method:=$(arg method) sensing:=$(arg sensing)
          target:=$(arg target) max_cycles:=$(arg max_cycles) real_time_factor:=$(arg real_time_factor) resume:=$(arg resume) seed:=$(arg seed)" />
   <param name="/use_sim_time" value="$(arg sim)" />
   <include if="$(arg sim)" file="$(find dron_path)/launch/simulator.launch">
@@ -55,6 +56,7 @@
     <arg unless="$(arg sim)" name="dead_reckoning" value="/simulador_odometry/odometry" />
     <arg name="map" value="$(arg map)" />
     <arg name="method" value="$(arg method)" />
+    <arg name="sensing" value="$(arg sensing)" />
     <arg name="target" value="$(arg target)" />
     <arg name="max_cycles" value="$(arg max_cycles)" />
     <arg name="config" value="$(arg config)" />

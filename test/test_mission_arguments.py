@@ -10,6 +10,7 @@ from dron_path.mission.log import conclude, write_failed
 
 @pytest.mark.parametrize("name, value, says", [
     ("method", "foo", "unknown method 'foo'; choose from Powell"),
+    ("sensing", "sideways", "sensing:=sideways: what marks the map, one of at_pose, continuous"),
     ("map", "nonexistent", "no such map file (shipped maps: H, L, office, square)"),
     ("target", "1.5", "in (0, 1]"), ("target", "0", "in (0, 1]"), ("target", "nan", "in (0, 1]"),
     ("max_cycles", "-3", "at least 1"), ("max_cycles", "2.5", "a whole number"),

@@ -313,3 +313,16 @@ def test_a_timed_link_drop_ends_at_its_simulated_second(square):
             simulator.drop_link(0.0)
     finally:
         simulator.close()
+
+
+def test_the_forward_sonar_reads_the_nearest_surface_in_its_cone(sim, office_sim):
+    half_angle, reach = np.radians(15.0), 3.0
+    sim.place([2.5, 3.0, 1.5], np.pi / 2)  # facing the square's wall y = 5 from 2 m (the mount 0.27 m ahead)
+    assert sim.front_sonar_reading(half_angle, reach) == pytest.approx(2.0 - 0.27, abs=1e-3)
+    sim.place([2.5, 1.0, 1.5], np.pi / 2)  # 4 m off: nothing within its 3 m
+    assert sim.front_sonar_reading(half_angle, reach) == np.inf
+    sim.place([2.5, 5.0 - 0.27 - 0.01, 1.5], np.pi / 2)  # 1 cm off the wall: closer than its min_range
+    assert sim.front_sonar_reading(half_angle, reach) == pytest.approx(0.03)
+    # the office's pillar A (x 2.0-2.6, y 2.0-2.6) stands between the sonar and the wall y = 0
+    office_sim.place([2.3, 3.5, 1.5], -np.pi / 2)
+    assert office_sim.front_sonar_reading(half_angle, reach) == pytest.approx(3.5 - 2.6 - 0.27, abs=1e-3)

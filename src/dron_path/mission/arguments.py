@@ -1,18 +1,20 @@
 """mission.launch's arguments, checked before anything starts: each wrong one gets one line saying
 what is allowed, and the launch stops (it runs this as a command parameter, at parse time).
 
-    rosrun dron_path check_mission map:=<map> method:=<planner> target:=<fraction> max_cycles:=<n> \\
-        real_time_factor:=<x> resume:=<folder> seed:=<n>       # an empty value: the node's default
+    rosrun dron_path check_mission map:=<map> method:=<planner> sensing:=<at_pose|continuous> \\
+        target:=<fraction> max_cycles:=<n> real_time_factor:=<x> resume:=<folder> seed:=<n>
+                                                               # an empty value: the node's default
 """
 
 import math
 import sys
 
+from dron_path.mission.flown import SENSING
 from dron_path.mission.log import MissionRecordError, read_record
 from dron_path.planning import registry
 from dron_path.world.maps import MapFileError, load_map
 
-CHECKED = ("map", "method", "target", "max_cycles", "real_time_factor", "resume", "seed")
+CHECKED = ("map", "method", "sensing", "target", "max_cycles", "real_time_factor", "resume", "seed")
 PREFIX = "mission.launch: "  # each line's start: the launch file whose arguments they are
 
 
@@ -37,6 +39,8 @@ def problems(given):
             registry.find(given["method"])
         except ValueError as error:
             found.append(f"method:={given['method']}: {error}")
+    if given.get("sensing") and given["sensing"] not in SENSING:
+        found.append(f"sensing:={given['sensing']}: what marks the map, one of {', '.join(SENSING)}")
     if given.get("target"):
         value = _number(given["target"])
         if value is None or not 0.0 < value <= 1.0:

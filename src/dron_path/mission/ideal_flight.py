@@ -2,7 +2,7 @@
 
 Each leg of a route is a straight line in x, y, z with the heading turned the shorter way round,
 and takes the longer of its length over ``speed`` and its turn over ``yaw_rate`` (config/coverage.yaml
-``ideal_flight``).  The forward sonar reads every 1 / ``rate`` seconds on the way (``sensing/rate``)
+``ideal_flight``).  The forward sonar reads every 1 / ``sonar_rate`` seconds on the way
 and once more where the route ends and the drone stops, the pose the thesis's loop marks (§4.3).
 So with ``sensing: continuous`` the map is marked along the way, as the flown mission's forward
 sonar does (§6.2's future work), and the simulated time is the flight's.
@@ -57,9 +57,9 @@ class IdealFlight:
 
     @classmethod
     def from_config(cls, start, config):
-        """An IdealFlight paced by config/coverage.yaml's ``ideal_flight`` and ``sensing`` sections."""
+        """An IdealFlight paced by config/coverage.yaml's ``ideal_flight`` section."""
         pace = config["ideal_flight"]
-        return cls(start, pace["speed"], pace["yaw_rate"], config["sensing"]["rate"])
+        return cls(start, pace["speed"], pace["yaw_rate"], pace["sonar_rate"])
 
     def fly(self, poses):
         _, self._readings, duration = sample_route(self.pose, poses, self.rate, self.speed, self.yaw_rate)

@@ -60,6 +60,8 @@ class MissionLog:
     settings: dict = field(default_factory=dict)  # what produced the run (SETTINGS), for the tables
     readings: dict = field(default_factory=dict)  # cycle -> (S, 4) poses its forward-sonar readings marked
                                                   # from (continuous sensing; readings.csv)
+    readings_marked: Optional[int] = None   # flown, continuous: the readings paired with an estimate ...
+    readings_dropped: Optional[int] = None  # ... and those none came within stamp_tolerance of (never marked)
 
     def add(self, cycle, readings=None):
         """Log a MissionCycle, and with continuous sensing the (S, 4) readings it marked from."""
@@ -83,7 +85,8 @@ class MissionLog:
                    "real_time_factor": round(sim_seconds / wall_seconds, 2) if wall_seconds > 0 else 0.0,
                    "path_m": round(path_length(np.vstack([self.start_pose] + reached)), 2) if reached else 0.0,
                    "path_truth_m": round(path_length(np.vstack([self.start_pose] + truth)), 2) if truth else None,
-                   "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles)}
+                   "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles),
+                   "readings_marked": self.readings_marked, "readings_dropped": self.readings_dropped}
         figures.update(self._estimate_errors())
         for level, reached_at in zip(LEVELS, cycles_to_reach(coverages, LEVELS)):
             figures[f"cycles_to_{int(level * 100)}"] = reached_at

@@ -122,6 +122,9 @@ class Simulator:
         self.heading_offset = float(coverage_map.start_pose[3]) if heading == "start" else 0.0
         sonar = config["sonar"]
         self.sonar_range = (float(sonar["min_range"]), float(sonar["max_range"]))
+        self._front_sonar_mount = np.asarray(config["front_sonar"]["xyz"], dtype=float)
+        self._front_sonar_min = float(config["front_sonar"]["min_range"])
+        self._bundle, self._bundle_angle = None, None
         self.cameras = {name: _camera(name, spec, calibration_dir, config["camera_defaults"])
                         for name, spec in config["cameras"].items()}
         self.scene = PlanarScene(coverage_map.walls, coverage_map.height, coverage_map.qr_markers,
@@ -266,6 +269,31 @@ class Simulator:
         new_velocity = np.array(self._call(p.getBaseVelocity, self.body)[0])
         self._acceleration = (new_velocity - np.asarray(velocity)) / self.dt
         self._truth = None
+
+    def front_sonar_reading(self, half_angle, max_range):
+        """What the forward sonar reads [m]: the distance from its mount (config front_sonar/xyz, in the
+        body) to the nearest surface any of a bundle of rays inside its cone (``half_angle`` [rad])
+        meets, the axis, two rings at half and the full half-angle; inf when none within
+        ``max_range`` [m], min_range when nearer than it (REP 117's readings)."""
+        truth = self.truth()
+        origin = truth.position + truth.rotation @ self._front_sonar_mount
+        rays = truth.rotation @ self._ray_bundle(half_angle).T  # (3, R) in the world
+        ends = origin[None, :] + max_range * rays.T
+        hits = self._call(pybullet.rayTestBatch, [origin.tolist()] * len(ends), ends.tolist())
+        fractions = [hit[2] for hit in hits if hit[0] >= 0 and hit[0] != self.body]
+        if not fractions:
+            return float(np.inf)
+        return max(float(min(fractions)) * max_range, self._front_sonar_min)
+
+    def _ray_bundle(self, half_angle):
+        """(R, 3) unit directions in the body: the axis (+x) and 8 rays at half and at the full angle."""
+        if self._bundle_angle != half_angle:
+            around = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+            rays = [[1.0, 0.0, 0.0]]
+            for angle in (0.5 * half_angle, half_angle):
+                rays += [[cos(angle), sin(angle) * cos(a), sin(angle) * sin(a)] for a in around]
+            self._bundle, self._bundle_angle = np.array(rays), half_angle
+        return self._bundle
 
     def _look_below(self):
         """What the downward sonar sees under the body, once a step (and once a placement)."""

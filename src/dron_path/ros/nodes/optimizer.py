@@ -3,11 +3,14 @@
 Parameters: ~map, ~frame_id, ~results_dir (if set, the mission's cycles.csv, summary.csv and
 coverage.png are written there), ~resume (a results folder: the mission goes on from its record),
 ~preflight (take off only once /preflight/passed is true: a real drone), in config/nodes.yaml;
-~optimizer/method (any scipy method or greedy / setcover), ~optimizer/target (coverage fraction to
-stop at) and ~optimizer/max_cycles, and the rest of config/coverage.yaml's sections (sonar, optimizer, recommend, candidates, setcover,
-flight_margin, mission: the goal, take-off and landing timeouts [s of ROS time], the fault
-timeouts [s of wall time]), read strictly.  Uses the server_waypoint action, points_acomulador/check_pose,
-odometry/filtered (the estimate the map is marked from), ground_truth/state (logged when present),
+~optimizer/method (any scipy method, greedy, setcover or sweep), ~optimizer/target (coverage fraction
+to stop at) and ~optimizer/max_cycles, and the rest of config/coverage.yaml's sections (sonar,
+optimizer, recommend, candidates, setcover, sweep, flight_margin, mission: the goal, take-off and
+landing timeouts [s of ROS time], the fault timeouts [s of wall time]; sensing: at_pose, or
+continuous: every sonar_front reading marks, from the estimate nearest its stamp within
+stamp_tolerance, else dropped and counted in the summary), read strictly.  Uses the server_waypoint
+action, points_acomulador/check_pose, odometry/filtered (the estimate the map is marked from),
+sonar_front (continuous sensing), ground_truth/state (logged when present),
 ardrone/navdata (its state, listened to only while taking off and landing), ardrone/takeoff and
 ardrone/land.  Goals are flown around the walls
 (dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
@@ -19,6 +22,7 @@ written with the reason, when a server stays away for server_timeout, simulated 
 flight_guard ends it (its status final: it is landing the drone).
 """
 
+import threading
 import time
 from pathlib import Path
 
@@ -28,6 +32,7 @@ import rospy
 from actionlib import CommState
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Range
 from std_msgs.msg import Bool, ColorRGBA, Empty
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
@@ -36,6 +41,7 @@ from dron_path import settings
 from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
+from dron_path.localization.estimate_history import ReadingPoses
 from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile
 from dron_path.mission.flown import BLIND, FlownMission, MissionError
 from dron_path.mission.log import read_record, write_failed
@@ -53,7 +59,8 @@ from dron_path.ros.waypoint import outcome_of
 from dron_path.srv import CheckPose, SetSeen
 from dron_path.world.maps import load_map
 
-SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "planner", "flight_margin", "mission")
+SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "sweep", "planner", "flight_margin", "mission",
+            "sensing")
 PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
 
 
@@ -79,10 +86,16 @@ class Optimizer:
         self.events = MissionEvents("optimizer", record)
         if record is not None:
             record_others(record, "optimizer")
-        self.watch = MissionWatch(timeouts, on_estimate=lambda m: setattr(self, "odometry", m),
+        # continuous sensing: every /sonar_front reading, paired with the estimate at its stamp
+        sensing = config["sensing"]
+        self.readings = ReadingPoses(sensing["stamp_tolerance"]) if sensing["mode"] == "continuous" else None
+        self.readings_lock = threading.Lock()
+        self.watch = MissionWatch(timeouts, on_estimate=self._on_estimate,
                                   on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended,
                                   events=self.events)
         rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
+        if self.readings is not None:
+            rospy.Subscriber("sonar_front", Range, self._on_reading, queue_size=50)
         # typed, not a LatestMessage: a test flies on the ground truth as odometry/filtered, and rospy
         # gives one topic's subscriptions in a node one type (the first's)
         rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
@@ -96,7 +109,8 @@ class Optimizer:
         self.set_seen = rospy.ServiceProxy("points_acomulador/set_seen", SetSeen)
         self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
-                                    mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time())
+                                    mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time(),
+                                    sensed=None if self.readings is None else self._sensed)
         self.log = self.mission.log
         self.log.settings.update(target=self.target, commit=source_commit(),
                                  drone="simulated" if rospy.get_param("/use_sim_time", False) else "real")
@@ -108,6 +122,27 @@ class Optimizer:
                           len(self.log.cycles), 100 * self.mission.coverage.fraction)
         rospy.loginfo("optimizer: %s on map %s to %.0f %% in at most %d cycles", self.method_name, self.map.name,
                       100 * self.target, self.max_cycles)
+
+    # --- continuous sensing ----------------------------------------------------------------------
+    def _on_estimate(self, odometry):
+        self.odometry = odometry
+        if self.readings is not None:
+            pose = self._pose_of(odometry)
+            if pose is not None:
+                with self.readings_lock:
+                    self.readings.estimate(odometry.header.stamp.to_sec(), pose)
+
+    def _on_reading(self, reading):
+        with self.readings_lock:
+            self.readings.reading(reading.header.stamp.to_sec())
+
+    def _sensed(self):
+        """The poses of the readings decided since the last cycle; the dropped ones are counted in the
+        mission's summary (readings_dropped)."""
+        with self.readings_lock:
+            poses = self.readings.take()
+            self.log.readings_marked, self.log.readings_dropped = self.readings.marked, self.readings.dropped
+        return poses
 
     # --- what the mission's core calls ------------------------------------------------------------
     def _pose_of(self, odometry):

@@ -2,13 +2,16 @@
 
 Parameters (config/simulator.yaml, loaded into ~): ~map (a shipped map's name or a file), ~calibration_dir, the
 simulator's keys (physics_rate, real_time_factor, navdata_demo, limits, firmware, cameras, noise,
-...), ~publish_rates/{clock,ground_truth,sonar} [Hz] (ground_truth 0: none, as on a real drone), ~clock
+...), ~publish_rates/{clock,ground_truth,sonar,sonar_front} [Hz] (ground_truth, sonar_front 0: none, as on a
+real drone), ~front_sonar/{xyz,min_range} (the forward sonar's mount and floor; its cone and range are
+config/coverage.yaml's sonar), ~clock
 (sim: publish /clock and stamp with simulated time; wall: stamp with the wall clock at real time, no
 /clock, standing in for the real drone behind ardrone_autonomy), ~camera_streams (both, as
 tum_simulator; selected: only the camera chosen by togglecam / setcamchannel streams, as the real
 drone), ~max_lead and ~lead_wait (stepping waits for odometry/filtered: dron_path.sim.pacing).  Subscribes
 cmd_vel, ardrone/{takeoff,land,reset} and, with ~clock sim, odometry/filtered (only to pace itself).
-Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, ground_truth/state, /clock,
+Publishes ardrone/navdata, ardrone/imu, ardrone/mag, sonar_height, sonar_front (the thesis's forward
+sonar, sensor_msgs/Range in ardrone_base_link: the nearest surface its cone meets), ground_truth/state, /clock,
 ardrone/{front,bottom}/{image_raw,camera_info} and ardrone/{image_raw,camera_info} (the selected
 camera), TF from ardrone_base_link to the camera frames.  Services ardrone/togglecam,
 ardrone/setcamchannel, ardrone/flattrim, ardrone/setledanimation, ardrone/setflightanimation and
@@ -42,6 +45,7 @@ from std_srvs.srv import EmptyResponse, SetBool, SetBoolResponse
 
 from dron_path import settings
 from dron_path.ardrone import HOVER, Command
+from dron_path.coverage.sonar import SonarCone
 from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
 from dron_path.ros import node
@@ -131,6 +135,8 @@ class PyBulletBridge:
         truth_rate = float(rates["ground_truth"])
         self.truth_schedule = Periodic(truth_rate) if truth_rate > 0 else None
         self.sonar_schedule = Periodic(float(rates["sonar"]))
+        front_rate = float(rates["sonar_front"])
+        self.front_sonar_schedule = Periodic(front_rate) if front_rate > 0 else None
         self.clock_schedule = Periodic(float(rates["clock"]))
         # flat out, the simulation waits for the localization (see config/simulator.yaml max_lead)
         self.pacing = EstimatePacing(float(config["max_lead"]), float(config["lead_wait"]))
@@ -147,12 +153,20 @@ class PyBulletBridge:
         self.driver = self.interface == "ardrone_autonomy"
         self.frames = self._frames(own)
         self.sonar_template.header.frame_id = self.frames.base
+        # the forward sonar's cone is the coverage model's (config/coverage.yaml sonar): what the
+        # optimizer decides each reading saw is the cone it reports
+        self.front_cone = SonarCone()
+        self.front_sonar_template = Range(radiation_type=Range.ULTRASOUND, field_of_view=2 * self.front_cone.half_angle,
+                                          min_range=float(config["front_sonar"]["min_range"]),
+                                          max_range=self.front_cone.range)
+        self.front_sonar_template.header.frame_id = self.frames.base
 
         self.clock_pub = Publisher("/clock", Clock, synchronous=True)
         self.navdata_pub = Publisher("ardrone/navdata", Navdata, synchronous=True)
         self.imu_pub = Publisher("ardrone/imu", Imu, synchronous=True)
         self.mag_pub = Publisher("ardrone/mag", Vector3Stamped, synchronous=True)
         self.sonar_pub = Publisher("sonar_height", Range, synchronous=True)
+        self.front_sonar_pub = Publisher("sonar_front", Range, synchronous=True)
         self.truth_pub = Publisher("ground_truth/state", Odometry, synchronous=True)
         camera_frames = {"front": self.frames.front_camera, "bottom": self.frames.bottom_camera}
         self.cameras = {name: Camera(name, mounted, camera_frames.get(name, mounted.frame_id))
@@ -317,6 +331,11 @@ class PyBulletBridge:
                 sonar = self.sonar_template
                 sonar.header.stamp, sonar.range = stamp, sim.sonar_reading(sensors)
                 self.sonar_pub.publish(sonar)
+            if self.front_sonar_schedule is not None and self.front_sonar_schedule.due(sim.time):
+                front = self.front_sonar_template
+                front.header.stamp = stamp
+                front.range = sim.front_sonar_reading(self.front_cone.half_angle, self.front_cone.range)
+                self.front_sonar_pub.publish(front)
         if self.truth_schedule is not None and self.truth_schedule.due(sim.time):
             self._publish_truth(stamp)
         if self.driver and self.camera_tf_schedule.due(sim.time):
