@@ -45,9 +45,10 @@ class FlownMission:
 
     config: config/coverage.yaml's sections (flight_margin, and what ``make_method`` reads);
     fly, where: the injected flight and estimate; truth: the ground truth (None without a
-    simulator); mirror(pose): tell the map node what was marked (each reading's pose that saw
-    something new, with continuous sensing); clock(): the time [s] logged; sensed(): the readings'
-    poses (S, 4) since the last call (continuous sensing only).
+    simulator); mirror(poses): tell the map node what was marked, once a cycle, from the (K, 4)
+    poses it was marked from (the pose reached, or with continuous sensing each reading that saw
+    something new); clock(): the time [s] logged; sensed(): the readings' poses (S, 4) since the
+    last call (continuous sensing only).
     """
 
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
@@ -141,7 +142,7 @@ class FlownMission:
             new = 0
         else:
             self.planning.assign_seen(self.coverage.seen)
-            self.mirror(pose)
+            self.mirror(np.asarray(pose, float)[None])
         self.method.observe(new)
         return new
 
@@ -150,8 +151,8 @@ class FlownMission:
         readings = self.coverage.clip(readings)
         newly, firsts = self.coverage.mark_readings(readings)
         self.planning.assign_seen(self.coverage.seen)
-        for pose in readings[firsts > 0]:
-            self.mirror(pose)
+        if np.any(firsts > 0):
+            self.mirror(readings[firsts > 0])
         self.method.observe(len(newly))
         return len(newly)
 

@@ -93,7 +93,10 @@ class Optimizer:
         self.watch = MissionWatch(timeouts, on_estimate=self._on_estimate,
                                   on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended,
                                   events=self.events)
-        rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate, queue_size=1)
+        # continuous sensing pairs each reading with the estimate of its moment: keep every estimate
+        # (a queue of one drops those that come while the planner holds the interpreter)
+        rospy.Subscriber("odometry/filtered", Odometry, self.watch.estimate,
+                         queue_size=1 if self.readings is None else 100)
         if self.readings is not None:
             rospy.Subscriber("sonar_front", Range, self._on_reading, queue_size=50)
         # typed, not a LatestMessage: a test flies on the ground truth as odometry/filtered, and rospy
@@ -155,12 +158,13 @@ class Optimizer:
             rospy.logwarn_throttle(5.0, f"optimizer: no pose from {odometry.header.frame_id!r}: {error}")
             return None
 
-    def _mirror(self, pose):
-        """Tell points_acomulador what was marked; when its count differs from the mission's (it was
-        respawned, or the mission resumed) hand it the mission's whole seen set."""
+    def _mirror(self, poses):
+        """Tell points_acomulador what was marked from ``poses`` (K, 4); when its count then differs
+        from the mission's (it was respawned, or the mission resumed) hand it the mission's whole seen set."""
         seen = self.mission.coverage.seen
         try:
-            answer = self.check_pose(pose_stamped(pose, self.frame_id))
+            for pose in poses:
+                answer = self.check_pose(pose_stamped(pose, self.frame_id))
             if answer.seen_points != np.count_nonzero(seen):
                 reason = (f"points_acomulador has {answer.seen_points} points seen, the mission "
                           f"{np.count_nonzero(seen)}: restoring its copy")
