@@ -197,6 +197,24 @@ def test_every_shipped_campaign_reads(path):
     assert campaign.runs and str(campaign.results).startswith("results/campaigns/")
 
 
+def test_runs_start_in_the_files_order(tmp_path):
+    """Dask runs tasks of one priority in no set order: the engine gives each run its place in the
+    file, so with one worker the groups run as written (a campaign puts its slow groups last)."""
+    import subprocess
+    import sys
+
+    results = tmp_path / "results"
+    names = ["zulu", "alpha", "mike"]  # neither alphabetical nor reversed
+    path = write(tmp_path, {"results": str(results), "groups": [
+        {"name": name, "kind": "offline", "maps": ["square"], "methods": ["Powell"],
+         "config": {"optimizer": {"max_cycles": 1}}} for name in names]})
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "campaign"), str(path), "--workers", "1",
+                           "--no-dashboard"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    began = {name: store.read(results, f"{name}-none-thesis-square-Powell-r00")["attempts"][0]["began"] for name in names}
+    assert sorted(names, key=began.get) == names
+
+
 @pytest.mark.parametrize("stop", ["ctrl_c", "sigterm_in_background"])
 def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path, stop):
     """A campaign stopped while a long run runs, with SIGINT to its process group (Ctrl-C) or with

@@ -124,11 +124,14 @@ def run_all(client, campaign, runs, flown_cores, out=sys.stdout):
     stop = f"dron_path-campaign-stop-{uuid.uuid4().hex[:8]}"
     event = Event(stop, client=client)
     futures = {}
-    for run in runs:
+    for index, run in enumerate(runs):
         cores = 1 if run.kind == "offline" else flown_cores
-        # flown first: the long runs start early; the offline ones fill the cores left
+        # flown first: the long runs start early; the offline ones fill the cores left.  Within a
+        # kind, in the file's order (Dask runs tasks of one priority in no set order), so a campaign
+        # that puts its slow groups last has its fast ones done first
+        priority = (len(runs) if run.kind == "flown" else 0) + len(runs) - index
         futures[client.submit(execute, run.as_dict(), str(campaign.results), stop, key=f"{run.id}-{uuid.uuid4().hex[:6]}",
-                              pure=False, resources={"cores": cores}, priority=1 if run.kind == "flown" else 0)] = run
+                              pure=False, resources={"cores": cores}, priority=priority)] = run
     records, began, wall_began, failed, done = {}, time.monotonic(), time.time(), 0, 0
     terminal = out.isatty()
     pending = set(futures)
