@@ -17,7 +17,6 @@ from dataclasses import replace
 import numpy as np
 import scipy
 
-from dron_path import settings
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage, PoseInObstacle
 from dron_path.coverage.reading import Reading
@@ -54,8 +53,7 @@ class FlownMission:
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
                  clock=_nothing, sensed=None):
         margin = config["flight_margin"]
-        # a config without the section (the optimizer node's: no forward sonar flown yet) senses at_pose
-        self.sensing = (config.get("sensing") or settings.defaults("coverage.yaml")["sensing"])["mode"]
+        self.sensing = config["sensing"]["mode"]
         if self.sensing not in SENSING:
             raise ValueError(f"sensing/mode must be one of {', '.join(SENSING)}, got {self.sensing!r}")
         if self.sensing == "continuous" and sensed is None:
