@@ -175,3 +175,17 @@ def test_the_bench_flies_continuous_sensing_and_refuses_it_without_a_flight(tmp_
     config["sensing"]["mode"] = "continuous"
     with pytest.raises(ValueError, match="take flight ideal"):
         run_rows("square", "greedy", config, flight="none")
+
+
+def test_a_campaigns_offline_run_records_its_sensing_and_simulated_time(tmp_path):
+    import json
+
+    from dron_path.campaign import offline
+
+    run = {"id": "swept", "group": "g", "kind": "offline", "map": "square", "method": "greedy", "replicate": 0,
+           "seed": 1, "flight": "ideal", "sonar": "occluded",
+           "config": {"sensing": {"mode": "continuous"}, "optimizer": {"target": 0.1}}}
+    (tmp_path / "run.json").write_text(json.dumps({"run": run}))
+    offline.execute(tmp_path)
+    figures = json.loads((tmp_path / "figures.json").read_text())
+    assert figures["sensing"] == "continuous" and figures["sim_seconds"] > 0 and figures["coverage"] >= 0.1

@@ -36,13 +36,14 @@ def write_run(folder, method="Powell", map_name="square", coverages=(0.3, 0.6, 0
     return folder
 
 
-def write_offline(folder, sonar="thesis", flight="none", cycles=156):
+def write_offline(folder, sonar="thesis", flight="none", cycles=156, sensing="at_pose", sim_seconds=""):
     folder.mkdir(parents=True)
     with open(folder / "summary.csv", "w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["map", "method", "sonar", "flight", "cycles", "coverage", "wall_seconds", "cycles_to_25",
-                         "cycles_to_50", "cycles_to_75", "cycles_to_100", "thesis_cycles_to_25"])
-        writer.writerow(["square", "Powell", sonar, flight, cycles, 1.0, 8.6, 8, 16, 29, cycles, 8])
+        writer.writerow(["map", "method", "sonar", "flight", "sensing", "cycles", "coverage", "wall_seconds",
+                         "sim_seconds", "cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100",
+                         "thesis_cycles_to_25"])
+        writer.writerow(["square", "Powell", sonar, flight, sensing, cycles, 1.0, 8.6, sim_seconds, 8, 16, 29, cycles, 8])
     return folder / "summary.csv"
 
 
@@ -67,6 +68,17 @@ def test_a_table_per_map_with_flown_offline_and_thesis_columns(tmp_path):
     assert {row[0]: row[1:] for row in square.rows()}["cycles to 100 %"][3:5] == ["156", "140"]
     assert h_rows["cycles to 100 %"][0] == "not reached (40.0 %) *" and h.columns[0].label.endswith(" *")
     assert any(note.startswith("*: the run stopped") for note in h.notes)
+
+
+def test_an_ideal_flight_with_continuous_sensing_is_named_and_shows_its_simulated_time(tmp_path):
+    run = read_run(write_run(tmp_path / "a"))
+    swept = read_offline(write_offline(tmp_path / "swept", sonar="occluded", flight="ideal", cycles=80,
+                                       sensing="continuous", sim_seconds=353.6))
+    (square,) = build_tables([run], [swept])
+    labels = [c.label for c in square.columns]
+    assert "Powell offline, occluded, ideal flight, continuous sensing" in labels
+    column = labels.index("Powell offline, occluded, ideal flight, continuous sensing")
+    assert {row[0]: row[1:] for row in square.rows()}["simulated time [s]"][column] == "354"
 
 
 def test_a_level_the_thesis_never_reached_is_shown_as_beyond_its_cap(tmp_path):

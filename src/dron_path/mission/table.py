@@ -25,7 +25,8 @@ from dron_path.plots import coverage_plot
 MAP_ORDER = ("square", "L", "H")  # the thesis's tables first, then any other map by name
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
 REQUIRED = ["map", "method", "cycles", "coverage", *LEVEL_KEYS]
-OFFLINE_KEYS = {"cycles", "coverage", *LEVEL_KEYS}  # what an offline column has of the rows
+# what an offline column has of the rows (path and simulated time: the ideal flight's, when flown)
+OFFLINE_KEYS = {"cycles", "coverage", "path_m", "sim_seconds", *LEVEL_KEYS}
 ROWS = (  # (label, summary key, format); a missing figure is shown as a dash
     *((f"cycles to {int(level * 100)} %", key, "{:.0f}") for level, key in zip(LEVELS, LEVEL_KEYS)),
     ("ended", "ended", "{}"),
