@@ -197,17 +197,24 @@ def conclude(folder):
                              f"{summary.get('cycles', '?')} cycles")
 
 
-def read_record(folder):
-    """The Record of ``folder`` (cycles.csv, and summary.csv's times: zero without one);
-    MissionRecordError naming the file and row when it cannot be read."""
-    path = Path(folder) / "cycles.csv"
+def _record_rows(path, header, unreadable):
+    """The rows of a record's CSV at ``path`` whose first row is ``header``; MissionRecordError
+    saying ``unreadable`` when it cannot be read, or that it is not such a file."""
     try:
         with open(path, newline="") as stream:
             rows = list(csv.reader(stream))
     except OSError as error:
-        raise MissionRecordError(f"{path}: cannot read the mission's record ({error.strerror})") from None
-    if not rows or rows[0] != CYCLE_COLUMNS:
-        raise MissionRecordError(f"{path}: not a mission's cycles.csv (its header is not {','.join(CYCLE_COLUMNS)})")
+        raise MissionRecordError(f"{path}: {unreadable} ({error.strerror})") from None
+    if not rows or rows[0] != header:
+        raise MissionRecordError(f"{path}: not a mission's {path.name} (its header is not {','.join(header)})")
+    return rows
+
+
+def read_record(folder):
+    """The Record of ``folder`` (cycles.csv, and summary.csv's times: zero without one);
+    MissionRecordError naming the file and row when it cannot be read."""
+    path = Path(folder) / "cycles.csv"
+    rows = _record_rows(path, CYCLE_COLUMNS, "cannot read the mission's record")
     cycles = []
     for number, row in enumerate(rows[1:], start=2):
         try:
@@ -239,13 +246,7 @@ def read_record(folder):
 
 def _read_readings(path, cycles):
     """readings.csv's poses per cycle; MissionRecordError naming the file and line when it cannot be read."""
-    try:
-        with open(path, newline="") as stream:
-            rows = list(csv.reader(stream))
-    except OSError as error:
-        raise MissionRecordError(f"{path}: a continuous-sensing record needs its readings ({error.strerror})") from None
-    if not rows or rows[0] != READING_COLUMNS:
-        raise MissionRecordError(f"{path}: not a mission's readings.csv (its header is not {','.join(READING_COLUMNS)})")
+    rows = _record_rows(path, READING_COLUMNS, "a continuous-sensing record needs its readings")
     readings = {}
     for number, row in enumerate(rows[1:], start=2):
         try:

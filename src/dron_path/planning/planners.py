@@ -63,6 +63,24 @@ class LazyGreedy:
         return None, 0, recomputed
 
 
+class GreedyFinish:
+    """Greedy over a candidate set once a plan is flown: whatever the plan left (poses not reached
+    exactly, points only other views see) is finished a candidate at a time (setcover, sweep)."""
+
+    def __init__(self):
+        self.greedy = None
+
+    def propose(self, candidates, seen):
+        """The Proposal of the candidate seeing the most of ``seen``'s unseen points, or None."""
+        if self.greedy is None:
+            self.greedy = LazyGreedy(candidates, seen)
+        index, _, recomputed = self.greedy.pick(seen)
+        if index is None:
+            return None
+        pose = candidates.poses[index].copy()
+        return Proposal(pose, pose, "greedy", recomputed)
+
+
 class GreedyPlanner(CycleLoop):
     """Each cycle flies to the candidate that sees the most unseen points."""
 
@@ -181,7 +199,7 @@ class SetCoverPlanner(CycleLoop):
         self.yaw_weight = float(yaw_weight)
         self.plan = None
         self.queue = []
-        self.greedy = None
+        self.finish = GreedyFinish()
 
     def propose(self):
         if self.plan is None:
@@ -194,10 +212,4 @@ class SetCoverPlanner(CycleLoop):
                 pose = self.candidates.poses[index].copy()
                 return Proposal(pose, pose, "setcover", 0)
         # the plan is flown; whatever it left (poses not reached exactly) is finished greedily
-        if self.greedy is None:
-            self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
-        index, _, recomputed = self.greedy.pick(self.coverage.seen)
-        if index is None:
-            return None
-        pose = self.candidates.poses[index].copy()
-        return Proposal(pose, pose, "greedy", recomputed)
+        return self.finish.propose(self.candidates, self.coverage.seen)

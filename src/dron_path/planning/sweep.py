@@ -21,7 +21,7 @@ import numpy as np
 from dron_path import settings
 from dron_path.coverage.sonar import sonar_cone_visible_pairs
 from dron_path.planning.optimization import CycleLoop, Proposal
-from dron_path.planning.planners import LazyGreedy
+from dron_path.planning.planners import GreedyFinish
 from dron_path.planning.tour import tour_order
 
 YAW_SECTORS = 16  # headings a station cell tells apart: one station per cell and heading
@@ -128,7 +128,7 @@ class SweepPlanner(CycleLoop):
         super().__init__(coverage)
         yaw_weight = settings.defaults("coverage.yaml")["setcover"]["yaw_weight"] if yaw_weight is None else yaw_weight
         self._candidates = candidates
-        self.greedy = None
+        self.finish = GreedyFinish()
         here = coverage.map.start_pose if start is None else np.asarray(start, float)
         rings = sweep_rings(coverage, sweep, clearance)
         stations = np.vstack(rings) if rings else np.empty((0, 4))
@@ -150,10 +150,4 @@ class SweepPlanner(CycleLoop):
             # a station whose view is all seen is passed over: the sweep that saw it went by already
             if self.coverage.new_points(pose) > 0:
                 return Proposal(pose.copy(), pose.copy(), "sweep", 1)
-        if self.greedy is None:
-            self.greedy = LazyGreedy(self.candidates, self.coverage.seen)
-        index, _, recomputed = self.greedy.pick(self.coverage.seen)
-        if index is None:
-            return None
-        pose = self.candidates.poses[index].copy()
-        return Proposal(pose, pose, "greedy", recomputed)
+        return self.finish.propose(self.candidates, self.coverage.seen)
