@@ -32,6 +32,15 @@ mission:               # the optimizer node's flight around the cycles [s of ROS
   server_timeout: 60.0   # a server (server_waypoint, points_acomulador) or the estimate gone this long ends the mission
   estimate_gap: 1.0      # odometry/filtered silent this long, then back from a restarted EKF: placed at its last estimate
   clock_timeout: 3.0     # simulated time standing still this long (the simulator died) ends the mission; 0 = never
+sensing:               # what marks the map (dron_path.mission.flown; docs/missions.md "Sensing")
+  mode: at_pose        # at_pose: the sonar's cone at each pose reached, the thesis's (§4.3) | continuous: every
+                       # forward-sonar reading along the flight, from the pose at its stamp (§6.2's future work)
+  stamp_tolerance: 0.05  # [s] flown, continuous: a /sonar_front reading is marked from the estimate nearest its
+                       # stamp within this, else dropped and counted (the EKF's 50 Hz puts one within 10 ms)
+ideal_flight:          # the ideal drone (--flight ideal, dron_path.mission.ideal_flight): its simulated time and
+  speed: 0.5           # where its readings fall: [m/s] along each leg of a route (the flown velocity stage caps
+  yaw_rate: 0.5        # its set-point at 1 m/s) ... [rad/s] turning ...
+  sonar_rate: 10.0     # ... and [Hz] its forward sonar's readings (the simulated drone's publish_rates/sonar_front)
 recommend:
   depth: 10            # breadth-first search depth over the neighbour graph, in hops (§4.4.4)
   standoff: 1.0        # distance of the recommended pose from the chosen point, along its normal [m]
@@ -41,6 +50,12 @@ candidates:            # the candidate poses of the greedy and setcover planners
   z_levels: [0.5, 1.0, 1.5, 2.0, 2.5]   # heights [m]
   yaw_steps: 16        # headings per full turn (22.5 deg apart)
   standoff: 1.0        # distance of the extra poses facing points no grid pose sees [m]
+sweep:                 # the sweep planner (method sweep, dron_path.planning.sweep): rings of stations facing the surfaces
+  standoffs: [2.5, 2.0, 1.5, 1.0, 0.6]  # [m] a station's distance off its surface: a column takes the furthest
+                       #     that fits (in the flight bounds, clear of every surface, seeing its point at mid
+                       #     height); further sweeps a taller band, 2 d tan(half_angle)
+  spacing: 0.5         # [m] between a ring's stations (the forward sonar sweeps the stretch between them)
+  overlap: 0.25        # fraction of a ring's band the next ring up shares, so the bands meet despite a flight's error
 planner: null          # an outside planner's own keys (method:=module:Class or an entry point's name; docs/planners.md),
                        # read strictly against its class's defaults; null: it takes them all
 reading:               # how the thesis is read where it is open or says two things (dron_path.coverage.reading,

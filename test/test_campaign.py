@@ -59,6 +59,8 @@ def test_a_good_file_gives_every_run_once_with_its_seed(tmp_path):
     (changed(g0__replicates=1.5), "groups[1]/replicates must be a whole number"),
     (changed(g0__flight="perfect"), "groups[1]/flight must be one of none, ideal"),
     (changed(g0__config={"optimizer": {"max_cycle": 3}}), "unknown parameter(s) max_cycle"),
+    (changed(g0__config={"sensing": {"mode": "continuous"}}), "groups[1]/config/sensing/mode: continuous marks the "
+                                                               "readings of a flight, and flight none flies none"),
     (changed(g0__arguments={"target": 0.1}), "groups[1]/arguments: a offline group has no arguments"),
     (changed(g1__arguments={"target": 1.5}), "groups[2]/arguments: target:=1.5: the coverage fraction"),
     (changed(g1__arguments={"colour": "red"}), "groups[2]/arguments: unknown key 'colour'"),
@@ -193,6 +195,24 @@ def test_the_embedded_cluster_listens_on_loopback_only():
 def test_every_shipped_campaign_reads(path):
     campaign = spec.load(path)
     assert campaign.runs and str(campaign.results).startswith("results/campaigns/")
+
+
+def test_runs_start_in_the_files_order(tmp_path):
+    """Dask runs tasks of one priority in no set order: the engine gives each run its place in the
+    file, so with one worker the groups run as written (a campaign puts its slow groups last)."""
+    import subprocess
+    import sys
+
+    results = tmp_path / "results"
+    names = ["zulu", "alpha", "mike"]  # neither alphabetical nor reversed
+    path = write(tmp_path, {"results": str(results), "groups": [
+        {"name": name, "kind": "offline", "maps": ["square"], "methods": ["Powell"],
+         "config": {"optimizer": {"max_cycles": 1}}} for name in names]})
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "campaign"), str(path), "--workers", "1",
+                           "--no-dashboard"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    began = {name: store.read(results, f"{name}-none-thesis-square-Powell-r00")["attempts"][0]["began"] for name in names}
+    assert sorted(names, key=began.get) == names
 
 
 @pytest.mark.parametrize("stop", ["ctrl_c", "sigterm_in_background"])
