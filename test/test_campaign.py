@@ -197,6 +197,17 @@ def test_every_shipped_campaign_reads(path):
     assert campaign.runs and str(campaign.results).startswith("results/campaigns/")
 
 
+def test_a_map_files_band_plot_is_named_by_its_stem(tmp_path):
+    results = tmp_path / "results"
+    folder = store.run_folder(results, "g-square_0.05-Powell-r00")
+    folder.mkdir(parents=True)
+    (folder / "cycles.csv").write_text("cycle,coverage\n1,0.3\n2,0.6\n")
+    rows = [{"id": "g-square_0.05-Powell-r00", "state": store.DONE, "group": "g",
+             "map": "config/maps/density/square_0.05.yaml", "method": "Powell"}]
+    (written,) = table.plot_bands(results, rows, tmp_path)
+    assert written == tmp_path / "coverage_g_square_0.05.png" and written.stat().st_size > 1000
+
+
 def test_runs_start_in_the_files_order(tmp_path):
     """Dask runs tasks of one priority in no set order: the engine gives each run its place in the
     file, so with one worker the groups run as written (a campaign puts its slow groups last)."""
@@ -287,3 +298,18 @@ def test_a_run_dies_with_its_worker_even_one_that_ignores_ctrl_c():
     while Path(f"/proc/{child}").exists() and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not Path(f"/proc/{child}").exists(), "the run outlived its worker"
+
+
+def test_the_density_table_and_plot_come_from_the_replicates(tmp_path, capsys):
+    from dron_path.campaign import density
+
+    header = "id,group,map,method,state,cycles_to_100,coverage\n"
+    (tmp_path / "replicates.csv").write_text(header + "".join([
+        "a,spacing-100mm,square,BFGS,done,200,1.0\n", "b,spacing-100mm,square,BFGS,done,180,1.0\n",
+        "c,spacing-100mm,square,dogleg,done,,0.86\n", "d,scipy-step-100mm,square,BFGS,done,,0.79\n",
+        "e,spacing-100mm,square,Powell,running,,0.3\n"]))
+    density.main([str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert "| BFGS | never (79.0 %) | 190 [180-200] |" in printed  # groups by points, then name
+    assert "| dogleg | - | never (86.0 %) |" in printed and "Powell" not in printed  # a run not done is left out
+    assert (tmp_path / "density.png").stat().st_size > 1000

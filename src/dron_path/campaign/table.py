@@ -19,7 +19,7 @@ import numpy as np
 from dron_path.campaign import store
 from dron_path.planning.experiment import THESIS_TABLES
 from dron_path.plots import coverage_plot, levels_plot, pose_sequence_plot
-from dron_path.world.maps import load_map
+from dron_path.world.maps import load_map, map_label
 
 LEVEL_KEYS = ("cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100")
 FIGURES = (*LEVEL_KEYS, "coverage", "cycles", "path_m", "sim_seconds", "wall_seconds")
@@ -246,7 +246,7 @@ def plot_bands(results, rows, out):
             curves.append((f"{method} ({len(runs)})", cycles, list(np.median(padded, axis=0)), "-"))
             bands.append((cycles, list(padded.min(axis=0)), list(padded.max(axis=0))))
         if curves:
-            path = Path(out) / f"coverage_{group}_{map_name}.png"
+            path = Path(out) / f"coverage_{group}_{map_label(map_name)}.png"  # a map file: its stem
             coverage_plot(path, curves, f"{group}: the {map_name} map, median and range", size=(7, 4.5), bands=bands)
             written.append(path)
     return written
