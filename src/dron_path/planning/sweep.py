@@ -7,10 +7,11 @@ heights; the heights are spaced so that the bands the cone sweeps on a surface o
 ``spacing`` apart along each ring: a cell grid over the stations keeps one per cell and heading.
 A station must be inside the flight bounds, ``clearance`` clear of every wall and obstacle, and see its
 own column's point at its height (the occluded cone); each column takes the furthest standoff that
-fits (a pillar near a wall, the H's door take closer ones).  Every station of every ring is flown in
-one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, turns costed).  Whatever the sweep leaves unseen (the
-bands' edges a flight misses, points only another view sees) is finished greedily over the candidate
-set, as setcover's plan is, so the planner reaches every coverable point.  With ``sensing: at_pose``
+fits (a pillar near a wall, the H's door take closer ones).  Every station of every ring is flown
+in one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, turns costed).
+Whatever the sweep leaves unseen (the bands' edges a flight misses, points only another view sees)
+is finished greedily over the candidate set, as setcover's plan is, so the planner reaches every
+coverable point.  With ``sensing: at_pose``
 only the stations mark, and the sweep is a plan of stops like any other.
 """
 
