@@ -53,7 +53,7 @@ CYCLE_FIELDS = ("map", "method", "cycle", "start_kind", "start_x", "start_y", "s
 
 
 def _run(map_name, method, config_path, occlusion=False, flight="none", reading=None, sensing=None):
-    """Worker: one run, returned as plain rows (picklable) with its wall time."""
+    """Worker: one run, returned as plain rows (picklable) with its wall time and path [m]."""
     began = time.perf_counter()
     config = load_config(config_path)
     config["sonar"]["occlusion"] = occlusion
@@ -62,7 +62,9 @@ def _run(map_name, method, config_path, occlusion=False, flight="none", reading=
     if sensing:
         config["sensing"]["mode"] = sensing
     rows, points = run_rows(map_name, method, config, flight)
-    return map_name, method, rows, points, time.perf_counter() - began
+    seconds = time.perf_counter() - began
+    # the path once, here in the worker (a map of 640,000 points takes seconds to load again)
+    return map_name, method, rows, points, seconds, rows_path(rows, load_map(map_name).start_pose)
 
 
 def run_rows(map_name, method, config, flight="none"):
@@ -120,7 +122,7 @@ def print_tables(results, maps, methods, max_cycles):
         print(f"{'wall [s]':>9}" + "".join(f"{results[(map_name, m)]['seconds']:>16.1f}" for m in methods))
         if all(_flown(results[(map_name, m)]["rows"]) for m in methods):  # the ideal flight's own figures
             print(f"{'sim [s]':>9}" + "".join(f"{_sim_seconds(results[(map_name, m)]['rows']):>16.1f}" for m in methods))
-            print(f"{'path [m]':>9}" + "".join(f"{_path(results[(map_name, m)]['rows'], map_name):>16.1f}"
+            print(f"{'path [m]':>9}" + "".join(f"{results[(map_name, m)]['path']:>16.1f}"
                                              for m in methods))
 
 
@@ -133,10 +135,11 @@ def _sim_seconds(rows):
     return float(rows[-1]["sim_time"]) if _flown(rows) else None
 
 
-def _path(rows, map_name):
-    """[m] the path from the map's start pose through every cycle's pose, as the tables give it."""
+def rows_path(rows, start_pose):
+    """[m] the path from ``start_pose`` through every cycle row's pose, as the tables give it (the
+    bench and a campaign's offline runs alike)."""
     poses = np.array([[r["x"], r["y"], r["z"], r["yaw"]] for r in rows], dtype=float).reshape(-1, 4)
-    return path_length(np.vstack([load_map(map_name).start_pose, poses]))
+    return path_length(np.vstack([np.asarray(start_pose, dtype=float), poses]))
 
 
 def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", reading="ours", sensing="at_pose"):
@@ -163,7 +166,7 @@ def write_outputs(results, out, maps, methods, sonar="thesis", flight="none", re
                 writer.writerow([map_name, method, sonar, flight, sensing, reading, scipy.__version__, r["points"],
                                  len(r["rows"]), coverage, round(r["seconds"], 2),
                                  "" if sim_seconds is None else round(sim_seconds, 1),
-                                 round(_path(r["rows"], map_name), 2), *r["reached"], *thesis])
+                                 round(r["path"], 2), *r["reached"], *thesis])
 
     def curve(rows, label):
         return label, [r["cycle"] for r in rows], [r["coverage"] for r in rows], "-"
@@ -230,8 +233,9 @@ def main(argv=None):
                                args.sensing)
                    for m, meth in runs]
         for future in as_completed(futures):
-            map_name, method, rows, points, seconds = future.result()
+            map_name, method, rows, points, seconds, path = future.result()
             results[(map_name, method)] = {"map": map_name, "rows": rows, "points": points, "seconds": seconds,
+                                           "path": path,
                                            "reached": cycles_to_reach([r["coverage"] for r in rows], LEVELS)}
             bar.set_postfix_str(f"{map_name}/{method}: {len(rows)} cycles")
             bar.update()

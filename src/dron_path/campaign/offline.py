@@ -9,15 +9,13 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import scipy
 
 from dron_path import settings
-from dron_path.bench.coverage import CYCLE_FIELDS, LEVELS, run_rows
+from dron_path.bench.coverage import CYCLE_FIELDS, LEVELS, rows_path, run_rows
 from dron_path.coverage.reading import Reading
 from dron_path.planning import registry
 from dron_path.planning.optimization import cycles_to_reach
-from dron_path.planning.tour import path_length
 from dron_path.world.maps import load_map
 
 LEVEL_KEYS = [f"cycles_to_{int(level * 100)}" for level in LEVELS]
@@ -39,11 +37,9 @@ def effective_config(run):
 def figures(run, rows, points, config, seconds):
     """The run's figures (the table's columns) from its cycle rows."""
     coverages = [row["coverage"] for row in rows]
-    start = np.asarray(load_map(run["map"]).start_pose, dtype=float)
-    poses = np.array([[row["x"], row["y"], row["z"], row["yaw"]] for row in rows], dtype=float).reshape(-1, 4)
     reached = cycles_to_reach(coverages, LEVELS)
     return {"cycles": len(rows), "coverage": coverages[-1] if coverages else 0.0, "points": points,
-            "path_m": round(path_length(np.vstack([start, poses])), 2),
+            "path_m": round(rows_path(rows, load_map(run["map"]).start_pose), 2),
             "sim_seconds": float(rows[-1]["sim_time"]) if rows and rows[-1].get("sim_time") not in ("", None) else None,
             "sensing": config["sensing"]["mode"],
             "wall_seconds": round(seconds, 2), "max_cycles": config["optimizer"]["max_cycles"],

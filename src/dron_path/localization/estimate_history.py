@@ -45,7 +45,7 @@ class EstimateHistory:
         """The estimate nearest ``stamp`` if within ``tolerance`` [s] of it (a copy), else None."""
         if not self.stamps:
             return None
-        stamps = list(self.stamps)
+        stamps = self.stamps  # searched in place: a reading at 10 Hz copies no history
         index = bisect.bisect_left(stamps, stamp)
         nearest = min((i for i in (index - 1, index) if 0 <= i < len(stamps)), key=lambda i: abs(stamps[i] - stamp))
         return self.poses[nearest].copy() if abs(stamps[nearest] - stamp) <= tolerance else None
