@@ -20,6 +20,9 @@ tolerances:
   turn: 5.0              # [deg] facing the target within this counts as facing it
   slow_speed: 0.1        # [m/s] reorient and arrive only below this horizontal speed
   settle_time: 1.0       # [s] hover this long on arrival before checking again (§4.2.4)
+  pass_radius: 0.3       # [m] a via point (an intermediate trajectory point given a velocity) is passed within
+                         #     this 3-D distance of it, or once past it along its leg ...
+  pass_yaw: 15.0         # [deg] ... with the heading within this of its yaw; nothing settles there
 rate: 30.0               # [Hz] control loop, on simulated time
 command_period: 0.1      # [s] the drone controller sends /cmd_vel this often (ardrone_tutorials' 100 ms)
 time_limit: 120.0        # [s] a goal not reached by then aborts (GOAL_TOLERANCE_VIOLATED); a

@@ -8,7 +8,7 @@ import rospy
 import rostest
 from actionlib import CommState
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Transform
+from geometry_msgs.msg import Transform, Twist, Vector3
 from nav_msgs.msg import Odometry
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
 
@@ -118,6 +118,29 @@ class ServerWaypointTest(unittest.TestCase):
         self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL))
         self.assert_at(1.5, 2.5, 1.2)
         self.assertTrue(seen and len(seen[-1].desired.transforms) == 1)
+
+    def test_via_points_with_a_velocity_are_passed_through_without_stopping(self):
+        self.hover_at((1.0, 2.0, 1.0, 0.0))
+        message = goal((2.0, 2.0, 1.0, 0.0), (3.0, 2.0, 1.0, 0.0), (4.0, 2.0, 1.0, 0.0))
+        for point in message.trajectory.points[:2]:  # the first two at 0.5 m/s along x; the last a stop
+            point.velocities = [Twist(linear=Vector3(0.5, 0.0, 0.0))]
+        speeds = []  # the drone's speed whenever the goal's desired point changes: at each pass
+
+        def feedback(f):
+            x = f.desired.transforms[0].translation.x
+            if not speeds or speeds[-1][0] != x:
+                speeds.append((x, self.relay.speed()))
+        state, result, text = self.run_goal(message, feedback=feedback)
+        self.assertEqual((state, result.error_code), (GoalStatus.SUCCEEDED, Result.SUCCESSFUL), text)
+        self.assertIn("2 passed through", text)
+        self.assert_at(4.0, 2.0, 1.0)
+        self.assertEqual([x for x, _ in speeds], [2.0, 3.0, 4.0])
+        self.assertGreater(min(v for _, v in speeds[1:]), 0.1, speeds)  # still moving at 2 m and 3 m
+        # a velocity that is not finite is refused before anything moves
+        bad = goal((2.0, 2.0, 1.0, 0.0), (3.0, 2.0, 1.0, 0.0))
+        bad.trajectory.points[0].velocities = [Twist(linear=Vector3(math.nan, 0.0, 0.0))]
+        state, result, text = self.run_goal(bad, timeout=30)
+        self.assertEqual(result.error_code, Result.INVALID_GOAL, text)
 
     def test_preemption_hovers_where_it_is(self):
         self.hover_at((2.0, 2.0, 1.0, 0.0))

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """rostest: the sweep planner with continuous sensing covers a tenth of the square from the forward
-sonar's readings and lands; readings no estimate came near are dropped and counted, never marked."""
+sonar's readings and lands; readings no estimate came near are dropped and counted, never marked.
+The sweep's run is one goal passing its stations (~plan, a nav_msgs/Path timed at the pass speed),
+and ~poses draws the trace of the swept cone."""
 import csv
 import time
 import unittest
@@ -8,8 +10,10 @@ from pathlib import Path
 
 import rospy
 import rostest
+from nav_msgs.msg import Path as PathMsg
 from sensor_msgs.msg import Range
 from std_msgs.msg import Float32
+from visualization_msgs.msg import MarkerArray
 
 from dron_path.ardrone import DroneState
 from dron_path.msg import Navdata
@@ -24,6 +28,9 @@ class SweepContinuousTest(unittest.TestCase):
         rospy.Subscriber("/points_acomulador/coverage", Float32, lambda m: coverage.update(value=m.data))
         states = []
         rospy.Subscriber("/ardrone/navdata", Navdata, lambda m: states.append(m.state), queue_size=1)
+        plans, markers = [], []
+        rospy.Subscriber("/optimizer/plan", PathMsg, plans.append)
+        rospy.Subscriber("/optimizer/poses", MarkerArray, markers.append)
         front = rospy.wait_for_message("/sonar_front", Range, timeout=60)
         self.assertEqual(front.radiation_type, Range.ULTRASOUND)
         stale = rospy.Publisher("/sonar_front", Range, queue_size=STALE)
@@ -46,6 +53,12 @@ class SweepContinuousTest(unittest.TestCase):
         self.assertGreaterEqual(int(summary["readings_dropped"]), STALE)
         self.assertGreater(int(summary["readings_marked"]), 10 * int(summary["cycles"]))  # 10 Hz along each flight
         self.assertEqual(len(rows), int(summary["readings_marked"]))
+        # the first goal is a run of stations: a timed path, its stamps rising along it
+        self.assertTrue(plans, "no ~plan")
+        stamps = [p.header.stamp.to_sec() for p in plans[0].poses]
+        self.assertGreater(len(stamps), 2)
+        self.assertTrue(all(b >= a for a, b in zip(stamps, stamps[1:])) and stamps[-2] > stamps[0], stamps)
+        self.assertIn("swept", {m.ns for m in markers[-1].markers} if markers else set())
 
     @staticmethod
     def record():

@@ -1,14 +1,19 @@
-"""PID, velocity stage, flight phases and the drone controller's logic (no roscore, no physics)."""
+"""PID, velocity stage, flight phases and the drone controller's logic (no roscore; one flight in the simulator core)."""
 from math import pi, radians
 
 import numpy as np
 import pytest
+import yaml
 
 from dron_path.angles import wrap_angle
 from dron_path.ardrone import DroneState
+from dron_path.bench.pid_tuning import fly_targets
 from dron_path.control.drone_commands import DroneCommander
 from dron_path.control.flight_phases import FlightTolerances, Phase, VelocityStage, WaypointFollower, gains_from_config
 from dron_path.control.pid import PID, PidGains
+from dron_path.resources import config_path
+from dron_path.sim.simulator import Simulator
+from dron_path.world.maps import default_map, load_map
 
 TABLE_4_13 = {"x": {"p": 20.118, "i": 0.135, "d": 0.367}, "y": {"p": 0.367, "i": 7.389, "d": 0.049},
               "z": {"p": 7.422, "i": 1.0, "d": 0.018}, "w": {"p": 7.422, "i": 0.0183, "d": 0.018}}
@@ -131,3 +136,71 @@ def test_drone_commander_sends_only_while_flying():
     assert commander.command_to_send() == command                 # the previous command is kept
     commander.on_navdata(42)
     assert commander.command_to_send() is None
+
+
+def test_a_via_point_is_flown_at_its_speed_toward_it_and_turned_to():
+    f = follower()
+    f.set_target([2.0, 0.0, 1.0, 0.3], pass_speed=0.5)
+    control = f.update([0.0, 0.0, 1.0, 0.0], np.zeros(3), 0.0)
+    assert control.phase == Phase.PASS
+    assert control.setpoint[:2] == pytest.approx((0.5, 0.0))      # straight at it, at its speed
+    assert control.pitch > 0 and control.yaw_velocity > 0           # no turn first: flown holonomically
+    f.set_target([0.0, 2.0, 1.0, 0.0], pass_speed=5.0)              # capped by the stage's max_speed
+    control = f.update([0.0, 0.0, 1.0, 0.0], np.array([0.0, 0.5, 0.0]), 0.1)
+    assert control.setpoint[:2] == pytest.approx((0.0, VelocityStage().max_speed))
+    with pytest.raises(ValueError, match="pass speed"):
+        f.set_target([0.0, 0.0, 1.0, 0.0], pass_speed=0.0)
+
+
+def test_a_via_point_is_passed_near_it_or_past_it_once_turned_and_never_settled_at():
+    tol = FlightTolerances()
+    f = follower()
+    f.set_target([2.0, 0.0, 1.0, 0.0], pass_speed=0.5)
+    assert f.update([0.0, 0.0, 1.0, 0.0], np.array([0.5, 0, 0]), 0.0).phase == Phase.PASS
+    # inside the radius (but not the 20 cm of a stop), still moving: passed, no settling
+    near = f.update([2.0 - 0.9 * tol.pass_radius, 0.0, 1.0, 0.0], np.array([0.5, 0, 0]), 0.1)
+    assert near.phase == Phase.PASSED
+    # beyond the plane across the leg, 1 m to the side of it: passed too (no orbiting back)
+    f.set_target([2.0, 0.0, 1.0, 0.0], pass_speed=0.5)
+    f.update([0.0, 0.0, 1.0, 0.0], np.zeros(3), 0.0)
+    assert f.update([2.05, 1.0, 1.0, 0.0], np.array([0.5, 0, 0]), 0.1).phase == Phase.PASSED
+    # at the point with the heading still 30 degrees off: not passed, and slowed while it turns
+    f.set_target([2.0, 0.0, 1.0, radians(30)], pass_speed=0.5)
+    f.update([0.0, 0.0, 1.0, 0.0], np.zeros(3), 0.0)
+    turning = f.update([1.95, 0.0, 1.0, 0.0], np.array([0.5, 0, 0]), 0.1)
+    assert turning.phase == Phase.PASS and turning.yaw_velocity > 0
+    assert np.hypot(*turning.setpoint[:2]) < 0.5
+    assert f.update([1.95, 0.0, 1.0, radians(30 - 0.9 * 15)], np.zeros(3), 0.2).phase == Phase.PASSED
+
+
+def test_a_trajectory_through_via_points_is_flown_without_stopping():
+    """The simulator core (no ROS) flies x = 1 -> 2 -> 3 -> 4 m: passing the two middle points at
+    0.5 m/s never slows the drone below slow_speed there, and ends sooner than stopping at each."""
+    sim_config = yaml.safe_load((config_path() / "simulator.yaml").read_text())
+    room = load_map(default_map())
+    route = [[x, 2.5, 1.0, 0.0] for x in (2.0, 3.0, 4.0)]
+
+    def fly(speed):
+        sim = Simulator(room, dict(sim_config, seed=3, cameras={}))
+        try:
+            sim.firmware.takeoff()
+            while sim.state != DroneState.HOVERING:
+                sim.step()
+            sim.place(np.array([1.0, 2.5, 1.0]), 0.0)
+            passing = []  # the drone's speed each time it passes a via point
+
+            def watch(truth, control):
+                if control.phase == Phase.PASSED:
+                    passing.append(float(np.hypot(*truth.velocity[:2])))
+            seconds, _ = fly_targets(sim, follower(), [(route[0], speed), (route[1], speed), (route[2], None)],
+                                     np.random.default_rng(3), on_control=watch)
+            assert np.linalg.norm(sim.truth().position - route[-1][:3]) <= FlightTolerances().position + 0.05
+            return seconds, passing
+        finally:
+            sim.close()
+
+    passed, speeds = fly(0.5)
+    stopped, _ = fly(None)
+    assert passed is not None and stopped is not None
+    assert len(speeds) == 2 and min(speeds) > FlightTolerances().slow_speed
+    assert passed < stopped - 2 * FlightTolerances().settle_time   # two settles, at least, saved

@@ -6,8 +6,10 @@ import pytest
 from dron_path import settings
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
+from dron_path.coverage.recommend import clip_pose
 from dron_path.mission.flown import FlownMission, MissionError
 from dron_path.mission.ideal_flight import fly_ideally
+from dron_path.planning.optimization import Proposal
 from dron_path.world.maps import load_map
 
 
@@ -226,3 +228,34 @@ def test_a_flown_mission_counts_what_its_flight_envelope_can_see(tmp_path):
         if flown.step() is None or flown.coverage.fraction >= 1.0:
             break
     assert flown.coverage.fraction == 1.0
+
+
+def test_a_proposals_via_poses_are_passed_and_the_corners_around_walls_stopped_at():
+    """A proposal with via poses is one goal: each via pose passed at its speed, the corners of
+    the routes around the L's walls and the last pose stopped at (None)."""
+    flights = []
+
+    class Fly:
+        def __init__(self, start):
+            self.pose = np.asarray(start, float)
+
+        def fly(self, poses, pass_speeds=None):
+            flights.append((np.asarray(poses), pass_speeds))
+            self.pose = np.asarray(poses[-1], float)
+            return GoalOutcome.SUCCEEDED, "flown"
+
+    room = load_map("L")
+    drone = Fly(room.start_pose)
+    flown = FlownMission(Coverage(room), "greedy", config(), fly=drone.fly, where=lambda: drone.pose.copy())
+    bounds = flown.flight_bounds
+    via = np.array([[1.0, 1.0, 1.0, 0.0], [1.0, 4.0, 1.0, 0.0]])   # L's two arms: the second leg turns its corner
+    goal = np.array([4.0, 1.0, 1.0, 0.0])
+    poses, speeds = flown.route_through(clip_pose(via, bounds), clip_pose(goal, bounds), 0.5)
+    assert len(poses) > 3 and speeds[-1] is None
+    passed = [index for index, speed in enumerate(speeds) if speed is not None]
+    assert len(passed) == 2 and all(speeds[i] == 0.5 for i in passed)
+    np.testing.assert_allclose(poses[passed], clip_pose(via, bounds), atol=0.05)
+    # the proposal flies as that goal
+    flown.method.propose = lambda: Proposal(goal, goal, "test", 1, via=via, pass_speed=0.5)
+    flown.step()
+    assert flights and flights[-1][1] is not None and sum(s is not None for s in flights[-1][1]) == 2

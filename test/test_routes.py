@@ -3,7 +3,7 @@ and through the H's door, never through a wall."""
 import numpy as np
 import pytest
 
-from dron_path.planning.routes import FreeSpace, NoRoute, route_poses
+from dron_path.planning.routes import FreeSpace, NoRoute, pass_velocities, route_poses
 from dron_path.world.maps import load_map
 from dron_path.world.room import wall_distance
 
@@ -74,3 +74,17 @@ def test_disconnected_free_space_and_bad_config_are_refused():
         FreeSpace(room.walls, room.bounds[:2], 0.3, resolution=0.0)
     with pytest.raises(ValueError):
         FreeSpace(room.walls, room.bounds[:2], 3.0)      # nothing is 3 m from every wall
+
+
+def test_pass_velocities_run_along_the_leg_leaving_each_passed_pose_and_stops_have_none():
+    start = [0.0, 0.0, 1.0, 0.0]
+    poses = [[1.0, 0.0, 1.0, 0.0], [1.0, 2.0, 1.0, 0.0], [3.0, 2.0, 1.0, 0.0], [3.0, 2.0, 1.0, np.pi / 2]]
+    velocities, times = pass_velocities(start, poses, [0.5, None, 0.5, None])
+    np.testing.assert_allclose(velocities[0], [0.0, 0.5, 0.0], atol=1e-12)       # toward the next pose
+    np.testing.assert_allclose(velocities[1], 0.0)                               # a stop
+    # the third pose's leaving leg is empty (only the yaw turns): the leg reaching it gives the way
+    np.testing.assert_allclose(velocities[2], [0.5, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(velocities[3], 0.0)
+    np.testing.assert_allclose(times, [2.0, 6.0, 10.0, 10.0])                   # 1 m, 2 m, 2 m at 0.5 m/s
+    none, untimed = pass_velocities(start, poses[:1], [None])
+    assert not none.any() and not untimed.any()

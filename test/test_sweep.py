@@ -10,7 +10,7 @@ from dron_path.mission.flown import FlownMission
 from dron_path.mission.ideal_flight import IdealFlight
 from dron_path.planning.experiment import load_config
 from dron_path.planning.registry import find
-from dron_path.planning.sweep import SweepSettings, ring_heights, sweep_rings
+from dron_path.planning.sweep import SweepSettings, ring_heights, run_ends, sweep_rings
 from dron_path.world.maps import load_map
 
 
@@ -26,7 +26,9 @@ def test_ring_heights_bands_overlap_from_the_lowest_point_to_the_highest():
 @pytest.mark.parametrize("values, says", [({"standoffs": []}, "standoffs must be positive"),
                                           ({"standoffs": [1.0, -1.0]}, "standoffs must be positive"),
                                           ({"spacing": 0}, "spacing must be positive"),
-                                          ({"overlap": 1.0}, "overlap must be in")])
+                                          ({"overlap": 1.0}, "overlap must be in"),
+                                          ({"pass_speed": 0.0}, "pass_speed must be positive"),
+                                          ({"run_turn": -5}, "run_turn must be positive")])
 def test_bad_sweep_settings_are_refused(values, says):
     with pytest.raises(ValueError, match=says):
         SweepSettings.from_dict(values)
@@ -80,3 +82,34 @@ def test_the_sweep_sees_every_coverable_point_and_flies_through_no_surface(name)
 def test_sweep_is_registered_and_reads_its_section():
     registration = find("sweep")
     assert "sweep" in registration.reads and registration.origin == "built-in"
+
+
+def test_a_tour_is_cut_into_runs_at_gaps_turns_and_length():
+    line = np.array([[x, 0.5, 1.0, 0.0] for x in (0.0, 0.5, 1.0, 3.0, 3.5)])   # a 2 m gap after the third
+    assert run_ends(line, gap=1.0, turn=math.pi / 2, length=20.0).tolist() == [2, 4]
+    turned = line.copy()
+    turned[4, 3] = math.pi                                                          # a U-turn before the last
+    assert run_ends(turned, gap=5.0, turn=math.pi / 2, length=20.0).tolist() == [3, 4]
+    assert run_ends(line, gap=5.0, turn=math.pi / 2, length=1.2).tolist() == [2, 4]  # 0.5 + 0.5 + 2 > 1.2
+    assert run_ends(np.empty((0, 4)), 1.0, 1.0, 1.0).tolist() == []
+
+
+def test_with_continuous_sensing_the_sweep_proposes_runs_passed_at_its_speed():
+    config = load_config()
+    coverage = Coverage(load_map("square"))
+    stops = find("sweep").build(coverage, config).propose()
+    assert stops.via is None and stops.pass_speed is None                 # at_pose: a station a cycle
+    config["sensing"]["mode"] = "continuous"
+    run = find("sweep").build(coverage, config).propose()
+    assert len(run.via) > 1 and run.pass_speed == SweepSettings().pass_speed
+    steps = np.linalg.norm(np.diff(np.vstack([run.via, run.pose])[:, :3], axis=0), axis=1)
+    assert steps.max() <= SweepSettings().run_gap + 1e-9
+
+
+def test_the_pass_speed_gives_every_point_two_readings_of_the_narrowest_cone():
+    """The default pass speed is within half the cone's footprint at the nearest standoff per
+    forward-sonar period: a point on the wall stays in the cone for two readings at least."""
+    config = load_config()
+    cone = Coverage.from_config(load_map("square"), config).cone
+    footprint = 2 * min(SweepSettings().standoffs) * math.tan(cone.half_angle)
+    assert SweepSettings().pass_speed <= footprint * config["ideal_flight"]["sonar_rate"] / 2

@@ -146,29 +146,43 @@ def fly_once(coverage_map, sim_config, gains, tolerances, stage, move, seed, rat
         while sim.state != DroneState.HOVERING:
             sim.step()
         sim.place(start[:3], start[3])
-        rng = np.random.default_rng(seed)
         follower = WaypointFollower(gains, tolerances, stage)
-        follower.set_target(target)
-        began, iterations, next_control, next_command = sim.time, 0, sim.time, sim.time
-        command = Command()
-        while sim.time - began < time_limit:
-            if sim.time >= next_control:
-                next_control += 1.0 / rate
-                truth = sim.truth()
-                estimate = np.append(truth.position + rng.normal(0, position_noise, 3), truth.rpy[2] + rng.normal(0, yaw_noise))
-                control = follower.update(estimate, truth.velocity, sim.time)
-                iterations += 1
-                if control.phase == Phase.ARRIVED:
-                    return sim.time - began, iterations
-                pending = Command.from_twist_values(control.pitch, control.roll, control.z_velocity, control.yaw_velocity)
-            if sim.time >= next_command:  # the drone controller's timer
-                next_command += command_period
-                command = pending if iterations else command
-            sim.firmware.command(command)
-            sim.step()
-        return None, iterations
+        return fly_targets(sim, follower, [(target, None)], np.random.default_rng(seed), rate, command_period,
+                           position_noise, yaw_noise, time_limit)
     finally:
         sim.close()
+
+
+def fly_targets(sim, follower, targets, rng, rate=30.0, command_period=0.1, position_noise=0.02, yaw_noise=0.01,
+                time_limit=120.0, on_control=lambda _truth, _control: None):
+    """Fly ``sim``'s drone through ``targets`` [(pose (4,), pass speed [m/s] or None to settle)] as
+    server_waypoint does (its loop at ``rate`` [Hz], the drone controller's command every
+    ``command_period`` [s], the estimate the truth plus ``rng``'s noise [m, rad]); ``on_control(truth,
+    control)`` at each step.  (seconds to the last target or None, control iterations)."""
+    began, iterations, next_control, next_command = sim.time, 0, sim.time, sim.time
+    command = pending = Command()
+    targets = list(targets)
+    follower.set_target(*targets.pop(0))
+    while sim.time - began < time_limit:
+        if sim.time >= next_control:
+            next_control += 1.0 / rate
+            truth = sim.truth()
+            estimate = np.append(truth.position + rng.normal(0, position_noise, 3), truth.rpy[2] + rng.normal(0, yaw_noise))
+            control = follower.update(estimate, truth.velocity, sim.time)
+            iterations += 1
+            on_control(truth, control)
+            if control.phase in (Phase.ARRIVED, Phase.PASSED):
+                if not targets:
+                    return sim.time - began, iterations
+                follower.set_target(*targets.pop(0))
+                continue
+            pending = Command.from_twist_values(control.pitch, control.roll, control.z_velocity, control.yaw_velocity)
+        if sim.time >= next_command:  # the drone controller's timer
+            next_command += command_period
+            command = pending
+        sim.firmware.command(command)
+        sim.step()
+    return None, iterations
 
 
 @lru_cache(maxsize=1)

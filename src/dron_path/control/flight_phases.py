@@ -3,7 +3,11 @@
 A target pose (x, y, z, yaw) in the world is reached in phases: turn to face it (when more than
 ``advance_distance`` away), advance on pitch, then move in x and y at once in the drone's frame
 when near, reorient to the target's yaw once slow, and settle (hover) for ``settle_time`` before
-the pose counts as reached.  Altitude is corrected by its PID throughout.  The commands are
+the pose counts as reached.  A via point (a trajectory's intermediate point given a speed) is
+passed instead: the drone flies at that speed straight at it, turning to its yaw on the way, and
+it counts as passed within ``pass_radius`` of it, or once past the plane through it across the leg,
+with the heading within ``pass_yaw``; nothing settles, so a route or a sweep is one continuous
+flight.  Altitude is corrected by its PID throughout.  The commands are
 ardrone_tutorials' ``SetCommand`` arguments, fractions of the driver's limits in [-1, 1].
 
 The thesis tuned Table 4.13 on tum_simulator, whose Gazebo plugin reads cmd_vel's linear x and y
@@ -37,6 +41,8 @@ class Phase(Enum):
     REORIENT = "reorient"
     SETTLE = "settle"
     ARRIVED = "arrived"
+    PASS = "pass through"
+    PASSED = "passed"
 
 
 @dataclass(frozen=True)
@@ -49,6 +55,8 @@ class FlightTolerances:
     turn: float = radians(_TOLERANCES["turn"])                 # facing the target within this counts as facing it
     slow_speed: float = _TOLERANCES["slow_speed"]              # reorient and arrive only below this speed
     settle_time: float = _TOLERANCES["settle_time"]            # hover this long on arrival (§4.2.4), then check
+    pass_radius: float = _TOLERANCES["pass_radius"]            # a via point is passed within this distance ...
+    pass_yaw: float = radians(_TOLERANCES["pass_yaw"])         # ... (or past it) with the heading within this
 
     def __post_init__(self):
         for name, value in self.__dict__.items():
@@ -60,7 +68,7 @@ class FlightTolerances:
         """``values`` (any subset of config/pid.yaml's ``tolerances``, angles in degrees) over its
         defaults; settings.ConfigError names an unknown key."""
         values = settings.merged(_TOLERANCES, values, "tolerances")
-        for key in ("yaw", "turn"):
+        for key in ("yaw", "turn", "pass_yaw"):
             values[key] = radians(values[key])
         return cls(**values)
 
@@ -165,12 +173,20 @@ class WaypointFollower:
         self.target = None
         self.phase = None
         self._settle_start = None
+        self.pass_speed = None
+        self._leg_start = None
 
-    def set_target(self, pose):
-        """Aim at ``pose`` (x, y, z [m], yaw [rad]); every PID starts afresh."""
+    def set_target(self, pose, pass_speed=None):
+        """Aim at ``pose`` (x, y, z [m], yaw [rad]); every PID starts afresh.  With ``pass_speed``
+        [m/s] (capped by the stage's max_speed) the pose is a via point, passed at that speed
+        (Phase.PASSED) instead of reached and settled at."""
+        if pass_speed is not None and not pass_speed > 0:
+            raise ValueError(f"a via point's pass speed must be positive [m/s], got {pass_speed}")
         self.target = np.asarray(pose, dtype=float)
         self.phase = None
         self._settle_start = None
+        self.pass_speed = None if pass_speed is None else min(float(pass_speed), self.stage.max_speed)
+        self._leg_start = None  # where the leg to a via point began: the first pose flown from
         for pid in self.pids.values():
             pid.reset()
 
@@ -210,6 +226,8 @@ class WaypointFollower:
         speed = hypot(velocity[0], velocity[1])
         distance, bearing = hypot(dx, dy), wrap_angle(atan2(dy, dx) - yaw)
         within = hypot(distance, dz) <= tol.position and abs(dyaw) <= tol.yaw
+        if self.pass_speed is not None:
+            return self._pass(pose, error, (c, s), (v_forward, v_left), stamp)
 
         if self._settle_start is not None:
             if stamp - self._settle_start < tol.settle_time:
@@ -244,6 +262,35 @@ class WaypointFollower:
             yaw_velocity = self._turn(dyaw, stamp)
             pitch, v_x = self._hold("x", forward, v_forward, stamp)
             roll, v_y = self._hold("y", left, v_left, stamp)
+        return self._control(roll, pitch, yaw_velocity, error, (v_x, v_y), stamp)
+
+    def _control(self, roll, pitch, yaw_velocity, error, v_xy, stamp):
+        """The step's Control, its altitude corrected by the z PID in every phase."""
+        dz = error[2]
         z_velocity = self.stage.limit_vertical(self.pids["z"].update(dz, stamp), dz)
-        setpoint = (v_x, v_y, z_velocity * self.stage.control_vz_max, yaw_velocity * self.stage.control_yaw)
+        setpoint = (*v_xy, z_velocity * self.stage.control_vz_max, yaw_velocity * self.stage.control_yaw)
         return Control(roll, pitch, yaw_velocity, z_velocity, self.phase, error, setpoint)
+
+    def _pass(self, pose, error, heading, velocity, stamp):
+        """A via point's step: at pass_speed straight at it (a velocity set-point: the x and y PIDs
+        hold positions at the stops), turning to its yaw; Phase.PASSED once near it or past it."""
+        tol = self.tolerances
+        if self._leg_start is None:
+            self._leg_start = pose[:3].copy()
+        dx, dy, dz, dyaw = error
+        leg = self.target[:3] - self._leg_start
+        past = float(np.dot(error[:3], leg)) <= 0.0  # beyond the plane through the point across the leg
+        if (hypot(dx, dy, dz) <= tol.pass_radius or past) and abs(dyaw) <= tol.pass_yaw:
+            self.phase = Phase.PASSED
+            return Control(0.0, 0.0, 0.0, 0.0, Phase.PASSED, error)
+        self._enter(Phase.PASS)
+        (c, s), (v_forward, v_left) = heading, velocity
+        distance = hypot(dx, dy)
+        # the last few centimetres of a leg flown toward a point still turning are slowed so the
+        # drone waits at it instead of orbiting it
+        speed = min(self.pass_speed, self.stage.approach_gain * distance) if abs(dyaw) > tol.pass_yaw \
+            else self.pass_speed
+        vx, vy = (speed * dx / distance, speed * dy / distance) if distance > 1e-9 else (0.0, 0.0)
+        v_x, v_y = c * vx + s * vy, -s * vx + c * vy
+        pitch, roll = self.stage.tilt(v_x, v_forward), self.stage.tilt(v_y, v_left)
+        return self._control(roll, pitch, self._turn(dyaw, stamp), error, (v_x, v_y), stamp)

@@ -7,7 +7,10 @@ a pose stopped short of still sees what was planned) and whose bounds are the fl
 of the walls and their tops by the hull, above min_height where the bottom camera reads codes); the
 copy takes the seen set over after every mark.  points_acomulador holds a mirror, told through the
 injected ``mirror`` callable.  Flying and locating are injected too, so the cycle is tested without
-ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``.  A cycle with no pose to
+ROS: ``fly(poses) -> (GoalOutcome, reason)``, ``where() -> pose or None``; a proposal with via poses
+(a sweep's run) is flown as ``fly(poses, pass_speeds)``, each route pose's speed [m/s] to pass it at
+(None: stop there: the last, and the corners of the routes around walls, where cutting the corner
+would take the hull into the wall's clearance).  A cycle with no pose to
 mark from (no estimate, or a goal given up because the estimate went silent) marks nothing and
 tells the method nothing: its reached pose is NaN in the log.
 """
@@ -86,12 +89,25 @@ class FlownMission:
                                         "sensing": self.sensing,
                                         "scipy": scipy.__version__})
 
-    def route(self, goal):
-        """Poses (K, 4) from the estimated pose to ``goal`` around the walls, inside the flight
-        bounds (the goal alone, moved into free space, while there is no estimate); NoRoute when
-        it cannot be reached."""
-        here = self.where()
+    def route(self, goal, start=None):
+        """Poses (K, 4) from ``start`` (by default the estimated pose) to ``goal`` around the walls,
+        inside the flight bounds (the goal alone, moved into free space, while there is no
+        estimate); NoRoute when it cannot be reached."""
+        here = self.where() if start is None else start
         return clip_pose(route_poses(self.free_space, goal if here is None else here, goal), self.flight_bounds)
+
+    def route_through(self, via, goal, pass_speed):
+        """(poses (K, 4), pass speeds (K,)) of a route through ``via`` (V, 4) to ``goal``: each via
+        pose passed at ``pass_speed`` [m/s], every other pose (a corner around a wall, the goal)
+        stopped at (None)."""
+        legs, speeds, start = [], [], None
+        for index, stop in enumerate([*via, goal]):
+            leg = self.route(stop, start)
+            passing = pass_speed if index < len(via) else None
+            legs.append(leg)
+            speeds += [None] * (len(leg) - 1) + [passing]
+            start = leg[-1]
+        return np.vstack(legs), speeds
 
     def step(self):
         """One cycle: plan, fly, mark; returns its MissionCycle, or None when the method has nothing
@@ -100,10 +116,15 @@ class FlownMission:
         if proposal is None:
             return None
         planned = clip_pose(proposal.pose, self.flight_bounds)
+        via = () if proposal.via is None else clip_pose(np.atleast_2d(proposal.via), self.flight_bounds)
         try:
-            route = self.route(planned)
+            if len(via):
+                route, speeds = self.route_through(via, planned, proposal.pass_speed)
+                outcome, reason = self.fly(route, speeds)
+            else:
+                route = self.route(planned)
+                outcome, reason = self.fly(route)
             planned = route[-1]  # moved into free space when the method chose a pose in or behind a wall
-            outcome, reason = self.fly(route)
         except NoRoute as error:
             outcome, reason = GoalOutcome.NO_ROUTE, str(error)
         if outcome is GoalOutcome.TAKEOFF_FAILED:

@@ -61,7 +61,8 @@ class IdealFlight:
         pace = config["ideal_flight"]
         return cls(start, pace["speed"], pace["yaw_rate"], pace["sonar_rate"])
 
-    def fly(self, poses):
+    def fly(self, poses, pass_speeds=None):
+        """Fly ``poses`` (K, 4) at the ideal pace (never stopping: ``pass_speeds`` changes nothing)."""
         _, self._readings, duration = sample_route(self.pose, poses, self.rate, self.speed, self.yaw_rate)
         self.time += duration
         self.pose = np.asarray(poses[-1], float)

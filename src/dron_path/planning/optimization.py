@@ -72,6 +72,8 @@ class Proposal:
     start: np.ndarray  # where the method started from (the pose itself for the candidate planners)
     kind: str  # how it was chosen: cardinal, recommended, greedy, setcover
     evaluations: int  # objective evaluations (or gains recomputed) it cost
+    via: np.ndarray = None  # (K, 4) poses flown through on the way, without stopping (a sweep's run)
+    pass_speed: float = None  # [m/s] the speed they are passed at (given with via)
 
 
 @dataclass

@@ -84,7 +84,8 @@ def _setcover(coverage, config):
 
 def _sweep(coverage, config):
     return SweepPlanner(coverage, lambda: _candidates(coverage, config), SweepSettings.from_dict(config["sweep"]),
-                        yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"])
+                        yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"],
+                        runs=config.get("sensing", {}).get("mode") == "continuous")
 
 
 BUILT_IN = {registration.name: registration for registration in (
@@ -94,7 +95,7 @@ BUILT_IN = {registration.name: registration for registration in (
     Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
                  "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
     Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight",),
-                                   "perturbation": None},
+                                   "sensing": ("mode",), "perturbation": None},
                  "rings facing the surfaces at overlapping heights, swept by the forward sonar between the "
                  "stops (sensing: continuous); greedy finishes", "built-in"),
 )}

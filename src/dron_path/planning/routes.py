@@ -148,3 +148,31 @@ def route_poses(free_space, start_pose, goal_pose):
     legs = np.diff(points, axis=0)
     poses[:-1, 3] = np.arctan2(legs[:, 1], legs[:, 0])
     return poses
+
+
+def pass_velocities(start, poses, pass_speeds):
+    """The trajectory of a route flown from ``start`` (4,) through ``poses`` (K, 4): (velocities
+    (K, 3) [m/s], times (K,) [s]).  A pose with a pass speed (``pass_speeds`` [m/s], None for a stop)
+    is passed at that speed along the leg leaving it (the leg reaching it, or its heading, when that
+    leg is empty: a passed pose's velocity is never zero); a stop's velocity is zero.  The times are
+    when each pose is reached at the pass speeds (a stop's leg at the speed of the pass before it),
+    settling left out: a plan's timing, not a promise."""
+    poses = np.atleast_2d(np.asarray(poses, float))
+    points = np.vstack([np.asarray(start, float)[None, :3], poses[:, :3]])
+    legs = np.diff(points, axis=0)
+    lengths = np.linalg.norm(legs, axis=1)
+    speeds = np.array([np.nan if v is None else float(v) for v in pass_speeds])
+    paced = speeds.copy()
+    known = np.flatnonzero(np.isfinite(paced))
+    if not len(known):
+        return np.zeros((len(poses), 3)), np.zeros(len(poses))
+    # a stop's leg at the pace before it (the first legs at the first pass speed)
+    paced = paced[known[np.maximum(np.searchsorted(known, np.arange(len(paced)), side="right") - 1, 0)]]
+    times = np.cumsum(lengths / paced)
+    heading = np.column_stack([np.cos(poses[:, 3]), np.sin(poses[:, 3]), np.zeros(len(poses))])
+    direction = heading
+    for leg in (legs, np.vstack([legs[1:], np.zeros((1, 3))])):  # reaching, then leaving: the latter wins
+        norms = np.linalg.norm(leg, axis=1)
+        direction = np.where(norms[:, None] > 1e-9, leg / np.maximum(norms, 1e-9)[:, None], direction)
+    velocities = np.where(np.isfinite(speeds)[:, None], direction * np.nan_to_num(speeds)[:, None], 0.0)
+    return velocities, times

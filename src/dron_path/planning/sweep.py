@@ -8,7 +8,10 @@ heights; the heights are spaced so that the bands the cone sweeps on a surface o
 A station must be inside the flight bounds, ``clearance`` clear of every wall and obstacle, and see its
 own column's point at its height (the occluded cone); each column takes the furthest standoff that
 fits (a pillar near a wall, the H's door take closer ones).  Every station of every ring is flown
-in one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, turns costed).
+in one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, turns costed).  With
+``sensing: continuous`` the tour is flown in runs: consecutive stations close together (``run_gap``,
+``run_turn``, up to ``run_length``) are one proposal, its last station the pose and the others via
+poses passed at ``pass_speed`` without stopping, so the cone sweeps the wall in one flight.
 Whatever the sweep leaves unseen (the bands' edges a flight misses, points only another view sees)
 is finished greedily over the candidate set, as setcover's plan is, so the planner reaches every
 coverable point.  With ``sensing: at_pose``
@@ -16,25 +19,32 @@ only the stations mark, and the sweep is a plan of stops like any other.
 """
 
 from dataclasses import dataclass
+from math import radians
 
 import numpy as np
 
 from dron_path import settings
+from dron_path.angles import wrap_angle
 from dron_path.coverage.sonar import sonar_cone_visible_pairs
 from dron_path.planning.optimization import CycleLoop, Proposal
 from dron_path.planning.planners import GreedyFinish
 from dron_path.planning.tour import tour_order
 
 YAW_SECTORS = 16  # headings a station cell tells apart: one station per cell and heading
+_SWEEP = settings.defaults("coverage.yaml")["sweep"]
 
 
 @dataclass(frozen=True)
 class SweepSettings:
-    """config/coverage.yaml's ``sweep`` section, validated."""
+    """config/coverage.yaml's ``sweep`` section, validated (run_turn in degrees there, radians here)."""
 
-    standoffs: tuple = tuple(settings.defaults("coverage.yaml")["sweep"]["standoffs"])
-    spacing: float = settings.defaults("coverage.yaml")["sweep"]["spacing"]
-    overlap: float = settings.defaults("coverage.yaml")["sweep"]["overlap"]
+    standoffs: tuple = tuple(_SWEEP["standoffs"])
+    spacing: float = _SWEEP["spacing"]
+    overlap: float = _SWEEP["overlap"]
+    pass_speed: float = _SWEEP["pass_speed"]
+    run_gap: float = _SWEEP["run_gap"]
+    run_turn: float = radians(_SWEEP["run_turn"])
+    run_length: float = _SWEEP["run_length"]
 
     def __post_init__(self):
         standoffs = tuple(float(s) for s in self.standoffs)
@@ -45,10 +55,33 @@ class SweepSettings:
             raise ValueError(f"sweep/spacing must be positive [m], got {self.spacing}")
         if not 0 <= self.overlap < 1:
             raise ValueError(f"sweep/overlap must be in [0, 1), got {self.overlap}")
+        for key in ("pass_speed", "run_gap", "run_turn", "run_length"):
+            if not getattr(self, key) > 0:
+                raise ValueError(f"sweep/{key} must be positive, got {getattr(self, key)}")
 
     @classmethod
     def from_dict(cls, values=None):
-        return cls(**(values or {}))
+        values = dict(values or {})
+        if "run_turn" in values:
+            values["run_turn"] = radians(values["run_turn"])
+        return cls(**values)
+
+
+def run_ends(stations, gap, turn, length):
+    """Where the runs of a tour of ``stations`` (K, 4) end: indices (R,), the last K - 1.  A run goes
+    on while the next station is within ``gap`` [m] and ``turn`` [rad] of the one before and the
+    run stays within ``length`` [m]."""
+    if not len(stations):
+        return np.empty(0, int)
+    steps = np.linalg.norm(np.diff(stations[:, :3], axis=0), axis=1)
+    turns = np.abs(wrap_angle(np.diff(stations[:, 3])))
+    ends, run = [], 0.0
+    for index, (step, bend) in enumerate(zip(steps, turns)):  # one pass over the tour's stations
+        run += step
+        if step > gap or bend > turn or run > length:
+            ends.append(index)
+            run = 0.0
+    return np.array([*ends, len(stations) - 1])
 
 
 def ring_heights(point_z, bounds_z, band_half, overlap):
@@ -123,9 +156,11 @@ class SweepPlanner(CycleLoop):
 
     method = "sweep"
 
-    def __init__(self, coverage, candidates, sweep=SweepSettings(), start=None, yaw_weight=None, clearance=0.3):
+    def __init__(self, coverage, candidates, sweep=SweepSettings(), start=None, yaw_weight=None, clearance=0.3,
+                 runs=False):
         """``candidates``: the CandidateSet to finish over, or a callable making it when first needed
-        (seconds for a room: a sweep that sees everything needs none)."""
+        (seconds for a room: a sweep that sees everything needs none); ``runs``: propose the tour's
+        runs (continuous sensing), not its stations one by one."""
         super().__init__(coverage)
         yaw_weight = settings.defaults("coverage.yaml")["setcover"]["yaw_weight"] if yaw_weight is None else yaw_weight
         self._candidates = candidates
@@ -137,7 +172,11 @@ class SweepPlanner(CycleLoop):
         # bottom up, it flies the ideal flight's square in 177 s instead of 228, the office in 566
         # instead of 942 (a face swept up and down before the next, not the room ringed at each height)
         self.stations = stations[tour_order(here, stations, yaw_weight)]
-        self.queue = list(self.stations)
+        self.sweep = sweep
+        ends = run_ends(self.stations, sweep.run_gap, sweep.run_turn, sweep.run_length) if runs \
+            else np.arange(len(self.stations))
+        # the queue holds runs: (S, 4) stations each, flown through to the last
+        self.queue = np.split(self.stations, ends[:-1] + 1) if len(self.stations) else []
 
     @property
     def candidates(self):
@@ -147,8 +186,13 @@ class SweepPlanner(CycleLoop):
 
     def propose(self):
         while self.queue:
-            pose = self.queue.pop(0)
-            # a station whose view is all seen is passed over: the sweep that saw it went by already
-            if self.coverage.new_points(pose) > 0:
-                return Proposal(pose.copy(), pose.copy(), "sweep", 1)
+            run = self.queue.pop(0)
+            # a station whose view is all seen is passed over (in a run too: the run flies straight
+            # between its neighbours): the sweep that saw it went by already
+            fresh = np.flatnonzero([self.coverage.new_points(pose) > 0 for pose in run])
+            if len(fresh):
+                run = run[fresh]
+                via = run[:-1].copy() if len(run) > 1 else None
+                return Proposal(run[-1].copy(), run[0].copy(), "sweep", len(run), via=via,
+                                pass_speed=None if via is None else self.sweep.pass_speed)
         return self.finish.propose(self.candidates, self.coverage.seen)

@@ -13,8 +13,11 @@ action, points_acomulador/check_pose, odometry/filtered (the estimate the map is
 sonar_front (continuous sensing), ground_truth/state (logged when present),
 ardrone/navdata (its state, listened to only while taking off and landing), ardrone/takeoff and
 ardrone/land.  Goals are flown around the walls
-(dron_path.planning.routes: an L's corner, an H's door) as a list of poses.  Publishes ~poses
-(MarkerArray: poses planned and reached, the path).  Lands and exits when done.
+(dron_path.planning.routes: an L's corner, an H's door) as a list of poses; a sweep's run is one
+goal whose stations carry their pass speed as velocity (server_waypoint passes through them).
+Publishes ~poses (MarkerArray: poses planned and reached, the path; with continuous sensing the
+trace of the swept cone, its readings' axes) and ~plan (nav_msgs/Path: each
+goal's route, its poses stamped with when the plan reaches them at the pass speed).  Lands and exits when done.
 Faults (dron_path.ros.mission_watch): each cycle waits for its servers and a fresh estimate; a
 restarted EKF is placed at the last estimate carried over the gap by the dead-reckoning
 (ardrone/odometry; its set_pose service); the mission ends, its record
@@ -30,8 +33,9 @@ import actionlib
 import numpy as np
 import rospy
 from actionlib import CommState
-from geometry_msgs.msg import Point
+from geometry_msgs.msg import Point, Twist, Vector3
 from nav_msgs.msg import Odometry
+from nav_msgs.msg import Path as PathMsg
 from sensor_msgs.msg import Range
 from std_msgs.msg import Bool, ColorRGBA, Empty
 from trajectory_msgs.msg import MultiDOFJointTrajectoryPoint
@@ -46,6 +50,7 @@ from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, Even
 from dron_path.mission.flown import BLIND, FlownMission, MissionError
 from dron_path.mission.log import read_record, write_failed
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
+from dron_path.planning.routes import pass_velocities
 from dron_path.resources import source_commit
 from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame
@@ -62,6 +67,7 @@ from dron_path.world.maps import load_map
 SECTIONS = ("sonar", "optimizer", "recommend", "candidates", "setcover", "sweep", "planner", "flight_margin", "mission",
             "sensing")
 PARAMETERS = settings.Parameters("optimizer", files=[("coverage.yaml", SECTIONS)])
+SWEPT_EVERY = 5  # the swept cone's trace draws one reading in this many (10 Hz: two a second)
 
 
 class Optimizer:
@@ -105,6 +111,7 @@ class Optimizer:
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.poses_pub = Publisher("~poses", MarkerArray, queue_size=1, latch=True)
+        self.plan_pub = Publisher("~plan", PathMsg, queue_size=1, latch=True)
         # the plain ActionClient, polled: SimpleActionClient.send_goal races its own transition callback
         # ("Got a transition callback on a goal handle that we're not tracking", ros/actionlib#206)
         self.client = actionlib.ActionClient("server_waypoint", MultiDofFollowJointTrajectoryAction)
@@ -174,12 +181,24 @@ class Optimizer:
         except rospy.ServiceException as error:
             rospy.logwarn("optimizer: points_acomulador did not take the pose: %s", error)
 
-    def fly(self, poses):
-        """Send ``poses`` (K, 4), flown in turn, to server_waypoint and wait; (GoalOutcome, reason)."""
+    def fly(self, poses, pass_speeds=None):
+        """Send ``poses`` (K, 4), flown in turn, to server_waypoint and wait; (GoalOutcome, reason).
+        A pose with a pass speed (``pass_speeds`` [m/s], None to stop) is passed through: its point
+        carries that speed along its leg as velocity, and its time_from_start the plan's timing."""
         goal = MultiDofFollowJointTrajectoryGoal()
-        goal.trajectory.header.frame_id, goal.trajectory.header.stamp = self.frame_id, rospy.Time.now()
+        now = rospy.Time.now()
+        goal.trajectory.header.frame_id, goal.trajectory.header.stamp = self.frame_id, now
         goal.trajectory.joint_names = ["ardrone_base_link"]
         goal.trajectory.points = [MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)]) for pose in poses]
+        times = np.zeros(len(poses))
+        if pass_speeds is not None:
+            here = self._pose_of(self.odometry)
+            velocities, times = pass_velocities(poses[0] if here is None else here, poses, pass_speeds)
+            for point, speed, velocity, time_from_start in zip(goal.trajectory.points, pass_speeds, velocities, times):
+                if speed is not None:  # the last point keeps no time: server_waypoint reads it as the goal's limit
+                    point.velocities = [Twist(linear=Vector3(*velocity))]
+                    point.time_from_start = rospy.Duration(float(time_from_start))
+        self._publish_plan(poses, now, times)
         handle = self.client.send_goal(goal)
         ended = self._wait_done(handle, self.goal_timeout)
         if ended == "stopped":
@@ -234,6 +253,13 @@ class Optimizer:
         self._publish_poses()
         return True
 
+    def _publish_plan(self, poses, now, times):
+        """~plan: the goal's route as a nav_msgs/Path, each pose stamped when the plan reaches it."""
+        path = PathMsg()
+        path.header.frame_id, path.header.stamp = self.frame_id, now
+        path.poses = [pose_stamped(pose, self.frame_id, now + rospy.Duration(float(t))) for pose, t in zip(poses, times)]
+        self.plan_pub.publish(path)
+
     def _publish_poses(self):
         markers = []
         for namespace, rgba, poses in (("planned", (0.2, 0.4, 1.0, 0.9), [c.planned for c in self.log.cycles]),
@@ -252,7 +278,23 @@ class Optimizer:
         path.points = [Point(*pose[:3]) for pose in [self.map.start_pose] + [c.reached for c in self.log.cycles]
                        if np.all(np.isfinite(pose))]
         markers.append(path)
+        if self.log.readings:
+            markers.append(self._swept_marker())
         self.poses_pub.publish(MarkerArray(markers))
+
+    def _swept_marker(self):
+        """The trace of the swept cone (continuous sensing): the axis of every SWEPT_EVERY-th reading,
+        from the sonar out to the cone's range along its heading."""
+        readings = np.vstack(list(self.log.readings.values()))[::SWEPT_EVERY]
+        tips = readings[:, :3] + self.mission.coverage.cone.range * np.column_stack(
+            [np.cos(readings[:, 3]), np.sin(readings[:, 3]), np.zeros(len(readings))])
+        swept = Marker(ns="swept", id=0, type=Marker.LINE_LIST, action=Marker.ADD)
+        swept.header.frame_id = self.frame_id
+        swept.pose.orientation.w = 1.0
+        swept.scale.x = 0.01
+        swept.color = ColorRGBA(1.0, 0.67, 0.0, 0.25)
+        swept.points = [Point(*p) for p in np.stack([readings[:, :3], tips], axis=1).reshape(-1, 3)]
+        return swept
 
     @property
     def state(self):

@@ -1,7 +1,11 @@
 """server_waypoint (§3.6, §4.2.4): the actionlib waypoint server flying the drone with four PIDs.
 
 Action ``server_waypoint`` (dron_path/MultiDofFollowJointTrajectory): one pose or a list of poses
-(trajectory points, first transform each) in any frame tf2 can bring into ~frame_id.  Follows
+(trajectory points, first transform each) in any frame tf2 can bring into ~frame_id.  Each point is
+reached and settled at, in turn, except an intermediate point whose first velocity (a Twist in
+the trajectory's frame) has a non-zero linear part: that point is passed through at that speed
+[m/s] (capped by velocity_stage/max_speed) without stopping, as a joint trajectory's via points are
+(tolerances/pass_radius, pass_yaw).  The last point is always reached and settled at.  Follows
 odometry/filtered (nav_msgs/Odometry; twist in the child frame, REP 105) and drives /cmd_vel,
 /ardrone/takeoff and /ardrone/land through ardrone_tutorials' drone controller.
 Parameters (config/pid.yaml): ~pid, ~tolerances, ~velocity_stage, ~rate, ~command_period,
@@ -126,11 +130,12 @@ class ServerWaypoint:
 
     # --- goals ---------------------------------------------------------------------------------
     def goal_poses(self, goal):
-        """The goal's (x, y, z, yaw) poses in ~frame_id; InvalidGoal with the reason otherwise."""
+        """The goal's (x, y, z, yaw) poses in ~frame_id and each one's pass speed [m/s] (None: reach
+        and settle); InvalidGoal with the reason otherwise."""
         trajectory = goal.trajectory
         if not trajectory.points:
             raise InvalidGoal("the trajectory has no points")
-        poses = []
+        poses, speeds = [], []
         for index, point in enumerate(trajectory.points):
             if not point.transforms:
                 raise InvalidGoal(f"point {index} has no transform")
@@ -147,7 +152,20 @@ class ServerWaypoint:
             except ValueError as error:  # FrameError too
                 raise InvalidGoal(f"point {index}: {error}") from None
             poses.append(pose)
-        return poses
+            speeds.append(None if index == len(trajectory.points) - 1 else self._pass_speed(index, point))
+        return poses, speeds
+
+    @staticmethod
+    def _pass_speed(index, point):
+        """[m/s] the speed to pass an intermediate point at (its first velocity's linear part), or
+        None: no velocity given, or zero, reaches and settles at it."""
+        if not point.velocities:
+            return None
+        v = point.velocities[0].linear
+        speed = float(np.linalg.norm([v.x, v.y, v.z]))
+        if not np.isfinite(speed):
+            raise InvalidGoal(f"point {index}: its velocity is not finite")
+        return speed if speed > 0 else None
 
     def _deadline(self, goal):
         last = goal.trajectory.points[-1].time_from_start
@@ -197,7 +215,7 @@ class ServerWaypoint:
 
     def _execute(self, goal):
         try:
-            poses = self.goal_poses(goal)
+            poses, speeds = self.goal_poses(goal)
         except InvalidGoal as error:
             self._finish(GoalOutcome.INVALID_GOAL, f"invalid goal: {error}")
             return
@@ -211,8 +229,8 @@ class ServerWaypoint:
         follower = WaypointFollower(self.gains, self.tolerances, self.stage)
         feedback = MultiDofFollowJointTrajectoryFeedback(joint_names=list(goal.trajectory.joint_names))
         rate = rospy.Rate(self.rate)
-        for index, target in enumerate(poses):
-            follower.set_target(target)
+        for index, (target, speed) in enumerate(zip(poses, speeds)):
+            follower.set_target(target, speed)
             while True:
                 if self.server.is_preempt_requested() or rospy.is_shutdown():
                     self._finish(GoalOutcome.PREEMPTED, f"preempted on the way to pose {index}; hovering")
@@ -237,12 +255,14 @@ class ServerWaypoint:
                 feedback.actual = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(pose)])
                 feedback.error = MultiDOFJointTrajectoryPoint(transforms=[transform_msg(control.error)])
                 self.server.publish_feedback(feedback)
-                if control.phase == Phase.ARRIVED:
-                    rospy.loginfo("server_waypoint: pose %d of %d reached %s", index + 1, len(poses),
-                                  np.round(pose, 2).tolist())
+                if control.phase in (Phase.ARRIVED, Phase.PASSED):
+                    rospy.loginfo("server_waypoint: pose %d of %d %s %s", index + 1, len(poses),
+                                  control.phase.value if speed else "reached", np.round(pose, 2).tolist())
                     break
                 rate.sleep()
-        self._finish(GoalOutcome.SUCCEEDED, f"{len(poses)} pose(s) reached")
+        passed = sum(speed is not None for speed in speeds)
+        self._finish(GoalOutcome.SUCCEEDED, f"{len(poses)} pose(s) reached" if not passed
+                     else f"{len(poses)} pose(s) flown, {passed} passed through, the last reached")
 
     def _publish_setpoint(self, setpoint):
         """~velocity_setpoint (geometry_msgs/Twist): forward, left, up [m/s] in the drone's frame and
