@@ -57,8 +57,9 @@ sweep:                 # the sweep planner (method sweep, dron_path.planning.swe
   spacing: 0.5         # [m] between a ring's stations (the forward sonar sweeps the stretch between them)
   overlap: 0.25        # fraction of a ring's band the next ring up shares, so the bands meet despite a flight's error
   # sensing: continuous: the tour's stations are flown in runs, passed through without stopping
-  pass_speed: 0.5      # [m/s] along a run: at most half the cone's narrowest footprint (2 * 0.6 m * tan(15 deg)
-                       #     = 0.32 m) per forward-sonar period (10 Hz), 1.6 m/s, so every point gets 2 readings
+  pass_speed: 0.65     # [m/s] along a run (the flown square: 0.5 -> 271 s, 0.65 -> 225 s, 0.8 misses 4 % of it);
+                       #     at most half the cone's narrowest footprint (2 * 0.6 m * tan(15 deg) = 0.32 m) per
+                       #     forward-sonar period (10 Hz), 1.6 m/s, so every point gets 2 readings
   run_gap: 1.0         # [m] consecutive stations of the tour at most this far apart ...
   run_turn: 90.0       # [deg] ... and turning at most this much are one run; a run ends at a stop
   run_length: 20.0     # [m] a run is at most this long (one goal of server_waypoint, within mission/goal_timeout)

@@ -272,11 +272,13 @@ def record_intact(results, summary):
     return "yes" + (" (bag opens)" if bags else "")
 
 
-def run_case(case, at, out, timeout):
-    """One row of the table (a dict)."""
+def run_case(case, at, out, timeout, mission_args=()):
+    """One row of the table (a dict); ``mission_args``: more mission.launch arguments, for both
+    flights of the optimizer case."""
     results = Path(tempfile.mkdtemp(prefix=f"fault_{case}_", dir=out))
     kill = None if case == "none" else case  # a node to kill, or a case to inject
-    wall, killed_at, respawns = fly([], results, kill=kill, at=at, timeout=timeout, record=case == "optimizer")
+    wall, killed_at, respawns = fly(list(mission_args), results, kill=kill, at=at, timeout=timeout,
+                                    record=case == "optimizer")
     summary = summary_of(results)
     # what the mission decided, from its events (mission.events), and what the process tree showed
     killed = kill is not None and kill not in INJECTED and killed_at is not None
@@ -286,7 +288,7 @@ def run_case(case, at, out, timeout):
         intact = record_intact(results, summary)
         before = summary.get("cycles", "?")
         results = Path(tempfile.mkdtemp(prefix="fault_resumed_", dir=out))
-        more_wall, _, _ = fly([f"resume:={first}"], results, timeout=timeout)
+        more_wall, _, _ = fly([*mission_args, f"resume:={first}"], results, timeout=timeout)
         wall += more_wall
         summary = summary_of(results)
         happened = f"record left at cycle {before} ({summary_of(first).get('ended', '?')}); resumed"
