@@ -1,9 +1,9 @@
 # Each reading of the thesis (config/coverage.yaml reading:, docs/reproduction.md "Readings") measured
 # on Tables 5.1-5.3: one switch at a time, and all together (thesis, thesis_figures), 10 replicates.
 #   make campaign CAMPAIGN=campaigns/readings.yaml
-# The groups reading yaw in degrees go last: there a recommended pose (its yaw in radians, read in
-# degrees) never sees its point, every cycle searches the fan of §4.4.4's fallback, and a run takes
-# 12 minutes here (H's Nelder-Mead: 500 cycles, 19 ms an evaluation against 0.8 ms in ours).
+# The engine runs the groups in file order; the group reading yaw in degrees goes last: there a
+# recommended pose (its yaw in radians, read in degrees) never sees its point, every cycle searches
+# the fan of §4.4.4's fallback, and a run takes 12 minutes here (H's Nelder-Mead: 500 cycles, 19 ms an evaluation against 0.8 ms in ours).
 results: results/campaigns/readings
 seed: 2020
 groups:
@@ -24,7 +24,7 @@ groups:
      config: {reading: {start_poses: listing}}}
   - {name: thesis-figures, kind: offline, maps: [square, L, H], methods: [Powell, COBYLA, Nelder-Mead], replicates: 10,
      config: {reading: {preset: thesis_figures}}}
-  - {name: yaw-degrees, kind: offline, maps: [square, L, H], methods: [Powell, COBYLA, Nelder-Mead], replicates: 10,
-     config: {reading: {yaw_units: degrees}}}
   - {name: thesis, kind: offline, maps: [square, L, H], methods: [Powell, COBYLA, Nelder-Mead], replicates: 10,
      config: {reading: {preset: thesis}}}
+  - {name: yaw-degrees, kind: offline, maps: [square, L, H], methods: [Powell, COBYLA, Nelder-Mead], replicates: 10,
+     config: {reading: {yaw_units: degrees}}}
