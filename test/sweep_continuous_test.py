@@ -53,6 +53,9 @@ class SweepContinuousTest(unittest.TestCase):
         self.assertGreaterEqual(int(summary["readings_dropped"]), STALE)
         self.assertGreater(int(summary["readings_marked"]), 10 * int(summary["cycles"]))  # 10 Hz along each flight
         self.assertEqual(len(rows), int(summary["readings_marked"]))
+        # flown on the ground truth itself: the sonar's view from the truth is the map's
+        self.assertAlmostEqual(float(summary["coverage_truth"]), float(summary["coverage"]), delta=0.02)
+        self.assertTrue((RESULTS / "readings_truth.csv").exists())
         # the first goal is a run of stations: a timed path, its stamps rising along it
         self.assertTrue(plans, "no ~plan")
         stamps = [p.header.stamp.to_sec() for p in plans[0].poses]

@@ -189,3 +189,66 @@ def test_a_campaigns_offline_run_records_its_sensing_and_simulated_time(tmp_path
     offline.execute(tmp_path)
     figures = json.loads((tmp_path / "figures.json").read_text())
     assert figures["sensing"] == "continuous" and figures["sim_seconds"] > 0 and figures["coverage"] >= 0.1
+
+
+def _truthful_mission(config, offset):
+    """An ideal flight whose ground truth at each reading is its pose moved ``offset`` [m] in x."""
+    coverage = Coverage(load_map("square"))
+    drone = IdealFlight.from_config(coverage.map.start_pose, config)
+    taken = []
+
+    def sensed():
+        taken.append(drone.sensed())
+        return taken[-1]
+
+    def sensed_truth():
+        return taken.pop() + np.array([offset, 0.0, 0.0, 0.0]) if taken else np.empty((0, 4))
+
+    mission = FlownMission(coverage, "greedy", config, fly=drone.fly, where=drone.where, clock=drone.clock,
+                           truth=lambda: drone.where() + np.array([offset, 0, 0, 0]), sensed=sensed,
+                           sensed_truth=sensed_truth)
+    return mission, drone
+
+
+def test_the_coverage_is_also_marked_from_the_ground_truth_and_resumed_with_it(tmp_path):
+    config = continuous()
+    exact, _ = _truthful_mission(config, 0.0)
+    off, _ = _truthful_mission(config, 0.4)
+    for mission in (exact, off):
+        for _ in range(6):
+            mission.step()
+    # a true pose the estimate's: the truth saw what was marked; 0.4 m off: it saw other points
+    assert exact.log.summary()["coverage_truth"] == pytest.approx(exact.coverage.fraction, abs=1e-6)
+    assert off.log.summary()["coverage_truth"] != pytest.approx(off.coverage.fraction, abs=1e-3)
+    off.log.write(tmp_path, plot=False)
+    record = read_record(tmp_path)
+    assert set(record.readings_truth) == set(record.readings)
+    again, _ = _truthful_mission(config, 0.4)
+    again.resume(record)
+    assert again.log.coverage_truth == pytest.approx(off.log.coverage_truth, abs=1e-4)
+    # a record without the readings' truth: coverage_truth unknown from then on, not undercounted
+    (tmp_path / "readings_truth.csv").unlink()
+    blind, _ = _truthful_mission(config, 0.4)
+    blind.resume(read_record(tmp_path))
+    blind.step()
+    assert blind.log.summary()["coverage_truth"] is None
+
+
+def test_without_a_ground_truth_there_is_no_coverage_truth():
+    config = continuous()
+    coverage = Coverage(load_map("square"))
+    drone = IdealFlight.from_config(coverage.map.start_pose, config)
+    mission = FlownMission(coverage, "greedy", config, fly=drone.fly, where=drone.where, clock=drone.clock,
+                           sensed=drone.sensed, sensed_truth=lambda: None)
+    mission.step()
+    assert mission.log.summary()["coverage_truth"] is None
+    at_pose = FlownMission(Coverage(load_map("square")), "greedy", load_config(), fly=drone.fly, where=drone.where,
+                           clock=drone.clock)
+    at_pose.step()
+    assert at_pose.log.summary()["coverage_truth"] is None
+    # at_pose with a truth: marked from the true pose at each cycle's end
+    drone = IdealFlight.from_config(coverage.map.start_pose, config)
+    truthful = FlownMission(Coverage(load_map("square")), "greedy", load_config(), fly=drone.fly, where=drone.where,
+                            clock=drone.clock, truth=drone.where)
+    truthful.step()
+    assert truthful.log.summary()["coverage_truth"] == pytest.approx(truthful.coverage.fraction, abs=1e-6)

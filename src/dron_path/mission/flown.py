@@ -50,11 +50,13 @@ class FlownMission:
     simulator); mirror(poses): tell the map node what was marked, once a cycle, from the (K, 4)
     poses it was marked from (the pose reached, or with continuous sensing each reading that saw
     something new); clock(): the time [s] logged; sensed(): the readings' poses (S, 4) since the
-    last call (continuous sensing only).
+    last call (continuous sensing only); sensed_truth(): the ground truth (S, 4) at those readings'
+    stamps, or None without one.  With a ground truth the sonar's view is also marked from where the drone
+    truly was (the pose at a cycle's end, or sensed_truth's): the summary's coverage_truth.
     """
 
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
-                 clock=_nothing, sensed=None):
+                 clock=_nothing, sensed=None, sensed_truth=None):
         margin = config["flight_margin"]
         self.sensing = config["sensing"]["mode"]
         if self.sensing not in SENSING:
@@ -77,6 +79,11 @@ class FlownMission:
         # floor or outside them sees (the office table's lowest quarter metre, which would need the
         # drone 1.7 m off the face at 0.5 m up: outside the room) is not its to cover
         coverage.restrict_coverable(self.planning.coverable)
+        # what the sonar saw from the true poses: the mission's marks judged against the ground truth
+        self.truth_coverage = Coverage(coverage.map, coverage.cone, coverage.recommend_depth, coverage.recommend_standoff)
+        self.truth_coverage.restrict_coverable(self.planning.coverable)
+        self.sensed_truth = sensed_truth
+        self._truth_lost = False  # resumed from a record with no ground truth: coverage_truth unknown
         self.config = config
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
@@ -146,12 +153,34 @@ class FlownMission:
             new = 0
         reached = NO_POSE if reached is None else self.coverage.clip(reached)
         truth = self.truth()
+        readings_truth = self._mark_truth(truth)
         cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,
                              outcome.value if outcome.succeeded else f"{outcome.value} ({reason})", planned, reached,
                              NO_POSE if truth is None else np.asarray(truth, float), new, self.coverage.fraction,
                              self.clock())
-        self.log.add(cycle, readings)
+        self.log.add(cycle, readings, readings_truth)
         return cycle
+
+    def _mark_truth(self, truth):
+        """Mark the truth's copy from the true poses of this cycle: the readings' (continuous, when
+        sensed_truth is given) or the one at its end; those readings' true poses, or None."""
+        readings = None
+        if self.sensing == "continuous":
+            readings = None if self.sensed_truth is None else self.sensed_truth()
+            if readings is None:  # no ground truth (a real drone)
+                return None
+            readings = np.asarray(readings, float).reshape(-1, 4)
+            self.truth_coverage.mark_readings(self.truth_coverage.clip(readings))
+        elif truth is not None and np.all(np.isfinite(truth)):
+            try:
+                self.truth_coverage.mark(self.truth_coverage.clip(np.asarray(truth, float)))
+            except PoseInObstacle:
+                pass
+        else:
+            return None
+        if not self._truth_lost:
+            self.log.coverage_truth = self.truth_coverage.fraction
+        return readings
 
     def _mark_at(self, pose):
         """Mark from one pose (at_pose sensing); the points new, told to the method and the mirror."""
@@ -187,11 +216,16 @@ class FlownMission:
         for cycle in record.cycles:
             if self.sensing == "continuous":
                 self.coverage.mark_readings(self.coverage.clip(record.readings.get(cycle.cycle, np.empty((0, 4)))))
-            elif np.all(np.isfinite(cycle.reached)):
-                try:
-                    self.coverage.mark(self.coverage.clip(cycle.reached))
-                except PoseInObstacle:  # marked nothing then either
-                    pass
+                truth = record.readings_truth.get(cycle.cycle)
+                if truth is not None:
+                    self.truth_coverage.mark_readings(self.truth_coverage.clip(truth))
+            else:
+                for copy, pose in ((self.coverage, cycle.reached), (self.truth_coverage, cycle.truth)):
+                    if np.all(np.isfinite(pose)):
+                        try:
+                            copy.mark(copy.clip(pose))
+                        except PoseInObstacle:  # marked nothing then either
+                            pass
         if record.cycles and abs(self.coverage.fraction - record.cycles[-1].coverage) > 1e-4:
             raise ValueError(f"the record's poses cover {100 * self.coverage.fraction:.2f} % of map "
                              f"{self.coverage.map.name}, the record says {100 * record.cycles[-1].coverage:.2f} %: "
@@ -199,6 +233,12 @@ class FlownMission:
         self.planning.assign_seen(self.coverage.seen)
         self.method = make_method(self.planning, self.log.method, self.config)
         self.log.resume(record)
+        # a record with no truth of its readings (a real drone, or from before readings_truth.csv)
+        # leaves the truth's coverage unknown rather than counted from the resumed cycles alone
+        truthful = record.readings_truth if self.sensing == "continuous" else \
+            [c for c in record.cycles if np.all(np.isfinite(c.truth))]
+        self.log.coverage_truth = self.truth_coverage.fraction if truthful or not record.cycles else None
+        self._truth_lost = bool(record.cycles) and not truthful
 
     def done(self, target, max_cycles):
         """True once ``target`` coverage is reached or ``max_cycles`` cycles are flown."""

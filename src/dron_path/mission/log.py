@@ -62,12 +62,19 @@ class MissionLog:
                                                   # from (continuous sensing; readings.csv)
     readings_marked: Optional[int] = None   # flown, continuous: the readings paired with an estimate ...
     readings_dropped: Optional[int] = None  # ... and those none came within stamp_tolerance of (never marked)
+    readings_truth: dict = field(default_factory=dict)  # cycle -> (S, 4) the ground truth at the readings'
+                                                        # stamps (readings_truth.csv), when simulated
+    coverage_truth: Optional[float] = None  # the share the sonar saw from where the drone truly was
+                                            # (None without a simulator)
 
-    def add(self, cycle, readings=None):
-        """Log a MissionCycle, and with continuous sensing the (S, 4) readings it marked from."""
+    def add(self, cycle, readings=None, readings_truth=None):
+        """Log a MissionCycle, and with continuous sensing the (S, 4) readings it marked from (and
+        the ground truth at their stamps, when there is one)."""
         self.cycles.append(cycle)
         if readings is not None:
             self.readings[cycle.cycle] = np.asarray(readings, float).reshape(-1, 4)
+        if readings_truth is not None:
+            self.readings_truth[cycle.cycle] = np.asarray(readings_truth, float).reshape(-1, 4)
         self.wall_end = time.monotonic()
 
     def summary(self):
@@ -85,6 +92,7 @@ class MissionLog:
                    "real_time_factor": round(sim_seconds / wall_seconds, 2) if wall_seconds > 0 else 0.0,
                    "path_m": round(path_length(np.vstack([self.start_pose] + reached)), 2) if reached else 0.0,
                    "path_truth_m": round(path_length(np.vstack([self.start_pose] + truth)), 2) if truth else None,
+                   "coverage_truth": None if self.coverage_truth is None else round(self.coverage_truth, 6),
                    "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles),
                    "readings_marked": self.readings_marked, "readings_dropped": self.readings_dropped}
         figures.update(self._estimate_errors())
@@ -110,6 +118,7 @@ class MissionLog:
         summary's figures go on from them (the clock logged must go on from the last cycle's)."""
         self.cycles = list(record.cycles)
         self.readings = dict(record.readings)
+        self.readings_truth = dict(record.readings_truth)
         self.wall_before = record.wall_seconds
         self.sim_start = (self.cycles[-1].sim_time - record.sim_seconds) if self.cycles else 0.0
 
@@ -134,6 +143,12 @@ class MissionLog:
                 writer.writerow(READING_COLUMNS)
                 for number, poses in self.readings.items():
                     writer.writerows([number, *(float(v) for v in pose)] for pose in poses)
+        if self.readings_truth:  # the truth the coverage_truth is re-marked from on a resume
+            with open(folder / "readings_truth.csv", "w", newline="") as stream:
+                writer = csv.writer(stream)
+                writer.writerow(READING_COLUMNS)
+                for number, poses in self.readings_truth.items():
+                    writer.writerows([number, *np.round(pose, 4)] for pose in poses)
         summary = self.summary()
         with open(folder / "summary.csv", "w", newline="") as stream:
             writer = csv.writer(stream)
@@ -168,6 +183,7 @@ class Record:
     sim_seconds: float
     sensing: str = "at_pose"                       # what marked its map
     readings: dict = field(default_factory=dict)   # cycle -> (S, 4): continuous sensing's readings
+    readings_truth: dict = field(default_factory=dict)  # ... and the ground truth at their stamps (simulated)
 
 
 def write_failed(folder, map_name, method, reason):
@@ -241,7 +257,9 @@ def read_record(folder):
             raise MissionRecordError(f"{summary}: no wall_seconds and sim_seconds to resume from") from None
         sensing = figures.get("sensing") or "at_pose"  # a record from before continuous sensing: at_pose
     readings = _read_readings(Path(folder) / "readings.csv", len(cycles)) if sensing == "continuous" else {}
-    return Record(cycles, wall_seconds, sim_seconds, sensing, readings)
+    truth = Path(folder) / "readings_truth.csv"
+    readings_truth = _read_readings(truth, len(cycles)) if sensing == "continuous" and truth.exists() else {}
+    return Record(cycles, wall_seconds, sim_seconds, sensing, readings, readings_truth)
 
 
 def _read_readings(path, cycles):

@@ -5,8 +5,8 @@ One table per map, a column per run: each flown run (its folder's summary.csv an
 offline experiment's figures for the same method (``make bench``'s summary.csv, and any other run of
 python -m dron_path.bench.coverage: with the occluded sonar, the flown cycle flown ideally) and the
 thesis's.
-Rows: cycles to 25/50/75/100 % of the points, how the run ended and the coverage it reached, the
-path, simulated and wall time, the real-time factor, failed goals and the estimate's error.  A run
+Rows: cycles to 25/50/75/100 % of the points, how the run ended and the coverage it reached (and
+what the sonar saw from the ground truth's poses, simulated), the path, simulated and wall time, the real-time factor, failed goals and the estimate's error.  A run
 that did not reach 100 % shows the coverage it reached, marked.  Runs of one map whose settings
 (mission.log.SETTINGS: sonar model, target, margins, drone, commit) differ are footnoted, and so is
 an offline figure computed with another sonar model than the flown runs'.
@@ -31,6 +31,7 @@ ROWS = (  # (label, summary key, format); a missing figure is shown as a dash
     *((f"cycles to {int(level * 100)} %", key, "{:.0f}") for level, key in zip(LEVELS, LEVEL_KEYS)),
     ("ended", "ended", "{}"),
     ("coverage reached [%]", "coverage", "percent"),
+    ("seen from the ground truth [%]", "coverage_truth", "percent"),
     ("cycles flown", "cycles", "{:.0f}"),
     ("path [m]", "path_m", "{:.0f}"),
     ("simulated time [s]", "sim_seconds", "{:.0f}"),

@@ -10,7 +10,8 @@ landing timeouts [s of ROS time], the fault timeouts [s of wall time]; sensing: 
 continuous: every sonar_front reading marks, from the estimate nearest its stamp within
 stamp_tolerance, else dropped and counted in the summary), read strictly.  Uses the server_waypoint
 action, points_acomulador/check_pose, odometry/filtered (the estimate the map is marked from),
-sonar_front (continuous sensing), ground_truth/state (logged when present),
+sonar_front (continuous sensing), ground_truth/state (logged when present; the sonar's view is
+also marked from it, the summary's coverage_truth),
 ardrone/navdata (its state, listened to only while taking off and landing), ardrone/takeoff and
 ardrone/land.  Goals are flown around the walls
 (dron_path.planning.routes: an L's corner, an H's door) as a list of poses; a sweep's run is one
@@ -95,6 +96,8 @@ class Optimizer:
         # continuous sensing: every /sonar_front reading, paired with the estimate at its stamp
         sensing = config["sensing"]
         self.readings = ReadingPoses(sensing["stamp_tolerance"]) if sensing["mode"] == "continuous" else None
+        # ... and with the ground truth at its stamp, when simulated: the coverage the sonar truly saw
+        self.truth_readings = ReadingPoses(sensing["stamp_tolerance"]) if self.readings is not None else None
         self.readings_lock = threading.Lock()
         self.watch = MissionWatch(timeouts, on_estimate=self._on_estimate,
                                   on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended,
@@ -107,7 +110,7 @@ class Optimizer:
             rospy.Subscriber("sonar_front", Range, self._on_reading, queue_size=50)
         # typed, not a LatestMessage: a test flies on the ground truth as odometry/filtered, and rospy
         # gives one topic's subscriptions in a node one type (the first's)
-        rospy.Subscriber("ground_truth/state", Odometry, lambda m: setattr(self, "truth", m), queue_size=1)
+        rospy.Subscriber("ground_truth/state", Odometry, self._on_truth, queue_size=1 if self.readings is None else 100)
         self.takeoff_pub = Publisher("ardrone/takeoff", Empty, queue_size=1)
         self.land_pub = Publisher("ardrone/land", Empty, queue_size=1)
         self.poses_pub = Publisher("~poses", MarkerArray, queue_size=1, latch=True)
@@ -120,7 +123,8 @@ class Optimizer:
         self.mission = FlownMission(Coverage.from_config(self.map, config), self.method_name, config, fly=self.fly,
                                     where=lambda: self._pose_of(self.odometry), truth=lambda: self._pose_of(self.truth),
                                     mirror=self._mirror, clock=lambda: self.clock_offset + rospy.get_time(),
-                                    sensed=None if self.readings is None else self._sensed)
+                                    sensed=None if self.readings is None else self._sensed,
+                                    sensed_truth=None if self.readings is None else self._sensed_truth)
         self.log = self.mission.log
         self.log.settings.update(target=self.target, commit=source_commit(),
                                  drone="simulated" if rospy.get_param("/use_sim_time", False) else "real")
@@ -142,9 +146,18 @@ class Optimizer:
                 with self.readings_lock:
                     self.readings.estimate(odometry.header.stamp.to_sec(), pose)
 
+    def _on_truth(self, odometry):
+        self.truth = odometry
+        if self.truth_readings is not None:
+            pose = self._pose_of(odometry)
+            if pose is not None:
+                with self.readings_lock:
+                    self.truth_readings.estimate(odometry.header.stamp.to_sec(), pose)
+
     def _on_reading(self, reading):
         with self.readings_lock:
             self.readings.reading(reading.header.stamp.to_sec())
+            self.truth_readings.reading(reading.header.stamp.to_sec())
 
     def _sensed(self):
         """The poses of the readings decided since the last cycle; the dropped ones are counted in the
@@ -153,6 +166,11 @@ class Optimizer:
             poses = self.readings.take()
             self.log.readings_marked, self.log.readings_dropped = self.readings.marked, self.readings.dropped
         return poses
+
+    def _sensed_truth(self):
+        """The ground truth at the stamps of the readings since the last cycle; None on a real drone."""
+        with self.readings_lock:
+            return self.truth_readings.take() if self.truth is not None else None
 
     # --- what the mission's core calls ------------------------------------------------------------
     def _pose_of(self, odometry):
