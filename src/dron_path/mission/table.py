@@ -6,8 +6,9 @@ offline experiment's figures for the same method (``make bench``'s summary.csv, 
 python -m dron_path.bench.coverage: with the occluded sonar, the flown cycle flown ideally) and the
 thesis's.
 Rows: cycles to 25/50/75/100 % of the points, how the run ended and the coverage it reached (and
-what the sonar saw from the ground truth's poses, simulated), the path, simulated and wall time, the real-time factor, failed goals and the estimate's error.  A run
-that did not reach 100 % shows the coverage it reached, marked.  Runs of one map whose settings
+what the sonar saw from the ground truth's poses, simulated), the path, simulated and wall time,
+the real-time factor, failed goals and the estimate's error.  A run that did not reach 100 % shows
+the coverage it reached, marked.  Runs of one map whose settings
 (mission.log.SETTINGS: sonar model, target, margins, drone, commit) differ are footnoted, and so is
 an offline figure computed with another sonar model than the flown runs'.
 """
