@@ -8,6 +8,7 @@ from dron_path.coverage.sonar import sonar_cone_visible
 from dron_path.planning.experiment import load_config, make_method
 from dron_path.planning.planners import (
     MAX_TRIES,
+    CoverFinish,
     GreedyPlanner,
     LazyGreedy,
     SetCoverPlanner,
@@ -92,6 +93,32 @@ def test_set_cover_sees_every_coverable_point(small_map, candidates):
     for index in plan.indices:
         seen[candidates.sees(index)] = True
     assert np.all(seen[candidates.coverable])
+
+
+def test_the_cover_finish_flies_a_tour_of_a_cover_of_what_is_left_then_plans_again(small_map, candidates):
+    seen = candidates.coverable.copy()
+    left = np.flatnonzero(candidates.coverable)[::7]      # every seventh point still unseen
+    seen[left] = False
+    finish = CoverFinish(time_limit=20, yaw_weight=0.3)
+    here = np.array([1.2, 1.0, 1.0, 0.0])
+    plan = plan_set_cover(candidates, seen, time_limit=20)
+    first = finish.propose(candidates, seen, here)
+    assert first.kind == "finish" and len(finish.queue) == len(plan.indices) - 1
+    # in tour order from here: the first pose is the tour's first
+    order = tour_order(here, candidates.poses[plan.indices], 0.3)
+    np.testing.assert_allclose(first.pose, candidates.poses[plan.indices[order[0]]])
+    flown = [first.pose]
+    while True:                                          # each pose flown sees what it was planned to
+        index = int(np.flatnonzero(np.all(np.isclose(candidates.poses, flown[-1]), axis=1))[0])
+        seen[candidates.sees(index)] = True
+        proposal = finish.propose(candidates, seen, flown[-1])
+        if proposal is None:
+            break
+        flown.append(proposal.pose)
+    assert np.all(seen[candidates.coverable]) and len(flown) == len(plan.indices)
+    # a pose that saw less than planned leaves points: a new cover of them is planned
+    seen[left[:3]] = False
+    assert finish.propose(candidates, seen, flown[-1]) is not None
 
 
 def test_set_cover_is_never_worse_than_greedy_whatever_its_time(small_map, candidates, monkeypatch):

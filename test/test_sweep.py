@@ -76,7 +76,7 @@ def test_the_sweep_sees_every_coverable_point_and_flies_through_no_surface(name)
     # outside every obstacle: no route passes through a wall or an obstacle
     assert surfaces.is_free(readings[:, :3], 0.0).all() and surfaces.clear_of_obstacles(readings[:, :3]).all()
     kinds = {c.kind for c in mission.log.cycles}
-    assert "sweep" in kinds and kinds <= {"sweep", "greedy"}
+    assert "sweep" in kinds and kinds <= {"sweep", "finish"}
 
 
 def test_sweep_is_registered_and_reads_its_section():

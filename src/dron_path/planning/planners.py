@@ -81,6 +81,32 @@ class GreedyFinish:
         return Proposal(pose, pose, "greedy", recomputed)
 
 
+class CoverFinish:
+    """What a plan left, finished as a set cover flown as a tour (the sweep): the fewest candidates
+    seeing every point still unseen (``plan_set_cover``: greedy's cover its incumbent), in tour
+    order from where the plan ended, planned again whenever it is flown and something is still
+    unseen.  Measured against GreedyFinish's one best candidate at a time, which jumps across the
+    room for the next few points, on the flown H: docs/planners.md."""
+
+    def __init__(self, time_limit, yaw_weight):
+        self.time_limit, self.yaw_weight = float(time_limit), float(yaw_weight)
+        self.queue = []
+
+    def propose(self, candidates, seen, here):
+        """The Proposal of the next pose of the cover of ``seen``'s unseen points (planned from
+        ``here`` (4,) when the last cover is flown), or None when no candidate sees any of them."""
+        for _ in range(2):  # the queue, else one new plan (whose every pose sees something unseen)
+            while self.queue:
+                index = self.queue.pop(0)
+                if np.any(~seen[candidates.sees(index)]):
+                    pose = candidates.poses[index].copy()
+                    return Proposal(pose, pose, "finish", 0)
+            plan = plan_set_cover(candidates, seen, self.time_limit)
+            order = tour_order(here, candidates.poses[plan.indices], self.yaw_weight)
+            self.queue = list(plan.indices[order])
+        return None
+
+
 class GreedyPlanner(CycleLoop):
     """Each cycle flies to the candidate that sees the most unseen points."""
 

@@ -85,7 +85,8 @@ def _setcover(coverage, config):
 def _sweep(coverage, config):
     return SweepPlanner(coverage, lambda: _candidates(coverage, config), SweepSettings.from_dict(config["sweep"]),
                         yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"],
-                        runs=config.get("sensing", {}).get("mode") == "continuous")
+                        runs=config.get("sensing", {}).get("mode") == "continuous",
+                        time_limit=config["setcover"]["time_limit"])
 
 
 BUILT_IN = {registration.name: registration for registration in (
@@ -94,10 +95,10 @@ BUILT_IN = {registration.name: registration for registration in (
                  "most unseen points, each cycle", "built-in"),
     Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
                  "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
-    Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight",),
+    Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight", "time_limit"),
                                    "sensing": ("mode",), "perturbation": None},
                  "rings facing the surfaces at overlapping heights, swept by the forward sonar between the "
-                 "stops (sensing: continuous); greedy finishes", "built-in"),
+                 "stops (sensing: continuous); a set cover of what is left finishes", "built-in"),
 )}
 
 

@@ -13,8 +13,8 @@ in one short tour (``dron_path.planning.tour``: nearest neighbour and 2-opt, tur
 ``run_turn``, up to ``run_length``) are one proposal, its last station the pose and the others via
 poses passed at ``pass_speed`` without stopping, so the cone sweeps the wall in one flight.
 Whatever the sweep leaves unseen (the bands' edges a flight misses, points only another view sees)
-is finished greedily over the candidate set, as setcover's plan is, so the planner reaches every
-coverable point.  With ``sensing: at_pose``
+is finished over the candidate set by a set cover of it flown as a tour from the sweep's end
+(``CoverFinish``), so the planner reaches every coverable point.  With ``sensing: at_pose``
 only the stations mark, and the sweep is a plan of stops like any other.
 """
 
@@ -27,7 +27,7 @@ from dron_path import settings
 from dron_path.angles import wrap_angle
 from dron_path.coverage.sonar import sonar_cone_visible_pairs
 from dron_path.planning.optimization import CycleLoop, Proposal
-from dron_path.planning.planners import GreedyFinish
+from dron_path.planning.planners import CoverFinish
 from dron_path.planning.tour import tour_order
 
 YAW_SECTORS = 16  # headings a station cell tells apart: one station per cell and heading
@@ -152,20 +152,23 @@ def _thin(stations, spacing):
 
 class SweepPlanner(CycleLoop):
     """Rings facing the surfaces at overlapping heights, flown station by station in one tour (the
-    forward sonar sweeps between them with continuous sensing); greedy over the candidates finishes."""
+    forward sonar sweeps between them with continuous sensing); a set cover of what is left finishes."""
 
     method = "sweep"
 
     def __init__(self, coverage, candidates, sweep=SweepSettings(), start=None, yaw_weight=None, clearance=0.3,
-                 runs=False):
+                 runs=False, time_limit=None):
         """``candidates``: the CandidateSet to finish over, or a callable making it when first needed
         (seconds for a room: a sweep that sees everything needs none); ``runs``: propose the tour's
-        runs (continuous sensing), not its stations one by one."""
+        runs (continuous sensing), not its stations one by one; ``yaw_weight`` and ``time_limit``:
+        the tour's and the finishing cover's (config/coverage.yaml's setcover section by default)."""
         super().__init__(coverage)
-        yaw_weight = settings.defaults("coverage.yaml")["setcover"]["yaw_weight"] if yaw_weight is None else yaw_weight
+        setcover = settings.defaults("coverage.yaml")["setcover"]
+        yaw_weight = setcover["yaw_weight"] if yaw_weight is None else yaw_weight
         self._candidates = candidates
-        self.finish = GreedyFinish()
+        self.finish = CoverFinish(setcover["time_limit"] if time_limit is None else time_limit, yaw_weight)
         here = coverage.map.start_pose if start is None else np.asarray(start, float)
+        self.here = here  # where the last proposal ends: the finishing tour starts there
         rings = sweep_rings(coverage, sweep, clearance)
         stations = np.vstack(rings) if rings else np.empty((0, 4))
         # one tour over every ring's stations: measured against flying the rings one after the other
@@ -193,6 +196,10 @@ class SweepPlanner(CycleLoop):
             if len(fresh):
                 run = run[fresh]
                 via = run[:-1].copy() if len(run) > 1 else None
+                self.here = run[-1].copy()
                 return Proposal(run[-1].copy(), run[0].copy(), "sweep", len(run), via=via,
                                 pass_speed=None if via is None else self.sweep.pass_speed)
-        return self.finish.propose(self.candidates, self.coverage.seen)
+        proposal = self.finish.propose(self.candidates, self.coverage.seen, self.here)
+        if proposal is not None:
+            self.here = proposal.pose.copy()
+        return proposal
