@@ -51,8 +51,9 @@ class FlownMission:
     poses it was marked from (the pose reached, or with continuous sensing each reading that saw
     something new); clock(): the time [s] logged; sensed(): the readings' poses (S, 4) since the
     last call (continuous sensing only); sensed_truth(): the ground truth (S, 4) at those readings'
-    stamps, or None without one.  With a ground truth the sonar's view is also marked from where the drone
-    truly was (the pose at a cycle's end, or sensed_truth's): the summary's coverage_truth.
+    stamps, or None without one.  With a ground truth the sonar's view is also marked from where
+    the drone truly was (the pose at the end of a cycle that marked, or sensed_truth's): the
+    summary's coverage_truth.
     """
 
     def __init__(self, coverage, method_name, config, fly, where, truth=_nothing, mirror=_nothing,
@@ -151,9 +152,9 @@ class FlownMission:
             new = self._mark_at(self.coverage.clip(reached))
         else:
             new = 0
-        reached = NO_POSE if reached is None else self.coverage.clip(reached)
         truth = self.truth()
-        readings_truth = self._mark_truth(truth)
+        readings_truth = self._mark_truth(None if reached is None else truth)
+        reached = NO_POSE if reached is None else self.coverage.clip(reached)
         cycle = MissionCycle(len(self.log.cycles) + 1, proposal.kind,
                              outcome.value if outcome.succeeded else f"{outcome.value} ({reason})", planned, reached,
                              NO_POSE if truth is None else np.asarray(truth, float), new, self.coverage.fraction,
@@ -163,7 +164,8 @@ class FlownMission:
 
     def _mark_truth(self, truth):
         """Mark the truth's copy from the true poses of this cycle: the readings' (continuous, when
-        sensed_truth is given) or the one at its end; those readings' true poses, or None."""
+        sensed_truth is given) or ``truth``, the one at its end (None when the cycle marked
+        nothing); those readings' true poses, or None."""
         readings = None
         if self.sensing == "continuous":
             readings = None if self.sensed_truth is None else self.sensed_truth()
@@ -219,7 +221,7 @@ class FlownMission:
                 truth = record.readings_truth.get(cycle.cycle)
                 if truth is not None:
                     self.truth_coverage.mark_readings(self.truth_coverage.clip(truth))
-            else:
+            elif np.all(np.isfinite(cycle.reached)):  # a blind cycle marked nothing, from either
                 for copy, pose in ((self.coverage, cycle.reached), (self.truth_coverage, cycle.truth)):
                     if np.all(np.isfinite(pose)):
                         try:

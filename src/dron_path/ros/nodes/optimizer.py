@@ -140,19 +140,20 @@ class Optimizer:
     # --- continuous sensing ----------------------------------------------------------------------
     def _on_estimate(self, odometry):
         self.odometry = odometry
-        if self.readings is not None:
-            pose = self._pose_of(odometry)
-            if pose is not None:
-                with self.readings_lock:
-                    self.readings.estimate(odometry.header.stamp.to_sec(), pose)
+        self._pair(self.readings, odometry)
 
     def _on_truth(self, odometry):
         self.truth = odometry
-        if self.truth_readings is not None:
+        self._pair(self.truth_readings, odometry)
+
+    def _pair(self, readings, odometry):
+        """Keep ``odometry``'s pose for the readings (ReadingPoses, None without continuous sensing)
+        whose stamps it may match."""
+        if readings is not None:
             pose = self._pose_of(odometry)
             if pose is not None:
                 with self.readings_lock:
-                    self.truth_readings.estimate(odometry.header.stamp.to_sec(), pose)
+                    readings.estimate(odometry.header.stamp.to_sec(), pose)
 
     def _on_reading(self, reading):
         with self.readings_lock:
