@@ -3,8 +3,9 @@
 # routes around the walls), marking at each pose (the thesis's) and all along the flight
 # (sensing: continuous); and, once each, flown.  Add an outside planner's name to methods.
 #   make campaign CAMPAIGN=campaigns/planners.yaml
-# The engine runs the groups in file order: the ideal flights first (seconds to minutes a run; the
-# scipy methods in the office run to the 500-cycle cap), the flown missions last (5-20 minutes each).
+# Flown runs start first (5-20 minutes each here, one at a time on two cores), the ideal flights
+# fill the cores left (seconds to minutes a run; the scipy methods in the office run to the 500-cycle
+# cap): `--groups ideal ideal-continuous` runs the offline comparison alone.
 results: results/campaigns/planners
 seed: 2026
 groups:

@@ -36,6 +36,9 @@ def _arguments(argv):
     parser.add_argument("--tls-key", help="TLS: this client's private key")
     parser.add_argument("--no-dashboard", action="store_true", help="no dashboard for the embedded cluster")
     parser.add_argument("--table", action="store_true", help="run nothing: write the tables from what ran")
+    parser.add_argument("--groups", nargs="+", metavar="GROUP",
+                        help="run only these groups' runs now (the flown ones start first otherwise); the tables "
+                             "still cover every group")
     args = parser.parse_args(argv)
     tls = (args.tls_ca_file, args.tls_cert, args.tls_key)
     if any(tls) and not all(tls):
@@ -78,12 +81,21 @@ def main(argv=None):
     except spec.CampaignError as error:
         print(f"campaign: {error}", file=sys.stderr)
         return 2
+    unknown = sorted(set(args.groups or ()) - {run.group for run in campaign.runs})
+    if unknown:
+        print(f"campaign: --groups: {campaign.path} has no group {', '.join(unknown)} (its groups: "
+              f"{', '.join(dict.fromkeys(run.group for run in campaign.runs))})", file=sys.stderr)
+        return 2
     results = campaign.results.resolve()
     campaign = spec.Campaign(campaign.path, results, campaign.seed, campaign.mission_cores, campaign.runs)
     results.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(campaign.path, results / "campaign.yaml")
     states = store.states(results, campaign.runs)
     todo = [run for run in campaign.runs if states[run.id] != store.DONE]
+    if args.groups:
+        later = sum(run.group not in args.groups for run in todo)
+        todo = [run for run in todo if run.group in args.groups]
+        print(f"campaign: --groups {' '.join(args.groups)}: {later} runs of the other groups left for later")
     interrupted = sum(states[run.id] == store.RUNNING for run in todo)
     print(f"campaign {campaign.path}: {len(campaign.runs)} runs, {len(campaign.runs) - len(todo)} done before, "
           f"{len(todo)} to run ({interrupted} interrupted, to resume); results in {results}")
@@ -119,11 +131,13 @@ def main(argv=None):
                 cluster.close()
     text = table.write(results, campaign.runs)
     print(text)
-    records = {run.id: store.read(results, run.id) or {} for run in campaign.runs}
+    chosen = [run for run in campaign.runs if not args.groups or run.group in args.groups]
+    records = {run.id: store.read(results, run.id) or {} for run in chosen}
     failed = [(run_id, record.get("reason") or "never ran") for run_id, record in records.items()
               if record.get("state") != store.DONE]
     for run_id, reason in failed:
         print(f"campaign: {run_id}: {reason}", file=sys.stderr)
-    print(f"campaign: {len(campaign.runs) - len(failed)} of {len(campaign.runs)} runs done; replicates.csv, table.md "
-          f"and the plots in {results}")
+    print(f"campaign: {len(chosen) - len(failed)} of {len(chosen)} runs done"
+          + (f" (of the groups {' '.join(args.groups)})" if args.groups else "")
+          + f"; replicates.csv, table.md and the plots in {results}")
     return 1 if failed else 0
