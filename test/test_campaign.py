@@ -226,22 +226,18 @@ def test_runs_start_in_the_files_order(tmp_path):
     assert sorted(names, key=began.get) == names
 
 
-def test_groups_runs_only_the_groups_named_and_refuses_an_unknown_one(tmp_path, capsys):
-    import subprocess
-    import sys
-
+def test_groups_takes_only_the_groups_named_and_refuses_an_unknown_one(tmp_path, capsys):
     results = tmp_path / "results"
     path = write(tmp_path, {"results": str(results), "groups": [
         {"name": name, "kind": "offline", "maps": ["square"], "methods": ["Powell"],
          "config": {"optimizer": {"max_cycles": 1}}} for name in ("zulu", "alpha")]})
     assert campaign_main([str(path), "--groups", "alpha", "bravo"]) == 2
     assert "has no group bravo (its groups: zulu, alpha)" in capsys.readouterr().err and not results.exists()
-    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "campaign"), str(path), "--groups", "alpha",
-                           "--workers", "1", "--no-dashboard"], capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "1 runs of the other groups left for later" in done.stdout and "1 of 1 runs done (of the groups alpha)" in done.stdout
-    assert store.read(results, "alpha-none-thesis-square-Powell-r00")["state"] == store.DONE
-    assert store.read(results, "zulu-none-thesis-square-Powell-r00") is None
+    # --table runs nothing (no cluster): what --groups chose is what the run and the exit status count
+    assert campaign_main([str(path), "--groups", "alpha", "--table"]) == 1
+    out, err = capsys.readouterr()
+    assert "1 runs of the other groups left for later" in out and "0 of 1 runs done (of the groups alpha)" in out
+    assert "alpha-none-thesis-square-Powell-r00: never ran" in err and "zulu" not in err
 
 
 @pytest.mark.parametrize("stop", ["ctrl_c", "sigterm_in_background"])

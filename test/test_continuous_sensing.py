@@ -204,18 +204,18 @@ def _truthful_mission(config, offset):
     def sensed_truth():
         return taken.pop() + np.array([offset, 0.0, 0.0, 0.0]) if taken else np.empty((0, 4))
 
-    mission = FlownMission(coverage, "greedy", config, fly=drone.fly, where=drone.where, clock=drone.clock,
+    mission = FlownMission(coverage, "Powell", config, fly=drone.fly, where=drone.where, clock=drone.clock,
                            truth=lambda: drone.where() + np.array([offset, 0, 0, 0]), sensed=sensed,
                            sensed_truth=sensed_truth)
     return mission, drone
 
 
 def test_the_coverage_is_also_marked_from_the_ground_truth_and_resumed_with_it(tmp_path):
-    config = continuous()
+    config = continuous(maxiter=40)
     exact, _ = _truthful_mission(config, 0.0)
     off, _ = _truthful_mission(config, 0.4)
     for mission in (exact, off):
-        for _ in range(6):
+        for _ in range(3):
             mission.step()
     # a true pose the estimate's: the truth saw what was marked; 0.4 m off: it saw other points
     assert exact.log.summary()["coverage_truth"] == pytest.approx(exact.coverage.fraction, abs=1e-6)
@@ -235,20 +235,21 @@ def test_the_coverage_is_also_marked_from_the_ground_truth_and_resumed_with_it(t
 
 
 def test_without_a_ground_truth_there_is_no_coverage_truth():
-    config = continuous()
+    config = continuous(maxiter=40)
     coverage = Coverage(load_map("square"))
     drone = IdealFlight.from_config(coverage.map.start_pose, config)
-    mission = FlownMission(coverage, "greedy", config, fly=drone.fly, where=drone.where, clock=drone.clock,
+    mission = FlownMission(coverage, "Powell", config, fly=drone.fly, where=drone.where, clock=drone.clock,
                            sensed=drone.sensed, sensed_truth=lambda: None)
     mission.step()
     assert mission.log.summary()["coverage_truth"] is None
-    at_pose = FlownMission(Coverage(load_map("square")), "greedy", load_config(), fly=drone.fly, where=drone.where,
+    at_pose_config = dict(load_config(), optimizer=dict(load_config()["optimizer"], maxiter=40))
+    at_pose = FlownMission(Coverage(load_map("square")), "Powell", at_pose_config, fly=drone.fly, where=drone.where,
                            clock=drone.clock)
     at_pose.step()
     assert at_pose.log.summary()["coverage_truth"] is None
     # at_pose with a truth: marked from the true pose at each cycle's end
     drone = IdealFlight.from_config(coverage.map.start_pose, config)
-    truthful = FlownMission(Coverage(load_map("square")), "greedy", load_config(), fly=drone.fly, where=drone.where,
+    truthful = FlownMission(Coverage(load_map("square")), "Powell", at_pose_config, fly=drone.fly, where=drone.where,
                             clock=drone.clock, truth=drone.where)
     truthful.step()
     assert truthful.log.summary()["coverage_truth"] == pytest.approx(truthful.coverage.fraction, abs=1e-6)

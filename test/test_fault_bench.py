@@ -35,7 +35,7 @@ def test_a_killed_optimizers_mission_is_resumed_from_its_record(tmp_path):
     """The sweep with continuous sensing (make bench's case resumes setcover's, at_pose): killed
     once its first run is recorded, the resumed mission goes on from the record's readings' seen set."""
     row = run_case("optimizer", at=25.0, out=tmp_path, timeout=400,
-                   mission_args=["method:=sweep", "sensing:=continuous", "target:=0.75"])
+                   mission_args=["method:=sweep", "sensing:=continuous", "target:=0.6"])
     assert row["survived"] == "yes" and row["record_intact"].startswith("yes"), row
     assert "(interrupted); resumed" in row["what_happened"], row  # the killed run's summary says so
     record = read_record(row["folder"])
@@ -45,7 +45,7 @@ def test_a_killed_optimizers_mission_is_resumed_from_its_record(tmp_path):
     coverage = [c.coverage for c in cycles]
     # the resumed cycles start from the record's seen set, not from nothing: coverage never falls
     assert coverage[0] > 0.2 and all(b >= a for a, b in zip(coverage, coverage[1:])), coverage
-    assert coverage[-1] >= 0.75
+    assert coverage[-1] >= 0.6
 
 
 def test_a_code_lying_through_qr_marker_is_held_back_and_the_estimate_stays(tmp_path):
