@@ -126,12 +126,9 @@ class FlownMission:
         planned = clip_pose(proposal.pose, self.flight_bounds)
         via = () if proposal.via is None else clip_pose(np.atleast_2d(proposal.via), self.flight_bounds)
         try:
-            if len(via):
-                route, speeds = self.route_through(via, planned, proposal.pass_speed)
-                outcome, reason = self.fly(route, speeds)
-            else:
-                route = self.route(planned)
-                outcome, reason = self.fly(route)
+            route, speeds = self.route_through(via, planned, proposal.pass_speed)
+            # a plan of stops keeps the one-argument call every injected flight takes
+            outcome, reason = self.fly(route, speeds) if len(via) else self.fly(route)
             planned = route[-1]  # moved into free space when the method chose a pose in or behind a wall
         except NoRoute as error:
             outcome, reason = GoalOutcome.NO_ROUTE, str(error)
