@@ -47,7 +47,7 @@ from dron_path.ardrone import DroneState
 from dron_path.control.outcome import GoalOutcome
 from dron_path.coverage.coverage import Coverage
 from dron_path.localization.estimate_history import ReadingPoses
-from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile
+from dron_path.mission.events import DONE, GOAL, RESTORED, STOPPED, WAITED, EventsFile, read_events
 from dron_path.mission.flown import BLIND, FlownMission, MissionError
 from dron_path.mission.log import read_record, write_failed
 from dron_path.msg import MultiDofFollowJointTrajectoryAction, MultiDofFollowJointTrajectoryGoal
@@ -91,8 +91,8 @@ class Optimizer:
         # what the mission decides, on /mission_events and (everyone's) in results_dir/events.csv
         record = EventsFile(self.results_dir).append if self.results_dir else None
         self.events = MissionEvents("optimizer", record)
-        if record is not None:
-            record_others(record, "optimizer")
+        if record is not None:  # a resumed mission's file holds what the others sent before
+            record_others(record, "optimizer", read_events(self.results_dir))
         # continuous sensing: every /sonar_front reading, paired with the estimate at its stamp
         sensing = config["sensing"]
         self.readings = ReadingPoses(sensing["stamp_tolerance"]) if sensing["mode"] == "continuous" else None
