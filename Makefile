@@ -85,10 +85,16 @@ lint: $(STAMPS)/build
 	$(ROS) catkin_lint -W2 --strict --ignore package_path_name $(ROOT)
 	ruff check src test tools nodes/* scripts/*
 
-# pytest's two tiers (pytest.ini): unit (no master) and system (marked: a master, a launch, a mission)
+# pytest's two tiers (pytest.ini): the unit tier spread over TEST_JOBS processes (pytest-xdist: its
+# tests share nothing, and make check proves they pass in any order), then the system tier one test
+# at a time (each starts its own master and flies: side by side they would compete for the cores).
+TEST_JOBS ?= 2
 unit-test: $(STAMPS)/build
 	rm -rf $(TEST_OUT) && mkdir -p $(TEST_OUT)
-	$(ROS) python -m pytest test -q --junitxml=$(TEST_OUT)/pytest.xml
+	@status=0; \
+	$(ROS) python -m pytest test -q -m "not system" -n $(TEST_JOBS) --junitxml=$(TEST_OUT)/pytest-unit.xml || status=1; \
+	$(ROS) python -m pytest test -q -m system --junitxml=$(TEST_OUT)/pytest-system.xml || status=1; \
+	exit $$status
 
 # The unit tier alone, its modules and the tests in each shuffled (make check SEED=<n> repeats the
 # order printed): every test passes alone and in any order.

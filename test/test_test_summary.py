@@ -16,12 +16,13 @@ def _summary(folder):
     return subprocess.run([sys.executable, str(SUMMARY), str(folder)], capture_output=True, text=True)
 
 
-def test_a_failure_is_counted_and_named(tmp_path):
-    (tmp_path / "pytest.xml").write_text(PYTEST)
+def test_a_failure_is_counted_and_named_across_both_tiers(tmp_path):
+    (tmp_path / "pytest-unit.xml").write_text(PYTEST)
+    (tmp_path / "pytest-system.xml").write_text('<testsuite tests="1" failures="0"><testcase name="flies"/></testsuite>')
     result = _summary(tmp_path)
     assert result.returncode == 1
     assert "failed: test.test_a.test_broken" in result.stdout
-    assert result.stdout.strip().splitlines()[-1] == "tests: 1 passed, 1 failed, 1 skipped"
+    assert result.stdout.strip().splitlines()[-1] == "tests: 2 passed, 1 failed, 1 skipped"
 
 
 def test_a_launch_that_broke_is_named_and_a_clean_run_passes(tmp_path):

@@ -24,6 +24,7 @@ def test_a_test_that_starts_ros_is_in_the_system_tier(path):
     code = "\n".join(ast.unparse(node) for node in tree.body
                      if not (isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)))
     starts = [word for word in STARTS_ROS if f"'{word}" in code or f"{word}(" in code or f"{word} " in code]
-    if path.name in ("test_tiers.py", "test_defaults.py", "test_layering.py"):
-        return  # they name these words to look for them, or dump a launch file's parameters offline
+    if path.name in ("test_tiers.py", "test_defaults.py", "test_layering.py", "test_test_summary.py"):
+        return  # they name these words to look for them, dump a launch file's parameters offline, or
+        # name rostest's result files
     assert not starts or marked_system(tree), f"{path.name} starts {starts}: mark it pytestmark = pytest.mark.system"

@@ -25,10 +25,11 @@ def failed_cases(suite):
 def main(folder):
     totals = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
     names = []
-    # pytest's file and each rostest test node's cases (rosunit-*.xml); a .test file's own
-    # rostest-*.xml holds one case for the whole launch (passed even when a case inside failed),
-    # counted only when the launch itself failed (a test node that crashed or never reported)
-    files = sorted(Path(folder).glob("pytest.xml")) + sorted(Path(folder).rglob("rosunit-*.xml"))
+    # pytest's files (its unit and system tiers) and each rostest test node's cases (rosunit-*.xml);
+    # a .test file's own rostest-*.xml holds one case for the whole launch (passed even when a case
+    # inside failed), counted only when the launch itself failed (a test node that crashed or never
+    # reported)
+    files = sorted(Path(folder).glob("pytest*.xml")) + sorted(Path(folder).rglob("rosunit-*.xml"))
     for path in files:
         for suite in suites(path):
             for key in totals:
