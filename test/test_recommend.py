@@ -4,7 +4,7 @@ import pytest
 
 from dron_path.coverage.coverage import Coverage
 from dron_path.coverage.neighbours import neighbour_graph
-from dron_path.coverage.recommend import clip_pose, recommend_pose, unseen_patch_sizes
+from dron_path.coverage.recommend import UnseenPatches, clip_pose, recommend_pose, unseen_patch_sizes
 from dron_path.coverage.sonar import sonar_cone_visible
 from dron_path.world.maps import load_map
 
@@ -53,6 +53,23 @@ def test_patch_sizes_equal_a_per_point_bfs(square):
     assert np.all(sizes[seen] == -1)
     for start in rng.choice(np.flatnonzero(~seen), 40, replace=False):
         assert sizes[start] == _brute_force_ball(graph, seen, start, 4)
+
+
+@pytest.mark.parametrize("map_name, depth", [("square", 6), ("H", 4), ("L", 2)])
+def test_kept_patch_sizes_equal_a_fresh_search_as_the_seen_set_grows_and_resets(map_name, depth):
+    m = load_map(map_name)
+    graph = neighbour_graph(m.points)
+    patches = UnseenPatches(graph, depth)
+    rng = np.random.default_rng(7)
+    seen = np.zeros(len(m), dtype=bool)
+    for step in range(10):
+        if step == 6:
+            seen[rng.random(len(m)) < 0.3] = False          # points unseen again: searched afresh
+        elif step % 4 != 3:                                 # (every fourth: the same mask again)
+            centre = m.points[rng.integers(len(m))]          # a sonar-like blob seen, and a few strays
+            seen |= np.linalg.norm(m.points - centre, axis=1) < rng.uniform(0.2, 0.8)
+            seen[rng.integers(len(m), size=5)] = True
+        np.testing.assert_array_equal(patches.sizes(seen), unseen_patch_sizes(graph, seen, depth))
 
 
 def test_recommend_picks_the_largest_unseen_patch_and_faces_it(square):

@@ -6,7 +6,7 @@ from dron_path import settings
 from dron_path.coverage.coverable import coverable_points
 from dron_path.coverage.neighbours import neighbour_graph
 from dron_path.coverage.reading import Reading
-from dron_path.coverage.recommend import clip_pose, facing_poses, fan_poses, recommended_point
+from dron_path.coverage.recommend import UnseenPatches, clip_pose, facing_poses, fan_poses, recommended_point
 from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
 
 _COVERABLE = {}  # per map file, cone and clearance: the fan search costs a second or two per map
@@ -48,6 +48,7 @@ class Coverage:
         self.recommend_standoff = recommend_standoff
         self.seen = np.zeros(len(coverage_map), dtype=bool)
         self._graph = graph
+        self._patches = None  # the unseen patches' sizes, kept from one recommendation to the next
         self._refresh_unseen()
 
     @classmethod
@@ -191,7 +192,9 @@ class Coverage:
         reached within the flight tolerance can miss a point on the cone's edge).  The point is
         chosen among those with the fewest, and its k-th failure moves on to its k-th next view:
         §4.4.4's pose when it sees the point, then the fan's poses by how many unseen points they see."""
-        best = recommended_point(self.graph, self.seen, self.recommend_depth, failures)
+        if self._patches is None or self._patches.depth != self.recommend_depth:
+            self._patches = UnseenPatches(self.graph, self.recommend_depth)
+        best = recommended_point(self.graph, self.seen, self.recommend_depth, failures, self._patches)
         if best is None:
             return None
         point, normal = self.map.points[best], self.map.normals[best]

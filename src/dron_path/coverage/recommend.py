@@ -6,7 +6,9 @@ highest count; the drone is sent ``standoff`` metres out along that point's norm
 
 The thesis runs one Python BFS per point.  Here all searches run at once as sparse matrix
 products: row i of (I + A)^d, A the adjacency among unseen points, is non-zero exactly at the unseen
-points within d hops of i.
+points within d hops of i.  ``UnseenPatches`` keeps the sizes between calls and searches again only
+from the points whose patch can have changed (those within d hops of a point seen since): a stalled
+loop asks for the same sizes cycle after cycle, and a cycle changes a few patches.
 """
 
 import numpy as np
@@ -25,26 +27,89 @@ def unseen_patch_sizes(graph, seen, depth=10):
     unseen = np.flatnonzero(~seen)
     if unseen.size == 0:
         return counts
-    step = graph[unseen][:, unseen].astype(np.float32) + sparse.identity(unseen.size, dtype=np.float32, format="csr")
-    reach = step.tocsr()
+    counts[unseen] = _ball_sizes(_step(graph, unseen), slice(None), depth)
+    return counts
+
+
+def _ball_sizes(step, rows, depth):
+    """For each of ``rows`` (indices into ``step``, I + A over some points), how many other points
+    lie within ``depth`` hops: the non-zeros of those rows of step^depth, less the point itself."""
+    reach = step[rows]
     for _ in range(depth - 1):
         grown = reach @ step
         grown.data[:] = 1.0  # keep it a 0/1 pattern: only who is reached matters
         if grown.nnz == reach.nnz:
-            break  # every ball already fills its connected component
+            break  # a fixed point: these balls already fill their connected components
         reach = grown
-    counts[unseen] = np.diff(reach.indptr) - 1
-    return counts
+    return np.diff(reach.indptr) - 1
 
 
-def recommended_point(graph, seen, depth=10, failures=None):
+def _step(graph, points):
+    """I + A of ``graph`` among ``points`` (sorted indices), CSR float32."""
+    return (graph[points][:, points].astype(np.float32)
+            + sparse.identity(points.size, dtype=np.float32, format="csr")).tocsr()
+
+
+class UnseenPatches:
+    """``unseen_patch_sizes`` of one graph and depth, kept from call to call.
+
+    The patch of an unseen point changes only if its old patch held a point seen since (a path of
+    at most ``depth`` hops through unseen points that avoids every newly seen point is still one);
+    by symmetry those are the points within ``depth`` hops of the newly seen ones among the points
+    unseen before.  Only their rows are searched again; any other change of the mask (a point
+    unseen again: a reset, a restored record) searches everything.  The sizes are the ones
+    ``unseen_patch_sizes`` gives, exactly (test_recommend.py)."""
+
+    def __init__(self, graph, depth=10):
+        if depth < 1:
+            raise ValueError(f"depth must be at least 1 hop, got {depth}")
+        self.graph, self.depth = graph.tocsr(), int(depth)
+        self.seen = None
+        self.counts = None
+
+    def sizes(self, seen):
+        """(N,) the size of each point's unseen patch (-1 for seen points) under ``seen``."""
+        seen = np.asarray(seen, dtype=bool)
+        if self.seen is not None and np.array_equal(seen, self.seen):
+            return self.counts.copy()
+        if self.seen is None or np.any(self.seen & ~seen):
+            counts = unseen_patch_sizes(self.graph, seen, self.depth)
+        else:
+            counts = self._update(seen)
+        self.seen, self.counts = seen.copy(), counts
+        return counts.copy()
+
+    def _update(self, seen):
+        before = np.flatnonzero(~self.seen)              # unseen at the last call
+        newly = self.seen[before] != seen[before]       # ... and seen since, as positions in before
+        # the points within depth hops of a newly seen one, through the points unseen before
+        among = self.graph[before][:, before].tocsr()
+        near = newly.copy()
+        frontier = newly.copy()
+        for _ in range(self.depth):
+            frontier = (among @ frontier.astype(np.float32)) > 0
+            frontier &= ~near
+            if not frontier.any():
+                break
+            near |= frontier
+        counts = self.counts.copy()
+        counts[seen] = -1
+        affected = before[near & ~newly]
+        if affected.size:
+            unseen = np.flatnonzero(~seen)
+            counts[affected] = _ball_sizes(_step(self.graph, unseen), np.searchsorted(unseen, affected), self.depth)
+        return counts
+
+
+def recommended_point(graph, seen, depth=10, failures=None, patches=None):
     """§4.4.4's choice: the index of the unseen point with the largest unseen patch, or None.
 
     ``failures`` (N,) counts the views of each point that saw nothing when flown; when given, the
     choice is among the unseen points with the fewest, so a point the drone failed to see waits
     until the others have had as many tries (without it a flown mission can ask for the same view
-    forever).  Offline every recommended view is reached exactly and no count grows."""
-    counts = unseen_patch_sizes(graph, seen, depth)
+    forever).  Offline every recommended view is reached exactly and no count grows.  ``patches``:
+    an UnseenPatches of ``graph`` and ``depth`` to take the sizes from (searched afresh otherwise)."""
+    counts = unseen_patch_sizes(graph, seen, depth) if patches is None else patches.sizes(seen)
     if counts.max() < 0:
         return None
     if failures is not None:
