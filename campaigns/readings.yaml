@@ -2,8 +2,8 @@
 # on Tables 5.1-5.3: one switch at a time, and all together (thesis, thesis_figures), 10 replicates.
 #   make campaign CAMPAIGN=campaigns/readings.yaml
 # The engine runs the groups in file order; the group reading yaw in degrees goes last: there a
-# recommended pose (its yaw in radians, read in degrees) never sees its point, every cycle searches
-# the fan of §4.4.4's fallback, and a run takes 12 minutes here (H's Nelder-Mead: 500 cycles, 19 ms an evaluation against 0.8 ms in ours).
+# recommended pose (its yaw in radians, read in degrees) never sees its point and every cycle
+# recommends (5-30 s a run here since the patch sizes are kept between recommendations; 12 minutes before).
 results: results/campaigns/readings
 seed: 2020
 groups:
