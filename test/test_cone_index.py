@@ -6,7 +6,7 @@ import pytest
 
 from dron_path.coverage.candidates import CandidateGrid, grid_poses
 from dron_path.coverage.cone_index import ConeIndex, visibility_matrix
-from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
+from dron_path.coverage.sonar import SonarCone, sonar_cone_visible, sonar_cone_visible_pairs
 from dron_path.world.maps import load_map
 
 STRICT = dict(cone_limit="strict", range_limit="strict", incidence_limit="strict")
@@ -83,3 +83,24 @@ def test_a_heading_written_two_pi_apart_is_indexed_alike():
         turned[:, 3] += turn
         again = visibility_matrix(coverage_map.points, coverage_map.normals, turned, cone, coverage_map.surfaces)
         assert (again != plain).nnz == 0
+
+
+def test_pairs_by_pose_index_decide_as_pairs_given_whole_and_the_matrix_is_row_major_without_repeats():
+    h_map = load_map("H")
+    poses = _poses(h_map)[::7]
+    rng = np.random.default_rng(3)
+    pose_of = np.sort(rng.integers(len(poses), size=20_000))
+    point = rng.integers(len(h_map), size=20_000)
+    cone = SonarCone(occlusion=True)
+    by_index = sonar_cone_visible_pairs(h_map.points[point], h_map.normals[point], poses, cone, h_map.surfaces,
+                                        pose_of=pose_of)
+    whole = sonar_cone_visible_pairs(h_map.points[point], h_map.normals[point], poses[pose_of], cone,
+                                     h_map.surfaces)
+    np.testing.assert_array_equal(by_index, whole)
+    matrix = visibility_matrix(h_map.points, h_map.normals, poses, cone, h_map.surfaces)
+    assert matrix.indices.dtype == np.int32 and matrix.nnz > 0
+    canonical = matrix.copy()
+    canonical.sum_duplicates()
+    assert canonical.nnz == matrix.nnz  # every (pose, point) pair once
+    np.testing.assert_array_equal(matrix.toarray(), sonar_cone_visible(h_map.points, h_map.normals, poses, cone,
+                                                                       h_map.surfaces))

@@ -76,24 +76,29 @@ class ConeIndex:
 def visibility_matrix(points, normals, poses, cone, surfaces=None, index=None):
     """CSR (P, N) bool: which points each pose's sonar cone sees (hidden by ``surfaces`` when the
     cone occludes), the exact test run on the pairs the cells leave.  ``index``: a ConeIndex of
-    ``points`` to reuse (built here otherwise)."""
+    ``points`` to reuse (built here otherwise).  The pairs come pose by pose, so the matrix is
+    assembled row-major directly (a row's column indices in cell order, not sorted), int32 indices
+    while the points fit: no (row, column) copy of every pair, whose int64s would take 16 bytes
+    a pair (3 GB at a million points)."""
     points = np.asarray(points, dtype=float)
     normals = np.asarray(normals, dtype=float)
     poses = np.atleast_2d(np.asarray(poses, dtype=float))
     index = ConeIndex(points) if index is None else index
-    rows, cols = [], []
+    per_pose = np.zeros(len(poses), dtype=np.int64)
+    columns = []
     if len(points) and len(poses):
-        pose_of, cell_of = index.cells_near(poses, cone)
+        pose_of, cell_of = index.cells_near(poses, cone)   # ordered by pose, then cell
         points_so_far = np.cumsum(index.counts[cell_of])
         first = 0
+        kind = np.int32 if len(points) < np.iinfo(np.int32).max else np.int64
         while first < len(cell_of):  # blocks of (pose, cell) pairs holding about _PAIRS points each
             before = points_so_far[first - 1] if first else 0
             end = max(first + 1, int(np.searchsorted(points_so_far, before + _PAIRS, side="right")))
             pose, point = index.candidate_pairs(pose_of[first:end], cell_of[first:end])
-            seen = sonar_cone_visible_pairs(points[point], normals[point], poses[pose], cone, surfaces)
-            rows.append(pose[seen])
-            cols.append(point[seen])
+            seen = sonar_cone_visible_pairs(points[point], normals[point], poses, cone, surfaces, pose_of=pose)
+            per_pose += np.bincount(pose[seen], minlength=len(poses))
+            columns.append(point[seen].astype(kind))
             first = end
-    rows = np.concatenate(rows) if rows else np.zeros(0, dtype=np.int64)
-    cols = np.concatenate(cols) if cols else np.zeros(0, dtype=np.int64)
-    return sparse.csr_matrix((np.ones(len(rows), dtype=bool), (rows, cols)), shape=(len(poses), len(points)))
+    indices = np.concatenate(columns) if columns else np.zeros(0, dtype=np.int32)
+    indptr = np.concatenate([[0], np.cumsum(per_pose)])
+    return sparse.csr_matrix((np.ones(len(indices), dtype=bool), indices, indptr), shape=(len(poses), len(points)))

@@ -157,12 +157,17 @@ def _visible_block(points, normals, poses, cone):
     return visible
 
 
-def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=None):
+def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=None, pose_of=None):
     """(K,) whether pose k sees point k (aligned (K, 3), (K, 3), (K, 4) arrays): the same test as
-    ``sonar_cone_visible`` pair by pair, without the (P, N) matrix."""
+    ``sonar_cone_visible`` pair by pair, without the (P, N) matrix.  With ``pose_of`` (K,) pair k's
+    pose is ``poses[pose_of[k]]`` of a (P, 4) array: the heading's cos and sin are then taken once a
+    pose (the same values), not once a pair."""
     heading = cone.yaws(poses[:, 3])
     c, s = np.cos(heading), np.sin(heading)
-    d = points - poses[:, :3]
+    origins = poses[:, :3]
+    if pose_of is not None:
+        c, s, origins = c[pose_of], s[pose_of], origins[pose_of]
+    d = points - origins
     along = d[:, 0] * c + d[:, 1] * s
     across = d[:, 1] * c - d[:, 0] * s
     seen = normals[:, 0] * c + normals[:, 1] * s <= cone.tolerance("incidence") - cos(cone.max_incidence)
@@ -171,7 +176,7 @@ def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=
         + cone.tolerance("cone")
     if surfaces is not None and cone.occlusion and len(surfaces) > 0:
         inside = np.flatnonzero(seen)
-        seen[inside[surfaces.blocked(poses[inside, :3], points[inside])]] = False
+        seen[inside[surfaces.blocked(origins[inside], points[inside])]] = False
     return seen
 
 
