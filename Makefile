@@ -130,6 +130,7 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.coverage --methods $(BENCH_METHODS) --occlusion on --flight ideal \
 	  --out $(RESULTS)/bench_ideal_flight $(BENCH_ARGS)
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
+	$(ROS) python -m dron_path.bench.planners --scale --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
 	$(ROS) python scripts/fault_bench --repeat $(FAULT_REPEAT) --out $(RESULTS)/bench
 

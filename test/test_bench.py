@@ -104,6 +104,26 @@ def test_planners_bench_compares_with_powell_and_the_bound(tmp_path, capsys):
     assert (tmp_path / "planners.csv").read_text().count("\n") == 4
 
 
+def test_planners_scale_bench_resamples_the_square_and_measures_each_size(tmp_path, capsys):
+    from dron_path.bench.planner_scale import resampled_square
+    from dron_path.bench.planners import main
+    from dron_path.world.maps import load_map
+
+    for points in (2_500, 40_000):  # the thesis's proportions: within a few percent of the size asked
+        assert abs(len(load_map(resampled_square(points, tmp_path))) - points) < 0.05 * points
+    config = load_config()
+    config["candidates"] = {"spacing": 0.5, "z_levels": [1.0, 2.0], "yaw_steps": 8}
+    path = tmp_path / "coverage.yaml"
+    path.write_text(yaml.safe_dump(config))
+    main(["--scale", "--points", "2500", "5000", "--cycles", "3", "--config", str(path), "--out", str(tmp_path)])
+    rows = list(csv.DictReader(open(tmp_path / "planner_scale.csv")))
+    assert [int(row["cycles"]) for row in rows] == [3, 3] and int(rows[1]["points"]) > int(rows[0]["points"])
+    assert all(int(row["visible_pairs"]) > 0 and float(row["peak_gb"]) > 0 for row in rows)
+    assert "peak GB" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["--scale", "--points", "0"])
+
+
 def test_pid_tuning_flies_one_repetition_and_zeroes_later_terms():
     import yaml
 

@@ -1,13 +1,15 @@
 """Next-best-view planners against the thesis's best method, with the LP lower bound beside them.
 
     python -m dron_path.bench.planners [--maps square L H] [--jobs 2] [--occlusion off|on]
+    python -m dron_path.bench.planners --scale [--points 10000 100000 1000000] [--cycles 20]
 
 For each map: Powell (the thesis's best, §4.3's loop), ``greedy`` and ``setcover`` over one shared
 candidate set (dron_path.coverage.candidates).  Prints cycles to 25/50/75/100 %, the path flown from the
 start pose [m], planning time, the set-cover LP's lower bound on the poses any planner needs over
 those candidates, and each planner's ratio to Powell's cycles and to the bound.  Writes
 ``planners.csv`` under ``--out``.  As the coverage bench, the thesis's sonar (seeing through walls)
-unless ``--occlusion on``.
+unless ``--occlusion on``.  ``--scale`` measures the candidate set and greedy's cycles on the square
+resampled to more points instead (dron_path.bench.planner_scale).
 """
 
 import argparse
@@ -20,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dron_path.bench import planner_scale
 from dron_path.coverage.candidates import CandidateGrid, CandidateSet
 from dron_path.coverage.coverage import Coverage
 from dron_path.planning.experiment import DEFAULT_CONFIG, THESIS_TABLES, load_config, make_method
@@ -105,7 +108,17 @@ def main(argv=None):
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--occlusion", choices=("off", "on"), default="off",
                         help="off: the thesis's sonar, which sees through walls; on: as flown")
+    parser.add_argument("--scale", action="store_true",
+                        help="the candidate set and greedy's cycles on the square resampled to --points, occluded")
+    parser.add_argument("--points", nargs="+", type=int, default=list(planner_scale.SIZES),
+                        help="--scale: the sizes, in points (default: 10,000, 100,000 and 1,000,000)")
+    parser.add_argument("--cycles", type=int, default=20, help="--scale: greedy's cycles timed at each size")
     args = parser.parse_args(argv)
+    if args.scale:
+        if min(args.points) < 1 or args.cycles < 1:
+            parser.error("--points and --cycles must be at least 1")
+        planner_scale.run(args.points, args.config, args.cycles, args.out)
+        return
     began = time.perf_counter()
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         futures = {name: pool.submit(bench_map, name, args.config, args.occlusion == "on") for name in args.maps}

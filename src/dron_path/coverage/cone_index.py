@@ -22,7 +22,7 @@ from dron_path.coverage.sonar import sonar_cone_visible_pairs
 
 CELL = 0.25       # [m] cell side: 960 occupied cells in the square, ~10 points each at 10,000 points
 MARGIN = 1e-6     # [m] added to every cell test's radius: far beyond the exact test's tolerance (1e-9)
-_PAIRS = 4_000_000  # candidate (pose, point) pairs per exact-test block
+_PAIRS = 1_000_000  # candidate (pose, point) pairs per exact-test block (4M: the same time, 0.3 GB more at 160k points)
 _CELL_PAIRS = 2_000_000  # (pose, cell) elements per cell-test block
 
 
@@ -95,7 +95,8 @@ def visibility_matrix(points, normals, poses, cone, surfaces=None, index=None):
             before = points_so_far[first - 1] if first else 0
             end = max(first + 1, int(np.searchsorted(points_so_far, before + _PAIRS, side="right")))
             pose, point = index.candidate_pairs(pose_of[first:end], cell_of[first:end])
-            seen = sonar_cone_visible_pairs(points[point], normals[point], poses, cone, surfaces, pose_of=pose)
+            seen = sonar_cone_visible_pairs(np.take(points, point, axis=0), np.take(normals, point, axis=0), poses,
+                                            cone, surfaces, pose_of=pose)  # np.take: the fast row gather
             per_pose += np.bincount(pose[seen], minlength=len(poses))
             columns.append(point[seen].astype(kind))
             first = end

@@ -166,7 +166,8 @@ def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=
     c, s = np.cos(heading), np.sin(heading)
     origins = poses[:, :3]
     if pose_of is not None:
-        c, s, origins = c[pose_of], s[pose_of], origins[pose_of]
+        # np.take: a row gather several times faster than fancy indexing (numpy 1.24)
+        c, s, origins = np.take(c, pose_of), np.take(s, pose_of), np.take(origins, pose_of, axis=0)
     d = points - origins
     along = d[:, 0] * c + d[:, 1] * s
     across = d[:, 1] * c - d[:, 0] * s
@@ -176,7 +177,7 @@ def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=
         + cone.tolerance("cone")
     if surfaces is not None and cone.occlusion and len(surfaces) > 0:
         inside = np.flatnonzero(seen)
-        seen[inside[surfaces.blocked(origins[inside], points[inside])]] = False
+        seen[inside[surfaces.blocked(np.take(origins, inside, axis=0), np.take(points, inside, axis=0))]] = False
     return seen
 
 
