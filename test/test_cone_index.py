@@ -104,3 +104,15 @@ def test_pairs_by_pose_index_decide_as_pairs_given_whole_and_the_matrix_is_row_m
     assert canonical.nnz == matrix.nnz  # every (pose, point) pair once
     np.testing.assert_array_equal(matrix.toarray(), sonar_cone_visible(h_map.points, h_map.normals, poses, cone,
                                                                        h_map.surfaces))
+
+
+@pytest.mark.parametrize("limits", [{}, STRICT], ids=["inclusive", "strict"])
+def test_cells_whose_normals_face_away_are_skipped_and_nothing_seen_is_lost(limits):
+    office = load_map("office")
+    poses = _poses(office)
+    cone = SonarCone(occlusion=True, **limits)
+    plain, bounded = ConeIndex(office.points), ConeIndex(office.points, normals=office.normals)
+    assert len(bounded.cells_near(poses, cone)[0]) < 0.9 * len(plain.cells_near(poses, cone)[0])
+    with_bound = visibility_matrix(office.points, office.normals, poses, cone, office.surfaces, bounded)
+    without = visibility_matrix(office.points, office.normals, poses, cone, office.surfaces, plain)
+    assert with_bound.nnz > 0 and (with_bound != without).nnz == 0

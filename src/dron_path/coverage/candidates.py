@@ -66,7 +66,7 @@ class CandidateSet:
         grid = CandidateGrid.from_dict() if grid is None else grid
         cmap = coverage.map
         poses = grid_poses(cmap, grid)
-        index = ConeIndex(cmap.points)
+        index = ConeIndex(cmap.points, normals=cmap.normals)
         visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone, coverage.surfaces, index)
         self.grid_count = len(poses)
         missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)

@@ -5,7 +5,13 @@ cone only if its bounding sphere (radius r, half the cell's diagonal) meets the 
 distance along the heading lies in [-r, range + r], and in the (along, off-axis) half-plane the
 centre lies within r of the wedge {along >= 0, off-axis <= along tan(half-angle)}, that is
 ``off_axis cos(h) - along sin(h) <= r`` (the wedge lies on the inner side of that line, and the
-off-axis distance is 1-Lipschitz, so the test never drops a point the cone holds).  The points of
+off-axis distance is 1-Lipschitz, so the test never drops a point the cone holds).  Given the
+normals, a cell also keeps the box of its normals' x and y: the smallest n . heading over the box
+(each product at the box's end that minimises it) is at most every point's own, product by product
+in floating point too (rounding is monotonic), so a cell whose bound already fails the incidence
+limit holds no point the pose sees (a wall's cell, whose points share one normal, is decided
+exactly; half a room's cells face away from any one heading).  The bound is widened by MARGIN, so
+that a last bit of cos or sin computed apart never decides it.  The points of
 the cells that pass are handed to the exact test (dron_path.coverage.sonar.sonar_cone_visible_pairs),
 which decides every boundary as ``sonar_cone_visible`` does: the cells only skip pairs that cannot
 be seen, and the result is the exact one (test_cone_index.py compares them on every shipped map
@@ -22,14 +28,14 @@ from dron_path.coverage.sonar import sonar_cone_visible_pairs
 
 CELL = 0.25       # [m] cell side: 960 occupied cells in the square, ~10 points each at 10,000 points
 MARGIN = 1e-6     # [m] added to every cell test's radius: far beyond the exact test's tolerance (1e-9)
-_PAIRS = 1_000_000  # candidate (pose, point) pairs per exact-test block (4M: the same time, 0.3 GB more at 160k points)
+_PAIRS = 4_000_000  # candidate (pose, point) pairs per exact-test block (1M: the same time, 0.5 GB more at 1M points)
 _CELL_PAIRS = 2_000_000  # (pose, cell) elements per cell-test block
 
 
 class ConeIndex:
     """The points of a cloud bucketed into cells, for the candidate pairs of many sonar poses."""
 
-    def __init__(self, points, cell=CELL):
+    def __init__(self, points, cell=CELL, normals=None):
         points = np.asarray(points, dtype=float)
         if not cell > 0:
             raise ValueError(f"cell must be positive, got {cell}")
@@ -41,6 +47,11 @@ class ConeIndex:
         cells, self.starts, self.counts = np.unique(keys[self.order], return_index=True, return_counts=True)
         self.centres = low + (np.column_stack(np.unravel_index(cells, shape)) + 0.5) * cell
         self.radius = cell * sqrt(3.0) / 2.0 + MARGIN
+        self.normal_low = self.normal_high = None  # (C, 2): each cell's normals' x, y box
+        if normals is not None and len(points):
+            grouped = np.asarray(normals, dtype=float)[self.order, :2]
+            self.normal_low = np.minimum.reduceat(grouped, self.starts, axis=0)
+            self.normal_high = np.maximum.reduceat(grouped, self.starts, axis=0)
 
     def __len__(self):
         return len(self.centres)
@@ -58,6 +69,10 @@ class ConeIndex:
             off_axis = np.sqrt(np.maximum(np.einsum("bck,bck->bc", d, d) - along ** 2, 0.0))
             near = (along >= -self.radius) & (along <= cone.range + self.radius)
             near &= off_axis * cos(cone.half_angle) - along * sin(cone.half_angle) <= self.radius
+            if self.normal_low is not None:  # the cell's least n . heading against the incidence limit
+                least = np.minimum(self.normal_low[:, 0] * c[part], self.normal_high[:, 0] * c[part])
+                least += np.minimum(self.normal_low[:, 1] * s[part], self.normal_high[:, 1] * s[part])
+                near &= least <= cone.tolerance("incidence") - cos(cone.max_incidence) + MARGIN
             pose, cell = np.nonzero(near)
             rows.append(pose + first)
             cols.append(cell)
@@ -83,7 +98,7 @@ def visibility_matrix(points, normals, poses, cone, surfaces=None, index=None):
     points = np.asarray(points, dtype=float)
     normals = np.asarray(normals, dtype=float)
     poses = np.atleast_2d(np.asarray(poses, dtype=float))
-    index = ConeIndex(points) if index is None else index
+    index = ConeIndex(points, normals=normals) if index is None else index
     per_pose = np.zeros(len(poses), dtype=np.int64)
     columns = []
     if len(points) and len(poses):
