@@ -72,7 +72,7 @@ class ConeIndex:
             if self.normal_low is not None:  # the cell's least n . heading against the incidence limit
                 least = np.minimum(self.normal_low[:, 0] * c[part], self.normal_high[:, 0] * c[part])
                 least += np.minimum(self.normal_low[:, 1] * s[part], self.normal_high[:, 1] * s[part])
-                near &= least <= cone.tolerance("incidence") - cos(cone.max_incidence) + MARGIN
+                near &= least <= cone.incidence_bound() + MARGIN
             pose, cell = np.nonzero(near)
             rows.append(pose + first)
             cols.append(cell)

@@ -79,6 +79,11 @@ class SonarCone:
         inclusive, -BOUNDARY_TOLERANCE strict (a point within it of a strict limit is not seen)."""
         return BOUNDARY_TOLERANCE if getattr(self, f"{limit}_limit") == "inclusive" else -BOUNDARY_TOLERANCE
 
+    def incidence_bound(self):
+        """The largest n . heading a seen point's normal may have: within max_incidence of facing
+        the heading head-on, past it by the incidence limit's tolerance."""
+        return self.tolerance("incidence") - cos(self.max_incidence)
+
     def yaws(self, yaw):
         """The headings [rad] the cone looks along for the poses' ``yaw`` (read in yaw_units)."""
         return yaw * (pi / 180.0) if self.yaw_units == "degrees" else yaw
@@ -135,7 +140,7 @@ def _visible_block(points, normals, poses, cone):
     # incidence first, it needs no translation: angle(normal, heading) within max_incidence of 180°
     visible = normals[:, 0] * cos_yaw
     visible += normals[:, 1] * sin_yaw
-    visible = visible <= cone.tolerance("incidence") - cos(cone.max_incidence)
+    visible = visible <= cone.incidence_bound()
     # the point in the drone's frame (§3.8.1): `along` the heading, `across` it, and dz; the rotation
     # of the fixed points is done before subtracting the rotated drone position, one op fewer each
     along = points[:, 0] * cos_yaw
@@ -171,7 +176,7 @@ def sonar_cone_visible_pairs(points, normals, poses, cone=SonarCone(), surfaces=
     d = points - origins
     along = d[:, 0] * c + d[:, 1] * s
     across = d[:, 1] * c - d[:, 0] * s
-    seen = normals[:, 0] * c + normals[:, 1] * s <= cone.tolerance("incidence") - cos(cone.max_incidence)
+    seen = normals[:, 0] * c + normals[:, 1] * s <= cone.incidence_bound()
     seen &= (along > BOUNDARY_TOLERANCE) & (along <= cone.range + cone.tolerance("range"))
     seen &= (across ** 2 + d[:, 2] ** 2) * cos(cone.half_angle) ** 2 <= along ** 2 * sin(cone.half_angle) ** 2 \
         + cone.tolerance("cone")
