@@ -89,4 +89,6 @@ perturbation:          # a campaign's replicate (dron_path.planning.perturbation
                        # this fraction of its step (0: not moved)
 setcover:
   time_limit: 60.0     # the integer program's time limit [s]; greedy is the fallback
+  mip_gap: 0.05        # the integer program stops once its cover is within this fraction of its own lower bound
+                       #     (HiGHS's mip_rel_gap; 0: proven optimal, or the time limit)
   yaw_weight: 0.3      # tour cost of a turn [m/rad]: a leg costs its length plus this times its turn

@@ -239,6 +239,10 @@ def test_groups_takes_only_the_groups_named_and_refuses_an_unknown_one(tmp_path,
     assert "1 runs of the other groups left for later" in out and "0 of 1 runs done (of the groups alpha)" in out
     assert "alpha-none-thesis-square-Powell-r00: never ran" in err and "zulu" not in err
 
+    # the copy the campaign keeps beside its results is a campaign file too: resumed from it
+    assert campaign_main([str(results / "campaign.yaml"), "--groups", "alpha", "--table"]) == 1
+    assert "0 of 1 runs done (of the groups alpha)" in capsys.readouterr().out
+
 
 @pytest.mark.parametrize("stop", ["ctrl_c", "sigterm_in_background"])
 def test_ctrl_c_keeps_the_finished_runs_and_the_next_invocation_goes_on(tmp_path, stop):

@@ -69,7 +69,8 @@ def bench_map(map_name, config_path, occlusion=False):
 
     coverage.reset()
     setcover = config["setcover"]
-    planner = SetCoverPlanner(coverage, candidates, time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"])
+    planner = SetCoverPlanner(coverage, candidates, time_limit=setcover["time_limit"], yaw_weight=setcover["yaw_weight"],
+                              mip_gap=setcover["mip_gap"])
     cycles = planner.run(max_cycles, target)
     rows.append(_result(map_name, "setcover", coverage, cycles, precompute, planner.plan.seconds,
                         round(planner.plan.lp_bound, 2), planner.plan.solver))

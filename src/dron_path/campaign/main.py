@@ -89,7 +89,9 @@ def main(argv=None):
     results = campaign.results.resolve()
     campaign = spec.Campaign(campaign.path, results, campaign.seed, campaign.mission_cores, campaign.runs)
     results.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(campaign.path, results / "campaign.yaml")
+    copy = results / "campaign.yaml"
+    if not copy.exists() or not copy.samefile(campaign.path):  # resuming from the copy itself
+        shutil.copyfile(campaign.path, copy)
     states = store.states(results, campaign.runs)
     todo = [run for run in campaign.runs if states[run.id] != store.DONE]
     if args.groups:

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
 from dron_path import settings
+from dron_path.planning.cover_reduction import reduce_cover
 from dron_path.planning.optimization import CycleLoop, Proposal
 from dron_path.planning.tour import tour_order
 
@@ -88,8 +89,9 @@ class CoverFinish:
     unseen.  Measured against GreedyFinish's one best candidate at a time, which jumps across the
     room for the next few points, on the flown H: docs/planners.md."""
 
-    def __init__(self, time_limit, yaw_weight):
+    def __init__(self, time_limit, yaw_weight, mip_gap=None):
         self.time_limit, self.yaw_weight = float(time_limit), float(yaw_weight)
+        self.mip_gap = float(settings.defaults("coverage.yaml")["setcover"]["mip_gap"] if mip_gap is None else mip_gap)
         self.queue = []
 
     def propose(self, candidates, seen, here):
@@ -101,7 +103,7 @@ class CoverFinish:
                 if np.any(~seen[candidates.sees(index)]):
                     pose = candidates.poses[index].copy()
                     return Proposal(pose, pose, "finish", 0)
-            plan = plan_set_cover(candidates, seen, self.time_limit)
+            plan = plan_set_cover(candidates, seen, self.time_limit, self.mip_gap)
             order = tour_order(here, candidates.poses[plan.indices], self.yaw_weight)
             self.queue = list(plan.indices[order])
         return None
@@ -135,42 +137,58 @@ class CoverPlan:
     seconds: float
 
 
+def _unseen_program(candidates, seen):
+    """The unseen coverable points and their dominance-reduced set-cover program (None if none)."""
+    points = np.flatnonzero(~seen & candidates.coverable)
+    return points, (reduce_cover(candidates.visibility[:, points]) if len(points) else None)
+
+
+def _lp(reduced, candidates):
+    """The LP relaxation of a ReducedCover: its optimum and the solution over every candidate."""
+    result = linprog(np.ones(len(reduced.columns)), A_ub=-reduced.matrix, b_ub=-np.ones(len(reduced.rows)),
+                     bounds=(0, 1), method="highs")
+    if result.status != 0:
+        raise RuntimeError(f"set-cover LP failed: {result.message}")
+    x = np.zeros(len(candidates))
+    x[reduced.columns] = result.x
+    return float(result.fun), x
+
+
 def set_cover_lp(candidates, seen):
     """The LP relaxation's optimum and solution over the candidates, for the unseen coverable points.
 
     min sum x  s.t.  every such point is seen by candidates of total weight >= 1,  0 <= x <= 1.
-    Its optimum is a lower bound on the number of candidate poses any planner needs.
+    Its optimum is a lower bound on the number of candidate poses any planner needs.  Solved on
+    the dominance-reduced program (dron_path.planning.cover_reduction), whose optimum it is too.
     """
-    points = np.flatnonzero(~seen & candidates.coverable)
-    if len(points) == 0:
+    points, reduced = _unseen_program(candidates, seen)
+    if reduced is None:
         return 0.0, np.zeros(len(candidates))
-    cover = candidates.visibility[:, points].T.tocsr().astype(float)  # points x candidates
-    result = linprog(np.ones(len(candidates)), A_ub=-cover, b_ub=-np.ones(len(points)), bounds=(0, 1),
-                     method="highs")
-    if result.status != 0:
-        raise RuntimeError(f"set-cover LP failed: {result.message}")
-    return float(result.fun), result.x
+    return _lp(reduced, candidates)
 
 
-def plan_set_cover(candidates, seen, time_limit=60.0):
+def plan_set_cover(candidates, seen, time_limit=60.0, mip_gap=0.05):
     """A small set of candidates seeing every unseen coverable point (CoverPlan).
 
-    The greedy cover, pruned of poses the others make redundant, is the incumbent; the integer
-    program runs on the LP's support under ``time_limit`` [s], and its cover (pruned too) is taken
-    only when it is smaller.  So the plan is never worse than greedy's, whatever the time limit
-    and the machine's load.
+    The greedy cover, pruned of poses the others make redundant, is the incumbent.  The program is
+    reduced by dominance (dron_path.planning.cover_reduction: any cover of what is left covers every
+    point), its LP solved, and the integer program run on the LP's support until its solution is
+    within ``mip_gap`` of its own bound or ``time_limit`` [s] has passed; its cover (pruned too) is
+    taken only when it is smaller.  So the plan is never worse than greedy's, whatever the time
+    limit and the machine's load.
     """
     began = time.perf_counter()
-    bound, x = set_cover_lp(candidates, seen)
-    points = np.flatnonzero(~seen & candidates.coverable)
-    if len(points) == 0:
+    points, reduced = _unseen_program(candidates, seen)
+    if reduced is None:
         return CoverPlan(np.zeros(0, dtype=int), 0.0, "none", time.perf_counter() - began)
     chosen, solver = prune_redundant(candidates, greedy_cover(candidates, seen), points), "greedy"
-    support = np.flatnonzero(x > 1e-9)
-    cover = candidates.visibility[support][:, points].T.tocsr().astype(float)
+    bound, x = _lp(reduced, candidates)
+    on_support = x[reduced.columns] > 1e-9
+    support = reduced.columns[on_support]
     remaining = max(time_limit - (time.perf_counter() - began), 1.0)
-    result = milp(np.ones(len(support)), constraints=LinearConstraint(cover, lb=1.0), integrality=np.ones(len(support)),
-                  bounds=Bounds(0, 1), options={"time_limit": remaining, "disp": False})
+    result = milp(np.ones(len(support)), constraints=LinearConstraint(reduced.matrix[:, on_support], lb=1.0),
+                  integrality=np.ones(len(support)), bounds=Bounds(0, 1),
+                  options={"time_limit": remaining, "disp": False, "mip_rel_gap": float(mip_gap)})
     if result.x is not None:
         found = prune_redundant(candidates, support[np.flatnonzero(result.x > 0.5)], points)
         if len(found) < len(chosen):
@@ -213,11 +231,12 @@ class SetCoverPlanner(CycleLoop):
 
     method = "setcover"
 
-    def __init__(self, coverage, candidates, start=None, time_limit=None, yaw_weight=None):
+    def __init__(self, coverage, candidates, start=None, time_limit=None, yaw_weight=None, mip_gap=None):
         # defaults: config/coverage.yaml's setcover section
         setcover = settings.defaults("coverage.yaml")["setcover"]
         time_limit = setcover["time_limit"] if time_limit is None else time_limit
         yaw_weight = setcover["yaw_weight"] if yaw_weight is None else yaw_weight
+        self.mip_gap = float(setcover["mip_gap"] if mip_gap is None else mip_gap)
         super().__init__(coverage)
         self.candidates = candidates
         self.start = coverage.map.start_pose if start is None else np.asarray(start, float)
@@ -229,7 +248,7 @@ class SetCoverPlanner(CycleLoop):
 
     def propose(self):
         if self.plan is None:
-            self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit)
+            self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit, self.mip_gap)
             order = tour_order(self.start, self.candidates.poses[self.plan.indices], self.yaw_weight)
             self.queue = list(self.plan.indices[order])
         while self.queue:

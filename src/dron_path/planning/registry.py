@@ -79,14 +79,14 @@ def _greedy(coverage, config):
 def _setcover(coverage, config):
     setcover = config["setcover"]
     return SetCoverPlanner(coverage, _candidates(coverage, config), time_limit=setcover["time_limit"],
-                           yaw_weight=setcover["yaw_weight"])
+                           yaw_weight=setcover["yaw_weight"], mip_gap=setcover["mip_gap"])
 
 
 def _sweep(coverage, config):
     return SweepPlanner(coverage, lambda: _candidates(coverage, config), SweepSettings.from_dict(config["sweep"]),
                         yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"],
                         runs=config.get("sensing", {}).get("mode") == "continuous",
-                        time_limit=config["setcover"]["time_limit"])
+                        time_limit=config["setcover"]["time_limit"], mip_gap=config["setcover"]["mip_gap"])
 
 
 BUILT_IN = {registration.name: registration for registration in (
@@ -95,7 +95,7 @@ BUILT_IN = {registration.name: registration for registration in (
                  "most unseen points, each cycle", "built-in"),
     Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
                  "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
-    Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight", "time_limit"),
+    Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight", "time_limit", "mip_gap"),
                                    "sensing": ("mode",), "perturbation": None},
                  "rings facing the surfaces at overlapping heights, swept by the forward sonar between the "
                  "stops (sensing: continuous); a set cover of what is left finishes", "built-in"),

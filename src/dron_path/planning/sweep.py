@@ -157,16 +157,16 @@ class SweepPlanner(CycleLoop):
     method = "sweep"
 
     def __init__(self, coverage, candidates, sweep=SweepSettings(), start=None, yaw_weight=None, clearance=0.3,
-                 runs=False, time_limit=None):
+                 runs=False, time_limit=None, mip_gap=None):
         """``candidates``: the CandidateSet to finish over, or a callable making it when first needed
         (seconds for a room: a sweep that sees everything needs none); ``runs``: propose the tour's
-        runs (continuous sensing), not its stations one by one; ``yaw_weight`` and ``time_limit``:
-        the tour's and the finishing cover's (config/coverage.yaml's setcover section by default)."""
+        runs (continuous sensing), not its stations one by one; ``yaw_weight``, ``time_limit`` and
+        ``mip_gap``: the tour's and the finishing cover's (config/coverage.yaml's setcover section by default)."""
         super().__init__(coverage)
         setcover = settings.defaults("coverage.yaml")["setcover"]
         yaw_weight = setcover["yaw_weight"] if yaw_weight is None else yaw_weight
         self._candidates = candidates
-        self.finish = CoverFinish(setcover["time_limit"] if time_limit is None else time_limit, yaw_weight)
+        self.finish = CoverFinish(setcover["time_limit"] if time_limit is None else time_limit, yaw_weight, mip_gap)
         here = coverage.map.start_pose if start is None else np.asarray(start, float)
         self.here = here  # where the last proposal ends: the finishing tour starts there
         rings = sweep_rings(coverage, sweep, clearance)
