@@ -132,6 +132,7 @@ bench: $(STAMPS)/build
 	$(ROS) python -m dron_path.bench.planners --out $(RESULTS)/bench
 	$(ROS) python -m dron_path.bench.planners --scale --out $(RESULTS)/bench
 	$(ROS) python scripts/mission_bench --out $(RESULTS)/bench
+	$(ROS) python scripts/mission_bench --missions 1 2 --out $(RESULTS)/bench
 	$(ROS) python scripts/fault_bench --repeat $(FAULT_REPEAT) --out $(RESULTS)/bench
 
 # The whole mission, headless and as fast as the machine goes; the bag, CSVs, coverage plot and an

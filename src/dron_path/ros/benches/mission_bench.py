@@ -8,11 +8,19 @@ square map, no bag, real_time_factor 0: as fast as the machine goes) unless told
 compare.  Figures, not assertions: a shared 2-core machine is noisy, so compare runs made side by
 side.
 
+With ``--missions 1 2`` it measures a machine's throughput instead: the same mission flown alone,
+then two at once (each on its own master, in an interpreter of its own), and prints, side by side,
+the simulated mission-seconds flown per wall second (all missions' simulated seconds over the wall
+time from the first start to the last end), each mission's real-time factor and CPU per simulated
+second; written to mission_throughput.csv.
+
     rosrun dron_path mission_bench [--method setcover] [--target 0.15] [--out results/bench]
+    rosrun dron_path mission_bench --missions 1 2
 """
 
 import argparse
 import csv
+import multiprocessing
 import sys
 import tempfile
 import time
@@ -131,6 +139,55 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
             "no fixes" if lag is None else lag.summary())
 
 
+def _fly_at_once(count, method, map_name, target, timeout):
+    """``count`` missions started together, each in a spawned interpreter (rospy takes one master a
+    process); (their ``run`` results, wall seconds from the first start to the last end)."""
+    began = time.monotonic()
+    with multiprocessing.get_context("spawn").Pool(count) as pool:
+        outcomes = pool.starmap(run, [(method, map_name, target, False, timeout)] * count)
+    return outcomes, time.monotonic() - began
+
+
+def throughput(counts, method, map_name, target, timeout):
+    """For each of ``counts``, that many missions at once: a list of dicts with the missions, their
+    wall seconds, simulated seconds in all, throughput (simulated s per wall s), and per mission
+    real-time factor, CPU s per simulated s and how it ended."""
+    measured = []
+    for count in counts:
+        outcomes, wall = _fly_at_once(count, method, map_name, target, timeout)
+        sims = [outcome[1] for outcome in outcomes]
+        cpus = [sum(row[1] for row in outcome[0]) for outcome in outcomes]
+        measured.append({
+            "missions": count, "wall_seconds": wall, "sim_seconds": sum(sims),
+            "throughput": sum(sims) / wall if wall > 0 else 0.0,
+            "real_time_factors": [outcome[1] / outcome[2] if outcome[2] > 0 else 0.0 for outcome in outcomes],
+            "cpu_per_sim_second": [cpu / sim if sim > 0 else float("nan") for cpu, sim in zip(cpus, sims)],
+            "ended": [outcome[4] for outcome in outcomes]})
+    return measured
+
+
+def print_throughput(measured, path):
+    """The throughput table, and it written as CSV to ``path``."""
+    print(f"\n  {'missions':>8}{'wall s':>9}{'sim s, all':>12}{'sim s / wall s':>16}   real-time factor, CPU s / sim s, "
+          "ended (each mission)")
+    for row in measured:
+        each = "; ".join(f"{factor:.2f}, {cpu:.3f}, {ended}" for factor, cpu, ended in
+                         zip(row["real_time_factors"], row["cpu_per_sim_second"], row["ended"]))
+        print(f"  {row['missions']:>8}{row['wall_seconds']:>9.1f}{row['sim_seconds']:>12.1f}{row['throughput']:>16.2f}"
+              f"   {each}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["missions", "mission", "wall_seconds", "sim_seconds", "throughput", "real_time_factor",
+                         "cpu_per_sim_second", "ended"])
+        for row in measured:
+            for mission, (factor, cpu, ended) in enumerate(zip(row["real_time_factors"], row["cpu_per_sim_second"],
+                                                               row["ended"])):
+                writer.writerow([row["missions"], mission, round(row["wall_seconds"], 2), round(row["sim_seconds"], 2),
+                                 round(row["throughput"], 3), round(factor, 3), round(cpu, 4), ended])
+    print(f"  written to {path}")
+
+
 def write_csv(path, rows, sim, wall, running, method, map_name, target):
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as stream:
@@ -153,7 +210,19 @@ def main(argv=None):
     parser.add_argument("--record", action="store_true", help="record the mission's bag too")
     parser.add_argument("--out", default="results/bench", help="folder for mission_bench.csv")
     parser.add_argument("--timeout", type=float, default=900.0, help="wall seconds before the mission is stopped")
+    parser.add_argument("--missions", nargs="+", type=int, metavar="N",
+                        help="throughput instead: N missions at once, for each N given in turn (e.g. 1 2)")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
+    if args.missions:
+        if min(args.missions) < 1:
+            parser.error("--missions: each count must be at least 1")
+        if args.record:
+            parser.error("--missions measures the chain without its bag: leave --record out")
+        measured = throughput(args.missions, args.method, args.map, args.target, args.timeout)
+        print(f"\nmission bench, throughput: {args.method} on {args.map} to {100 * args.target:.0f} %, "
+              f"{' then '.join(str(n) for n in args.missions)} at once")
+        print_throughput(measured, Path(args.out) / "mission_throughput.csv")
+        return 0 if all(ended == "done" for row in measured for ended in row["ended"]) else 1
     rows, sim, wall, running, ended, summary, log, dropped, lag = run(args.method, args.map, args.target, args.record, args.timeout)
     out = Path(args.out) / "mission_bench.csv"
     write_csv(out, rows, sim, wall, running, args.method, args.map, args.target)
