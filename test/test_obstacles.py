@@ -131,6 +131,32 @@ def test_many_segments_are_decided_face_by_face_as_few_are_all_at_once(name):
     np.testing.assert_array_equal(cmap.surfaces.blocked(origins, targets), product)
 
 
+def test_a_convex_room_tests_only_the_segments_leaving_it_and_answers_as_the_full_test():
+    """The square (convex, nothing in it) skips the segments between two of its points, and tests
+    the others in full: from inside to past a wall, from outside in, above the walls' top and in the
+    floor, the answers the full test gives (some blocked, some not); L, H and the office, which are
+    not convex or hold obstacles, test every segment."""
+    from dron_path.world.geometry import _convex_inward_normals
+
+    square = load_map("square")
+    assert square.surfaces._convex_inward is not None
+    assert all(load_map(name).surfaces._convex_inward is None for name in ("L", "H", "office"))
+    rng = np.random.default_rng(11)
+    inside = rng.uniform([0.3, 0.3, 0.2], [4.7, 4.7, 2.8], size=(3000, 3))
+    outside = rng.uniform([-3.0, -3.0, -1.0], [8.0, 8.0, 4.5], size=(3000, 3))
+    origins = np.vstack([inside, outside, inside])
+    targets = np.vstack([outside, inside, square.points[rng.integers(0, len(square), 3000)]])
+    full = square.surfaces._blocked_all(origins, targets)
+    assert 100 < full.sum() < 6000 and not full[6000:].any()
+    np.testing.assert_array_equal(square.surfaces.blocked(origins, targets), full)
+    # clockwise loops are convex too, a star (its turns all one way, twice round) is not
+    box = np.array([[0.0, 0.0], [0.0, 2.0], [3.0, 2.0], [3.0, 0.0]])
+    inward = _convex_inward_normals(box, np.roll(box, -1, axis=0) - box)
+    np.testing.assert_allclose(inward, [[1, 0], [0, -1], [-1, 0], [0, 1]], atol=1e-12)
+    star = np.array([[np.cos(a), np.sin(a)] for a in np.arange(5) * 4 * np.pi / 5])
+    assert _convex_inward_normals(star, np.roll(star, -1, axis=0) - star) is None
+
+
 # --- occlusion --------------------------------------------------------------------------------------
 def test_a_point_behind_a_pillar_is_hidden_until_the_drone_goes_around(tmp_path):
     cmap = room(tmp_path, PILLAR)

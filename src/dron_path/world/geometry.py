@@ -11,6 +11,13 @@ Boundaries are decided with a tolerance, never by the last bit: a clearance is k
 ``CLEARANCE_TOLERANCE``, and a segment that ends on a face (the
 sonar's target on its own wall) or grazes a face's edge (a corner shared with the target's wall, an
 obstacle's corner) is not blocked; it must cross a face's interior ``BLOCK_TOLERANCE`` before its end.
+
+A convex room without obstacles (the thesis's square) hides nothing from a pose inside it: a segment
+between two points of a convex prism stays in it, so it meets a face's plane only at its end.  There
+``blocked`` tests only the segments with an end outside (``CONVEX_TOLERANCE``), and the others are
+not blocked: the full test gives them the same answer except where the target lies within that
+tolerance of a face seen at a grazing angle (under 0.06 degrees), which the sonar's incidence limit
+has already refused, and where the full test would be deciding by the target's last bits.
 """
 
 import numpy as np
@@ -28,6 +35,7 @@ _PAIR_FACES = 2_000_000  # segment x face elements per vectorised block
 # segments and 5.3 against 0.7 s at 2,000,000; the product wins below ~1,000 (130 against 620 us at 50)
 _BY_FACE = 1_000
 _SEGMENTS = 1_000_000  # segments per pass of the loop over the faces
+CONVEX_TOLERANCE = 1e-9  # [m] a target this far outside a convex room's outline still counts as in it
 
 
 class Surfaces:
@@ -46,6 +54,9 @@ class Surfaces:
         self.outline_faces = len(walls)
         self.footprints = [Polygon(o.footprint) for o in obstacles]
         self.obstacle_tops = np.array([o.height for o in obstacles], dtype=float)
+        # the outline's inward normals when it is convex and nothing stands in it (None otherwise)
+        self._convex_inward = _convex_inward_normals(self.start, self.direction) \
+            if self.outline is not None and not obstacles else None
 
     def __len__(self):
         return len(self.top)
@@ -122,6 +133,24 @@ class Surfaces:
         out = np.zeros(len(origins), dtype=bool)
         if not len(self):
             return out
+        if self._convex_inward is not None:  # only a segment with an end outside the room can cross a face
+            outside = np.flatnonzero(~self._in_convex_room(origins, BLOCK_TOLERANCE)
+                                     | ~self._in_convex_room(targets, -CONVEX_TOLERANCE))
+            if len(outside) < len(origins):
+                out[outside] = self._blocked_all(origins[outside], targets[outside])
+                return out
+        return self._blocked_all(origins, targets)
+
+    def _in_convex_room(self, points, margin):
+        """(K,) whether each point lies inside the convex outline by ``margin`` [m] (negative: at most
+        that far outside), between the floor and the walls' top by the same margin."""
+        inside = (points[:, 2] >= margin) & (points[:, 2] <= self.height - margin)
+        for start, inward in zip(self.start, self._convex_inward):
+            inside &= (points[:, 0] - start[0]) * inward[0] + (points[:, 1] - start[1]) * inward[1] >= margin
+        return inside
+
+    def _blocked_all(self, origins, targets):
+        out = np.zeros(len(origins), dtype=bool)
         by_face = len(origins) >= _BY_FACE  # both ways compute the same expressions, element by element
         block = _SEGMENTS if by_face else max(1, _PAIR_FACES // len(self))
         test = self._blocked_by_face if by_face else self._blocked_block
@@ -171,3 +200,20 @@ class Surfaces:
             & (u * face_length > BLOCK_TOLERANCE) & ((1.0 - u) * face_length > BLOCK_TOLERANCE)
         z = origins[:, None, 2] + t * (targets[:, None, 2] - origins[:, None, 2])
         return np.any(crossing & (z < self.top[None] - BLOCK_TOLERANCE) & (z > BLOCK_TOLERANCE), axis=1)
+
+
+def _convex_inward_normals(start, direction):
+    """(F, 2) unit normals pointing into the polygon of the faces (start, direction), in loop order,
+    when it is convex (every turn the same way, by more than a rounding); None when it is not."""
+    if len(start) < 3:
+        return None
+    turns = np.cross(direction, np.roll(direction, -1, axis=0))
+    lengths = np.linalg.norm(direction, axis=1)
+    straight = np.abs(turns) <= 1e-9 * lengths * np.roll(lengths, -1)
+    if not (np.all(turns[~straight] > 0) or np.all(turns[~straight] < 0)) or np.all(straight):
+        return None
+    winding = np.sum(np.arctan2(turns, np.einsum("fk,fk->f", direction, np.roll(direction, -1, axis=0))))
+    if abs(abs(winding) - 2 * np.pi) > 1e-6:  # a star's turns all go one way too, twice round
+        return None
+    side = 1.0 if np.all(turns[~straight] > 0) else -1.0  # counter-clockwise: the inside is on the left
+    return side * np.column_stack([-direction[:, 1], direction[:, 0]]) / lengths[:, None]
