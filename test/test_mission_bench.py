@@ -1,5 +1,6 @@
 """The mission speed benchmark on a very short run: it runs, and its CSV has every node."""
 import csv
+import re
 import shutil
 import subprocess
 import sys
@@ -29,6 +30,9 @@ def test_a_short_mission_bench_writes_every_nodes_cost(tmp_path):
     assert float(total["cpu_seconds"]) > 0 and float(total["real_time_factor"]) > 0
     assert float(total["running_real_time_factor"]) >= float(total["real_time_factor"])  # start-up left out
     assert "real-time factor" in done.stdout and "EKF measurements dropped" in done.stdout
+    # the fixes' lateness in simulated seconds, whenever the bench's node started against the launch
+    late = re.search(r"late by ([0-9.]+) s median, ([0-9.]+) s 95 %, ([0-9.]+) s max", done.stdout)
+    assert late is None and "no fixes" in done.stdout or late and float(late.group(3)) < 5.0, done.stdout[-2000:]
 
 
 def test_two_missions_at_once_give_the_throughput_beside_each_missions_figures(tmp_path):

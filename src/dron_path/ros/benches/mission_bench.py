@@ -79,15 +79,21 @@ class EkfDrops:
 class FixLag:
     """How late the QR fixes (/landmark_odom) come, in simulated seconds between their stamp (the
     camera frame's) and the clock when they arrive here: the camera -> tracker -> qr_marker chain's
-    latency, which a faster simulation must not stretch past the EKF's max_stamp_lag."""
+    latency, which a faster simulation must not stretch past the EKF's max_stamp_lag.  The clock is
+    the last /clock ``clock`` (a ClockSpan) heard, not rospy's time: this node starts as soon as the
+    master answers, and may do so before the launch sets /use_sim_time, when rospy's time would be
+    the wall clock's (a loaded machine once printed fixes 1.8e9 s late)."""
 
-    def __init__(self):
+    def __init__(self, clock):
         self.lags = []
+        self.clock = clock
         self.fixes = LatestMessage("/landmark_odom", Odometry, on_raw=self._on_fix)
 
     def _on_fix(self, raw):
+        now = self.clock.last
         try:
-            self.lags.append(rospy.get_time() - header_stamp(raw))
+            if now is not None:
+                self.lags.append(now - header_stamp(raw))
         except ValueError:
             pass
 
@@ -112,7 +118,8 @@ def run(method, map_name, target, record=False, timeout=900.0, period=0.5):
         while launch.poll() is None and time.monotonic() - began < timeout:
             if clock is None and port_open(port):
                 rospy.init_node("mission_bench", anonymous=True, disable_signals=True)
-                clock, drops, lag = ClockSpan(), EkfDrops(), FixLag()
+                clock = ClockSpan()
+                drops, lag = EkfDrops(), FixLag(clock)
             for pid in process_tree(launch.pid):
                 seconds = cpu_seconds(pid)
                 name = process_name(pid)  # read each time: a child is roslaunch until it execs the node
