@@ -81,10 +81,12 @@ class Coverage:
     def coverable(self):
         """(N,) the points some pose can see (a seen point counts as coverable whatever the fan found).
 
-        A room without obstacles counts every point, as the thesis does (its rooms' walls all face
-        free space: measured, every point of square, L and H is coverable, occluded or not)."""
+        A room of walls without obstacles counts every point, as the thesis does (its rooms' walls all
+        face free space: measured, every point of square, L and H is coverable, occluded or not); a
+        scanned room's floor, ceiling and clutter are tried as obstacles' faces are."""
         if self._coverable is None:
-            self._coverable = _coverable(self.map, self.cone, self.clearance) if self.map.obstacles \
+            self._coverable = _coverable(self.map, self.cone, self.clearance) \
+                if self.map.obstacles or self.map.occupancy is not None \
                 else np.ones(len(self.map), dtype=bool)
         return self._coverable | self.seen
 

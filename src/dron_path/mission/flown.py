@@ -71,7 +71,8 @@ class FlownMission:
         self.coverage = coverage
         self.flight_bounds = flight_bounds(coverage.map, margin)
         self.free_space = FreeSpace(coverage.map.walls, coverage.map.bounds[:2], margin["wall_clearance"],
-                                    obstacles=coverage.map.obstacles)
+                                    obstacles=coverage.map.obstacles, surfaces=coverage.map.surfaces,
+                                    z_range=self.flight_bounds[2])
         self.planning = Coverage(replace(coverage.map, bounds=self.flight_bounds),
                                  coverage.cone.shrunk(margin["range"], margin["angle"]),
                                  coverage.recommend_depth, coverage.recommend_standoff)

@@ -29,7 +29,10 @@ class FreeSpace:
     distance the hull's centre keeps from every wall and obstacle (dron_path.world.maps.Obstacle).
     """
 
-    def __init__(self, walls, bounds, clearance, resolution=0.1, obstacles=()):
+    def __init__(self, walls, bounds, clearance, resolution=0.1, obstacles=(), surfaces=None, z_range=(0.0, 0.0)):
+        """``surfaces``: what answers free space in plan view (``plan_free``), the walls' and the
+        obstacles' Surfaces unless given (a scanned room's Occupancy); ``z_range`` [m]: the heights
+        a route flies at, which a scan's free space is asked at."""
         if not resolution > 0:
             raise ValueError(f"resolution must be positive, got {resolution}")
         (x0, x1), (y0, y1) = bounds
@@ -39,7 +42,8 @@ class FreeSpace:
         ix, iy = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         self.centres = self.origin + (np.stack([ix.ravel(), iy.ravel()], axis=1) + 0.5) * self.resolution
         self.walls, self.clearance = list(walls), float(clearance)
-        self.surfaces = Surfaces(self.walls, 1.0, obstacles)
+        self.surfaces = Surfaces(self.walls, 1.0, obstacles) if surfaces is None else surfaces
+        self.z_range = tuple(float(z) for z in z_range)
         self.free = self._free(self.centres, clearance).reshape(self.shape)
         if not self.free.any():
             raise ValueError(f"no free space {clearance} m from the walls at {resolution} m resolution")
@@ -62,8 +66,8 @@ class FreeSpace:
         return coo_matrix((np.r_[weights, weights], (np.r_[rows, cols], np.r_[cols, rows])), shape=(n, n)).tocsr()
 
     def _free(self, xy, clearance):
-        """Plan-view free space: on the floor every obstacle stands in the way."""
-        return self.surfaces.is_free(np.column_stack([xy, np.zeros(len(xy))]), clearance)
+        """Plan-view free space, as the surfaces answer it (``plan_free``)."""
+        return self.surfaces.plan_free(xy, clearance, self.z_range)
 
     def _cells(self, xy):
         """Grid indices (N, 2) of points (N, 2), and which of them fall on the grid."""

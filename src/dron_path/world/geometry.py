@@ -124,6 +124,12 @@ class Surfaces:
                 >= clearance - CLEARANCE_TOLERANCE
         return free & self.clear_of_obstacles(points, clearance)
 
+    def plan_free(self, xy, clearance, z_range=(0.0, 0.0)):
+        """(N,) whether each point (x, y) is free in plan view: on the floor, where every obstacle
+        stands in the way however low (a route goes around a table); ``z_range`` is not needed."""
+        xy = np.atleast_2d(np.asarray(xy, dtype=float))
+        return self.is_free(np.column_stack([xy, np.zeros(len(xy))]), clearance)
+
     # --- what can be seen ---------------------------------------------------------------------------
     def blocked(self, origins, targets):
         """(K,) whether the segment from each origin (x, y, z) to its target crosses a face's interior

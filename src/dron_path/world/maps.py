@@ -27,6 +27,7 @@ from dron_path.poses import inset_bounds
 from dron_path.resources import config_path
 from dron_path.world import cloud_io
 from dron_path.world.geometry import Surfaces
+from dron_path.world.occupancy import Occupancy
 from dron_path.world.qr_markers import marker_layout
 from dron_path.world.room import crossing_walls, loop_inside, loops_cross, room_polygon
 
@@ -75,7 +76,9 @@ class CoverageMap:
     ``start_pose`` is the landed drone's x, y, z [m], yaw [rad]; ``qr_markers`` the floor's
     QrMarker landmarks (their payload is their position); ``walls`` the outline, ``obstacles``
     the Obstacle list; ``surfaces`` (dron_path.world.geometry.Surfaces) answers free space,
-    distances and blocked lines of sight for both.
+    distances and blocked lines of sight for both.  A scanned cloud with neither walls nor
+    obstacles has ``occupancy``, its own voxel occupancy (dron_path.world.occupancy.Occupancy, built
+    as it loads), and that is its ``surfaces``.
     """
 
     name: str
@@ -88,6 +91,7 @@ class CoverageMap:
     walls: list = field(default_factory=list)
     qr_markers: list = field(default_factory=list)
     obstacles: list = field(default_factory=list)
+    occupancy: object = None
 
     def __len__(self):
         return len(self.points)
@@ -95,6 +99,8 @@ class CoverageMap:
     @property
     def surfaces(self):
         """The room's and the obstacles' faces (dron_path.world.geometry.Surfaces), built once."""
+        if self.occupancy is not None:
+            return self.occupancy
         cached = self.__dict__.get("_surfaces")
         if cached is None or cached[0] is not self.walls or cached[1] is not self.obstacles:
             cached = (self.walls, self.obstacles, Surfaces(self.walls, self.height, self.obstacles))
@@ -363,7 +369,8 @@ def _map_from_cloud(path, spec):
     except (OSError, ValueError) as exc:
         named = f"{path}: cloud {cloud_path}" if spec else str(cloud_path)
         raise MapFileError(f"{named}: {exc}") from None
-    if normals is None:
+    estimated = normals is None
+    if estimated:
         viewpoint = spec.get("normals_viewpoint")
         viewpoint = None if viewpoint is None else _number_list(path, spec, "normals_viewpoint", 3)
         normals = cloud_io.estimate_normals(points, viewpoint=viewpoint)
@@ -371,4 +378,15 @@ def _map_from_cloud(path, spec):
     # the cloud holds the obstacles' points already; their loops (beside it in the YAML) make them
     # solid: free space, occlusion, the simulator's bodies
     obstacles = _parse_obstacles(path, spec, [], height) if spec else []
-    return _common(path, spec, points, normals, height, [], obstacles)
+    cloud_map = _common(path, spec, points, normals, height, [], obstacles)
+    if not obstacles:  # a scan alone: its own voxels stand in for walls and obstacles
+        # the room is found from the start's x, y at the cloud's mid-height (a landed drone's z lies
+        # in a scanned floor)
+        seed = [*cloud_map.start_pose[:2], 0.5 * (points[:, 2].min() + points[:, 2].max())]
+        try:
+            cloud_map.occupancy = Occupancy(points, seed, spec.get("occupancy") if spec else None, f"{path}: occupancy")
+        except ValueError as error:  # a bad setting (ConfigError) or a start in the scan's solid
+            raise MapFileError(str(error)) from None
+        if estimated and spec.get("normals_viewpoint") is None:  # a given viewpoint is the user's word
+            cloud_map.normals = cloud_map.occupancy.facing_room(points, normals)
+    return cloud_map
