@@ -84,3 +84,47 @@ def test_a_start_in_the_scan_or_a_bad_setting_is_refused_naming_it(tmp_path):
     (tmp_path / "zero.yaml").write_text(yaml.safe_dump(spec))
     with pytest.raises(MapFileError, match="voxel must be positive"):
         load_map(tmp_path / "zero.yaml")
+
+
+def test_routes_end_only_where_they_leave_a_pose_unmoved_and_connected(scan):
+    """reachable_from: the scan's pocket between the table and the south wall (free in 3-D, cut off in
+    plan view) and a pose over a box are not; the room's open floor is.  The office's poses over
+    its table, which a route would move off the table, are not either."""
+    from dron_path.planning.experiment import load_config
+    from dron_path.planning.routes import FreeSpace
+    from dron_path.world.maps import flight_bounds
+
+    margin = load_config()["flight_margin"]
+    bounds = flight_bounds(scan, margin)
+    free = FreeSpace(scan.walls, scan.bounds[:2], margin["wall_clearance"], surfaces=scan.surfaces, z_range=bounds[2])
+    reachable = free.reachable_from(scan.start_pose[:2])
+    assert scan.surfaces.is_free([[4.2, 0.34, 0.5]], margin["wall_clearance"])[0]     # free in 3-D
+    assert reachable([[4.2, 0.34], [1.5, 3.5], [5.0, 3.0], [2.4, 2.2]]).tolist() == [False, True, True, False]
+    office = load_map("office")
+    office_free = FreeSpace(office.walls, office.bounds[:2], margin["wall_clearance"], obstacles=office.obstacles,
+                            surfaces=office.surfaces)
+    table = next(o for o in office.obstacles if o.height < office.height)
+    over = np.mean(table.footprint, axis=0)
+    assert office_free.reachable_from(office.start_pose[:2])([over, office.start_pose[:2]]).tolist() == [False, True]
+
+
+def test_a_scan_is_planned_and_flown_ideally_to_every_coverable_point(tmp_path):
+    """Offline, the ideal flight: setcover over a small scan sees every coverable point, every goal
+    reached (none in a pocket no route reaches), the floor and ceiling not counted."""
+    import collections
+
+    from dron_path.coverage.coverage import Coverage
+    from dron_path.mission.ideal_flight import fly_ideally
+    from dron_path.planning.experiment import load_config
+
+    config = load_config()
+    config["sonar"]["occlusion"] = True
+    room = load_map(synthetic_scan.write(8_000, 0, tmp_path))
+    coverage = Coverage.from_config(room, config)
+    log = fly_ideally(coverage, "setcover", config, 1.0, 500)
+    assert coverage.fraction == 1.0
+    assert collections.Counter(cycle.outcome for cycle in log.cycles) == {"succeeded": len(log.cycles)}
+    facing_up_or_down = np.abs(room.normals[:, 2]) > 0.9  # the floor, the ceiling, the tops
+    assert facing_up_or_down.mean() > 0.3 and not coverage.coverable[facing_up_or_down].any()
+    reached = np.array([cycle.reached for cycle in log.cycles])
+    assert room.surfaces.is_free(reached[:, :3], 0.3).all()

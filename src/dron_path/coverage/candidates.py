@@ -65,20 +65,22 @@ class CandidateSet:
     def __init__(self, coverage, grid=None):
         grid = CandidateGrid.from_dict() if grid is None else grid
         cmap = coverage.map
-        poses = grid_poses(cmap, grid)
+        poses = self._reachable(coverage, grid_poses(cmap, grid))
         index = ConeIndex(cmap.points, normals=cmap.normals)
         visibility = visibility_matrix(cmap.points, cmap.normals, poses, coverage.cone, coverage.surfaces, index)
         self.grid_count = len(poses)
         missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
         if len(missed):  # the points the grid misses get their own facing poses (§4.4.4), where they fit
             facing = facing_poses(cmap.points[missed], cmap.normals[missed], cmap.bounds, grid.standoff)
-            facing = facing[cmap.surfaces.is_free(facing[:, :3], grid.clearance)]
+            facing = self._reachable(coverage, facing[cmap.surfaces.is_free(facing[:, :3], grid.clearance)])
             poses = np.vstack([poses, facing])
             visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, facing,
                                                                       coverage.cone, coverage.surfaces, index)], format="csr")
             missed = np.flatnonzero(np.asarray(visibility.sum(axis=0)).ravel() == 0)
-        if len(missed) and cmap.obstacles:  # a facing pose in or near an obstacle: the coverable's witness
-            _, witnesses = coverable_points(cmap, coverage.cone, grid.clearance, witnesses=True)
+        if len(missed) and (cmap.obstacles or cmap.occupancy is not None):  # a facing pose in or near an
+            # obstacle (or a scan's clutter): the coverable's witness
+            _, witnesses = coverable_points(cmap, coverage.cone, grid.clearance, witnesses=True,
+                                            reachable=coverage.reachable)
             extra = np.unique(witnesses[missed][np.all(np.isfinite(witnesses[missed]), axis=1)], axis=0)
             poses = np.vstack([poses, extra])
             visibility = sparse.vstack([visibility, visibility_matrix(cmap.points, cmap.normals, extra,
@@ -86,6 +88,13 @@ class CandidateSet:
         self.poses = poses
         self.visibility = visibility
         self.coverable = np.asarray(visibility.sum(axis=0)).ravel() > 0
+
+    @staticmethod
+    def _reachable(coverage, poses):
+        """``poses`` without those a flown mission's routes cannot end at (``coverage.reachable``): a
+        pose free in 3-D may lie in a pocket that plan-view routes do not reach (between a table and
+        a wall), where it would only fail as no_route."""
+        return poses if coverage.reachable is None or not len(poses) else poses[coverage.reachable(poses[:, :2])]
 
     def __len__(self):
         return len(self.poses)

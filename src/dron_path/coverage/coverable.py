@@ -18,9 +18,10 @@ BEARINGS = 7                       # directions spread over the incidence the so
 _POINTS_PER_BLOCK = 500
 
 
-def coverable_points(coverage_map, cone, clearance, witnesses=False):
+def coverable_points(coverage_map, cone, clearance, witnesses=False, reachable=None):
     """(N,) bool: whether some free pose within the map's bounds sees each point (module docstring);
-    with ``witnesses``, also (N, 4) a pose that sees each coverable point (NaN for the others)."""
+    with ``witnesses``, also (N, 4) a pose that sees each coverable point (NaN for the others);
+    ``reachable``: which poses (K, 2+) a flown mission's routes can end at (None: every free one)."""
     points, normals, bounds = coverage_map.points, coverage_map.normals, coverage_map.bounds
     surfaces = coverage_map.surfaces
     heights = np.linspace(bounds[2, 0], bounds[2, 1], 5)
@@ -42,12 +43,25 @@ def coverable_points(coverage_map, cone, clearance, witnesses=False):
         poses = np.column_stack([x.ravel(), y.ravel(), zz.ravel(), np.zeros(x.size)])
         poses = clip_pose(poses, bounds)
         poses[:, 3] = np.arctan2(p[owner, 1] - poses[:, 1], p[owner, 0] - poses[:, 0])
-        # the cone first (cheap), then where the drone fits, then what hides the point
-        tried = np.flatnonzero(sonar_cone_visible_pairs(p[owner], n[owner], poses, cone))  # no surfaces: the cone alone
-        tried = tried[surfaces.clear_of_obstacles(poses[tried, :3], clearance)]  # the bounds keep it in the room
-        if cone.occlusion:
-            tried = tried[~surfaces.blocked(poses[tried, :3], p[owner[tried]])]
-        first_pose = np.unique(owner[tried], return_index=True)
-        coverable[block[first_pose[0]]] = True
-        seen_from[block[first_pose[0]]] = poses[tried[first_pose[1]]]
+        # a bearing at a time, each on the points no bearing before it found: a point's first pose
+        # in the fan's order is the one found, as over the whole fan at once (a scan's million
+        # points are mostly found at the first bearing)
+        poses = poses.reshape(len(block), BEARINGS, -1, 4)
+        remaining = np.arange(len(block))
+        for bearing in range(BEARINGS):
+            if not len(remaining):
+                break
+            fan = poses[remaining, bearing].reshape(-1, 4)
+            own = np.repeat(remaining, poses.shape[2])
+            # the cone first (cheap), then where the drone fits, then what hides the point
+            tried = np.flatnonzero(sonar_cone_visible_pairs(p[own], n[own], fan, cone))  # no surfaces: the cone alone
+            tried = tried[surfaces.clear_of_obstacles(fan[tried, :3], clearance)]  # the bounds keep it in the room
+            if reachable is not None and len(tried):
+                tried = tried[reachable(fan[tried, :2])]
+            if cone.occlusion:
+                tried = tried[~surfaces.blocked(fan[tried, :3], p[own[tried]])]
+            found, at = np.unique(own[tried], return_index=True)
+            coverable[block[found]] = True
+            seen_from[block[found]] = fan[tried[at]]
+            remaining = np.setdiff1d(remaining, found, assume_unique=True)
     return (coverable, seen_from) if witnesses else coverable

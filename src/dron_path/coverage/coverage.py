@@ -12,7 +12,9 @@ from dron_path.coverage.sonar import SonarCone, sonar_cone_visible
 _COVERABLE = {}  # per map file, cone and clearance: the fan search costs a second or two per map
 
 
-def _coverable(coverage_map, cone, clearance):
+def _coverable(coverage_map, cone, clearance, reachable=None):
+    if reachable is not None:  # a flown mission's own, asked once
+        return coverable_points(coverage_map, cone, clearance, reachable=reachable)
     key = (coverage_map.source, len(coverage_map), coverage_map.bounds.tobytes(), cone, clearance)
     if key not in _COVERABLE:
         _COVERABLE[key] = coverable_points(coverage_map, cone, clearance)
@@ -49,6 +51,9 @@ class Coverage:
         self.seen = np.zeros(len(coverage_map), dtype=bool)
         self._graph = graph
         self._patches = None  # the unseen patches' sizes, kept from one recommendation to the next
+        # a flown mission's: which poses (K, 2+) its routes can end at (dron_path.planning.routes.
+        # FreeSpace.reachable_from); None: every free pose.  Candidate sets leave the others out.
+        self.reachable = None
         self._refresh_unseen()
 
     @classmethod
@@ -85,7 +90,7 @@ class Coverage:
         face free space: measured, every point of square, L and H is coverable, occluded or not); a
         scanned room's floor, ceiling and clutter are tried as obstacles' faces are."""
         if self._coverable is None:
-            self._coverable = _coverable(self.map, self.cone, self.clearance) \
+            self._coverable = _coverable(self.map, self.cone, self.clearance, self.reachable) \
                 if self.map.obstacles or self.map.occupancy is not None \
                 else np.ones(len(self.map), dtype=bool)
         return self._coverable | self.seen

@@ -77,6 +77,7 @@ class FlownMission:
                                  coverage.cone.shrunk(margin["range"], margin["angle"]),
                                  coverage.recommend_depth, coverage.recommend_standoff)
         self.planning.assign_seen(coverage.seen)
+        self.planning.reachable = self.free_space.reachable_from(coverage.map.start_pose[:2])
         # the mission counts what its flight envelope can see: a point only a pose below the bounds'
         # floor or outside them sees (the office table's lowest quarter metre, which would need the
         # drone 1.7 m off the face at 0.5 m up: outside the room) is not its to cover

@@ -10,6 +10,7 @@ free and a few corner points otherwise.
 """
 
 import numpy as np
+from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
@@ -100,6 +101,25 @@ class FreeSpace:
             return int(np.ravel_multi_index(cell[0], self.shape))
         free = np.flatnonzero(self.free.ravel())
         return int(free[np.argmin(np.sum((self.centres[free] - xy) ** 2, axis=1))])
+
+    def reachable_from(self, start):
+        """A function of points (K, 2) saying which of them a route from ``start`` (x, y) ends at
+        unmoved: free themselves (``route`` moves any other into free space, where its pose no longer
+        sees what it was chosen for: over the office's table) and in a free cell of the start's
+        region, 8-connected as the route's graph is (not in a pocket between a table and a wall)."""
+        regions, _ = ndimage.label(self.free, structure=np.ones((3, 3), dtype=bool))
+        own = regions.ravel()[self._nearest_free_cell(np.asarray(start, dtype=float)[:2])]
+
+        def reachable(xy):
+            xy = np.atleast_2d(np.asarray(xy, dtype=float))[:, :2]
+            cells, _ = self._cells(xy)
+            ends = self.is_free(xy)
+            region = np.zeros(len(xy), dtype=regions.dtype)
+            region[ends] = regions[tuple(cells[ends].T)]
+            for k in np.flatnonzero(ends & (region == 0)):  # free, its cell's centre not: as route goes
+                region[k] = regions.ravel()[self._nearest_free_cell(xy[k])]
+            return ends & (region == own)
+        return reachable
 
     def segment_free(self, start, end):
         """True when the straight segment from ``start`` to ``end`` stays in free space."""

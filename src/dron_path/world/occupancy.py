@@ -49,6 +49,9 @@ class Occupancy:
         self.shape = np.maximum(np.ceil((high - self.low) / self.voxel).astype(int), 1)
         solid = np.zeros(self.shape, dtype=bool)
         solid[tuple(self._cells(points).T)] = True
+        # [m] from each voxel's centre to the nearest voxel holding a point: a point's clearance is
+        # this within a voxel's diagonal, so the k-d tree is asked only where that decides
+        self.point_clear = ndimage.distance_transform_edt(~solid).astype(np.float32) * self.voxel
         lower = solid[:, :, :max(1, self.shape[2] // 2)]  # the scan's own voxels, before sealing
         highest = lower.shape[2] - 1 - np.argmax(lower[:, :, ::-1], axis=2)  # each column's highest there
         self.floor = np.where(lower.any(axis=2), self.low[2] + (highest + 1) * self.voxel, self.low[2])
@@ -91,10 +94,16 @@ class Occupancy:
         scanned point."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
         free = self._on_grid(points)
-        free[free] = self.room[tuple(self._cells(points[free]).T)]
+        cells = tuple(self._cells(points[free]).T)
+        free[free] = self.room[cells]
         if clearance > 0 and free.any():
-            distance, _ = self.tree.query(points[free], distance_upper_bound=clearance)
-            free[free] = distance >= clearance
+            near = self.point_clear[tuple(self._cells(points[free]).T)]
+            slack = sqrt(3.0) * self.voxel
+            undecided = np.flatnonzero(free)[np.abs(near - clearance) <= slack]
+            free[np.flatnonzero(free)[near + slack < clearance]] = False
+            if len(undecided):
+                distance, _ = self.tree.query(points[undecided], distance_upper_bound=clearance)
+                free[undecided] = distance >= clearance
         return free
 
     def clear_of_obstacles(self, points, clearance=0.0):
