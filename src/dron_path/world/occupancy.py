@@ -30,6 +30,7 @@ from dron_path import settings
 
 _SEGMENTS = 2_000_000  # segments marched at once
 _STEPS = 400           # a march gives up (not blocked) after this many steps: far beyond any room's
+CLEARANCE_CELLS = 4    # cells a voxel's side of the clearance field: its slack is a quarter voxel's diagonal
 
 
 class Occupancy:
@@ -49,9 +50,12 @@ class Occupancy:
         self.shape = np.maximum(np.ceil((high - self.low) / self.voxel).astype(int), 1)
         solid = np.zeros(self.shape, dtype=bool)
         solid[tuple(self._cells(points).T)] = True
-        # [m] from each voxel's centre to the nearest voxel holding a point: a point's clearance is
-        # this within a voxel's diagonal, so the k-d tree is asked only where that decides
-        self.point_clear = ndimage.distance_transform_edt(~solid).astype(np.float32) * self.voxel
+        # [m] from each cell's centre (a quarter voxel) to the nearest cell holding a point: a pose's
+        # clearance is this within a cell's diagonal, so the k-d tree is asked only where that decides
+        self.fine = self.voxel / CLEARANCE_CELLS
+        holding = np.zeros(self.shape * CLEARANCE_CELLS, dtype=bool)
+        holding[tuple(self._fine_cells(points).T)] = True
+        self.point_clear = ndimage.distance_transform_edt(~holding).astype(np.float32) * self.fine
         lower = solid[:, :, :max(1, self.shape[2] // 2)]  # the scan's own voxels, before sealing
         highest = lower.shape[2] - 1 - np.argmax(lower[:, :, ::-1], axis=2)  # each column's highest there
         self.floor = np.where(lower.any(axis=2), self.low[2] + (highest + 1) * self.voxel, self.low[2])
@@ -85,6 +89,10 @@ class Occupancy:
         cells = np.floor((points - self.low) / self.voxel).astype(np.int64)
         return np.clip(cells, 0, self.shape - 1)
 
+    def _fine_cells(self, points):
+        cells = np.floor((points - self.low) / self.fine).astype(np.int64)
+        return np.clip(cells, 0, self.shape * CLEARANCE_CELLS - 1)
+
     def _on_grid(self, points):
         return np.all((points >= self.low) & (points < self.low + self.shape * self.voxel), axis=1)
 
@@ -97,8 +105,8 @@ class Occupancy:
         cells = tuple(self._cells(points[free]).T)
         free[free] = self.room[cells]
         if clearance > 0 and free.any():
-            near = self.point_clear[tuple(self._cells(points[free]).T)]
-            slack = sqrt(3.0) * self.voxel
+            near = self.point_clear[tuple(self._fine_cells(points[free]).T)]
+            slack = sqrt(3.0) * self.fine
             undecided = np.flatnonzero(free)[np.abs(near - clearance) <= slack]
             free[np.flatnonzero(free)[near + slack < clearance]] = False
             if len(undecided):
