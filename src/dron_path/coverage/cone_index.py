@@ -79,14 +79,13 @@ class ConeIndex:
         return (np.concatenate(rows), np.concatenate(cols)) if rows else (np.zeros(0, int), np.zeros(0, int))
 
     def candidate_pairs(self, pose_index, cell_index):
-        """The (pose, point) pairs of the given (pose, cell) pairs: every point of each cell, the
-        point as its position in ``order`` (``order[position]`` is its index in the cloud)."""
+        """The (pose, point) pairs of the given (pose, cell) pairs: every point of each cell."""
         counts = self.counts[cell_index]
         total = int(counts.sum())
         poses = np.repeat(pose_index, counts)
         # each cell's run of positions in self.order: its start, then 0, 1, ... within it
         offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
-        return poses, np.repeat(self.starts[cell_index], counts) + offsets
+        return poses, self.order[np.repeat(self.starts[cell_index], counts) + offsets]
 
 
 def visibility_matrix(points, normals, poses, cone, surfaces=None, index=None):
@@ -107,18 +106,14 @@ def visibility_matrix(points, normals, poses, cone, surfaces=None, index=None):
         points_so_far = np.cumsum(index.counts[cell_of])
         first = 0
         kind = np.int32 if len(points) < np.iinfo(np.int32).max else np.int64
-        # the cloud in cell order: a cell's points are then read as one run, not from all over memory
-        # (4M pairs in runs of 10 from a million points: 0.06-0.29 s against 0.16-0.52 s)
-        grouped_points, grouped_normals = np.take(points, index.order, axis=0), np.take(normals, index.order, axis=0)
         while first < len(cell_of):  # blocks of (pose, cell) pairs holding about _PAIRS points each
             before = points_so_far[first - 1] if first else 0
             end = max(first + 1, int(np.searchsorted(points_so_far, before + _PAIRS, side="right")))
-            pose, position = index.candidate_pairs(pose_of[first:end], cell_of[first:end])
-            seen = sonar_cone_visible_pairs(np.take(grouped_points, position, axis=0),
-                                            np.take(grouped_normals, position, axis=0), poses, cone, surfaces,
-                                            pose_of=pose)  # np.take: the fast row gather
+            pose, point = index.candidate_pairs(pose_of[first:end], cell_of[first:end])
+            seen = sonar_cone_visible_pairs(np.take(points, point, axis=0), np.take(normals, point, axis=0), poses,
+                                            cone, surfaces, pose_of=pose)  # np.take: the fast row gather
             per_pose += np.bincount(pose[seen], minlength=len(poses))
-            columns.append(np.take(index.order, position[seen]).astype(kind))
+            columns.append(point[seen].astype(kind))
             first = end
     indices = np.concatenate(columns) if columns else np.zeros(0, dtype=np.int32)
     indptr = np.concatenate([[0], np.cumsum(per_pose)])
