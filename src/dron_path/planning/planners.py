@@ -91,7 +91,7 @@ class CoverFinish:
 
     def __init__(self, time_limit, yaw_weight, mip_gap=None):
         self.time_limit, self.yaw_weight = float(time_limit), float(yaw_weight)
-        self.mip_gap = float(settings.defaults("coverage.yaml")["setcover"]["mip_gap"] if mip_gap is None else mip_gap)
+        self.mip_gap = _setcover_default("mip_gap", mip_gap)
         self.queue = []
 
     def propose(self, candidates, seen, here):
@@ -167,7 +167,12 @@ def set_cover_lp(candidates, seen):
     return _lp(reduced, candidates)
 
 
-def plan_set_cover(candidates, seen, time_limit=60.0, mip_gap=0.05):
+def _setcover_default(key, value):
+    """``value``, or config/coverage.yaml's ``setcover/<key>`` when it is None."""
+    return float(settings.defaults("coverage.yaml")["setcover"][key] if value is None else value)
+
+
+def plan_set_cover(candidates, seen, time_limit=None, mip_gap=None):
     """A small set of candidates seeing every unseen coverable point (CoverPlan).
 
     The greedy cover, pruned of poses the others make redundant, is the incumbent.  The program is
@@ -175,9 +180,10 @@ def plan_set_cover(candidates, seen, time_limit=60.0, mip_gap=0.05):
     point), its LP solved, and the integer program run on the LP's support until its solution is
     within ``mip_gap`` of its own bound or ``time_limit`` [s] has passed; its cover (pruned too) is
     taken only when it is smaller.  So the plan is never worse than greedy's, whatever the time
-    limit and the machine's load.
+    limit and the machine's load.  Both default to config/coverage.yaml's ``setcover``.
     """
     began = time.perf_counter()
+    time_limit, mip_gap = _setcover_default("time_limit", time_limit), _setcover_default("mip_gap", mip_gap)
     points, reduced = _unseen_program(candidates, seen)
     if reduced is None:
         return CoverPlan(np.zeros(0, dtype=int), 0.0, "none", time.perf_counter() - began)
@@ -236,7 +242,7 @@ class SetCoverPlanner(CycleLoop):
         setcover = settings.defaults("coverage.yaml")["setcover"]
         time_limit = setcover["time_limit"] if time_limit is None else time_limit
         yaw_weight = setcover["yaw_weight"] if yaw_weight is None else yaw_weight
-        self.mip_gap = float(setcover["mip_gap"] if mip_gap is None else mip_gap)
+        self.mip_gap = _setcover_default("mip_gap", mip_gap)
         super().__init__(coverage)
         self.candidates = candidates
         self.start = coverage.map.start_pose if start is None else np.asarray(start, float)

@@ -102,13 +102,13 @@ class Occupancy:
         scanned point."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
         free = self._on_grid(points)
-        cells = tuple(self._cells(points[free]).T)
-        free[free] = self.room[cells]
+        free[free] = self.room[tuple(self._cells(points[free]).T)]
         if clearance > 0 and free.any():
-            near = self.point_clear[tuple(self._fine_cells(points[free]).T)]
+            inside = np.flatnonzero(free)
+            near = self.point_clear[tuple(self._fine_cells(points[inside]).T)]
             slack = sqrt(3.0) * self.fine
-            undecided = np.flatnonzero(free)[np.abs(near - clearance) <= slack]
-            free[np.flatnonzero(free)[near + slack < clearance]] = False
+            undecided = inside[np.abs(near - clearance) <= slack]
+            free[inside[near + slack < clearance]] = False
             if len(undecided):
                 distance, _ = self.tree.query(points[undecided], distance_upper_bound=clearance)
                 free[undecided] = distance >= clearance
