@@ -92,3 +92,10 @@ setcover:
   mip_gap: 0.05        # the integer program stops once its cover is within this fraction of its own lower bound
                        #     (HiGHS's mip_rel_gap; 0: proven optimal, or the time limit)
   yaw_weight: 0.3      # tour cost of a turn [m/rad]: a leg costs its length plus this times its turn
+  # sensing: continuous (dron_path.planning.runs): the tour flown in runs, its poses passed through without
+  # stopping but the last of each run; with at_pose, and with runs: false, it is flown pose by pose
+  runs: true           # fly the tour in runs with continuous sensing; what the passes leave is covered again as a tour
+  pass_speed: 0.65     # [m/s] along a run (as sweep/pass_speed: each point still gets 2 readings at 10 Hz)
+  run_gap: 1.5         # [m] consecutive poses of the tour at most this far apart ...
+  run_turn: 90.0       # [deg] ... and turning at most this much are one run; a run ends at a stop
+  run_length: 20.0     # [m] a run is at most this long (one goal of server_waypoint, within mission/goal_timeout)

@@ -10,7 +10,7 @@ from dron_path.mission.flown import FlownMission
 from dron_path.mission.ideal_flight import IdealFlight
 from dron_path.planning.experiment import load_config
 from dron_path.planning.registry import find
-from dron_path.planning.sweep import SweepSettings, ring_heights, run_ends, sweep_rings
+from dron_path.planning.sweep import SweepSettings, ring_heights, sweep_rings
 from dron_path.world.maps import load_map
 
 
@@ -82,16 +82,6 @@ def test_the_sweep_sees_every_coverable_point_and_flies_through_no_surface(name)
 def test_sweep_is_registered_and_reads_its_section():
     registration = find("sweep")
     assert "sweep" in registration.reads and registration.origin == "built-in"
-
-
-def test_a_tour_is_cut_into_runs_at_gaps_turns_and_length():
-    line = np.array([[x, 0.5, 1.0, 0.0] for x in (0.0, 0.5, 1.0, 3.0, 3.5)])   # a 2 m gap after the third
-    assert run_ends(line, gap=1.0, turn=math.pi / 2, length=20.0).tolist() == [2, 4]
-    turned = line.copy()
-    turned[4, 3] = math.pi                                                          # a U-turn before the last
-    assert run_ends(turned, gap=5.0, turn=math.pi / 2, length=20.0).tolist() == [3, 4]
-    assert run_ends(line, gap=5.0, turn=math.pi / 2, length=1.2).tolist() == [2, 4]  # 0.5 + 0.5 + 2 > 1.2
-    assert run_ends(np.empty((0, 4)), 1.0, 1.0, 1.0).tolist() == []
 
 
 def test_with_continuous_sensing_the_sweep_proposes_runs_passed_at_its_speed():

@@ -233,11 +233,13 @@ def greedy_cover(candidates, seen):
 
 
 class SetCoverPlanner(CycleLoop):
-    """Plans a set cover up front, orders it as a tour from ``start``, flies it pose by pose."""
+    """Plans a set cover up front, orders it as a tour from ``start``, flies it pose by pose, or
+    with ``runs`` (a RunSettings: sensing continuous) in runs passed through without stopping."""
 
     method = "setcover"
 
-    def __init__(self, coverage, candidates, start=None, time_limit=None, yaw_weight=None, mip_gap=None):
+    def __init__(self, coverage, candidates, start=None, time_limit=None, yaw_weight=None, mip_gap=None,
+                 runs=None):
         # defaults: config/coverage.yaml's setcover section
         setcover = settings.defaults("coverage.yaml")["setcover"]
         time_limit = setcover["time_limit"] if time_limit is None else time_limit
@@ -248,19 +250,35 @@ class SetCoverPlanner(CycleLoop):
         self.start = coverage.map.start_pose if start is None else np.asarray(start, float)
         self.time_limit = float(time_limit)
         self.yaw_weight = float(yaw_weight)
+        self.runs = runs
         self.plan = None
-        self.queue = []
-        self.finish = GreedyFinish()
+        self.queue = []  # runs: arrays of candidate indices, in tour order (one index each without runs)
+        # in runs the passes leave the edges of views unseen all over the room: what the plan left is
+        # covered again as a tour from where it ended, not one best candidate at a time across it
+        self.finish = GreedyFinish() if runs is None else CoverFinish(self.time_limit, self.yaw_weight, self.mip_gap)
+        self.here = self.start
 
     def propose(self):
         if self.plan is None:
             self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit, self.mip_gap)
             order = tour_order(self.start, self.candidates.poses[self.plan.indices], self.yaw_weight)
-            self.queue = list(self.plan.indices[order])
+            tour = self.plan.indices[order]
+            self.queue = [tour[run] for run in self.runs.split(self.candidates.poses[tour])] if self.runs \
+                else [tour[i:i + 1] for i in range(len(tour))]
         while self.queue:
-            index = self.queue.pop(0)
-            if np.any(~self.coverage.seen[self.candidates.sees(index)]):
-                pose = self.candidates.poses[index].copy()
-                return Proposal(pose, pose, "setcover", 0)
-        # the plan is flown; whatever it left (poses not reached exactly) is finished greedily
-        return self.finish.propose(self.candidates, self.coverage.seen)
+            run = self.queue.pop(0)
+            # a pose whose view is all seen is left out (in a run, seen by the passes before it)
+            run = run[[bool(np.any(~self.coverage.seen[self.candidates.sees(index)])) for index in run]]
+            if len(run):
+                poses = self.candidates.poses[run]
+                self.here = poses[-1].copy()
+                if self.runs is None:
+                    return Proposal(poses[0].copy(), poses[0].copy(), "setcover", 0)
+                return self.runs.proposal(poses, "setcover")
+        # the plan is flown; whatever it left (poses not reached exactly) is finished
+        if self.runs is None:
+            return self.finish.propose(self.candidates, self.coverage.seen)
+        proposal = self.finish.propose(self.candidates, self.coverage.seen, self.here)
+        if proposal is not None:
+            self.here = proposal.pose.copy()
+        return proposal

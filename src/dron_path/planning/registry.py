@@ -30,6 +30,7 @@ from dron_path.planning.optimization import (
 )
 from dron_path.planning.perturbation import Perturbation
 from dron_path.planning.planners import GreedyPlanner, SetCoverPlanner
+from dron_path.planning.runs import RunSettings
 from dron_path.planning.sweep import SweepPlanner, SweepSettings
 
 ENTRY_POINTS = "dron_path.planners"
@@ -76,16 +77,21 @@ def _greedy(coverage, config):
     return GreedyPlanner(coverage, _candidates(coverage, config))
 
 
+def _continuous(config):
+    return config.get("sensing", {}).get("mode") == "continuous"
+
+
 def _setcover(coverage, config):
     setcover = config["setcover"]
+    runs = RunSettings.from_section("setcover", setcover) if setcover["runs"] and _continuous(config) else None
     return SetCoverPlanner(coverage, _candidates(coverage, config), time_limit=setcover["time_limit"],
-                           yaw_weight=setcover["yaw_weight"], mip_gap=setcover["mip_gap"])
+                           yaw_weight=setcover["yaw_weight"], mip_gap=setcover["mip_gap"], runs=runs)
 
 
 def _sweep(coverage, config):
     return SweepPlanner(coverage, lambda: _candidates(coverage, config), SweepSettings.from_dict(config["sweep"]),
                         yaw_weight=config["setcover"]["yaw_weight"], clearance=config["candidates"]["clearance"],
-                        runs=config.get("sensing", {}).get("mode") == "continuous",
+                        runs=_continuous(config),
                         time_limit=config["setcover"]["time_limit"], mip_gap=config["setcover"]["mip_gap"])
 
 
@@ -93,8 +99,9 @@ BUILT_IN = {registration.name: registration for registration in (
     *(_scipy(method) for method in ALL_METHODS),
     Registration("greedy", _greedy, {"candidates": None, "perturbation": None}, "the candidate pose that sees the "
                  "most unseen points, each cycle", "built-in"),
-    Registration("setcover", _setcover, {"candidates": None, "setcover": None, "perturbation": None}, "the fewest "
-                 "candidate poses that see every point (an integer program), flown as a short tour", "built-in"),
+    Registration("setcover", _setcover, {"candidates": None, "setcover": None, "sensing": ("mode",),
+                                         "perturbation": None}, "the fewest candidate poses that see every point "
+                 "(an integer program), flown as a short tour (in runs with sensing: continuous)", "built-in"),
     Registration("sweep", _sweep, {"sweep": None, "candidates": None, "setcover": ("yaw_weight", "time_limit", "mip_gap"),
                                    "sensing": ("mode",), "perturbation": None},
                  "rings facing the surfaces at overlapping heights, swept by the forward sonar between the "

@@ -24,10 +24,10 @@ from math import radians
 import numpy as np
 
 from dron_path import settings
-from dron_path.angles import wrap_angle
 from dron_path.coverage.sonar import sonar_cone_visible_pairs
-from dron_path.planning.optimization import CycleLoop, Proposal
+from dron_path.planning.optimization import CycleLoop
 from dron_path.planning.planners import CoverFinish
+from dron_path.planning.runs import RunSettings
 from dron_path.planning.tour import tour_order
 
 YAW_SECTORS = 16  # headings a station cell tells apart: one station per cell and heading
@@ -59,29 +59,17 @@ class SweepSettings:
             if not getattr(self, key) > 0:
                 raise ValueError(f"sweep/{key} must be positive, got {getattr(self, key)}")
 
+    @property
+    def runs(self):
+        """The RunSettings its tour is cut into runs by (sensing: continuous)."""
+        return RunSettings(self.pass_speed, self.run_gap, self.run_turn, self.run_length)
+
     @classmethod
     def from_dict(cls, values=None):
         values = dict(values or {})
         if "run_turn" in values:
             values["run_turn"] = radians(values["run_turn"])
         return cls(**values)
-
-
-def run_ends(stations, gap, turn, length):
-    """Where the runs of a tour of ``stations`` (K, 4) end: indices (R,), the last K - 1.  A run goes
-    on while the next station is within ``gap`` [m] and ``turn`` [rad] of the one before and the
-    run stays within ``length`` [m]."""
-    if not len(stations):
-        return np.empty(0, int)
-    steps = np.linalg.norm(np.diff(stations[:, :3], axis=0), axis=1)
-    turns = np.abs(wrap_angle(np.diff(stations[:, 3])))
-    ends, run = [], 0.0
-    for index, (step, bend) in enumerate(zip(steps, turns)):  # one pass over the tour's stations
-        run += step
-        if step > gap or bend > turn or run > length:
-            ends.append(index)
-            run = 0.0
-    return np.array([*ends, len(stations) - 1])
 
 
 def ring_heights(point_z, bounds_z, band_half, overlap):
@@ -176,10 +164,9 @@ class SweepPlanner(CycleLoop):
         # instead of 942 (a face swept up and down before the next, not the room ringed at each height)
         self.stations = stations[tour_order(here, stations, yaw_weight)]
         self.sweep = sweep
-        ends = run_ends(self.stations, sweep.run_gap, sweep.run_turn, sweep.run_length) if runs \
-            else np.arange(len(self.stations))
         # the queue holds runs: (S, 4) stations each, flown through to the last
-        self.queue = np.split(self.stations, ends[:-1] + 1) if len(self.stations) else []
+        self.queue = [self.stations[run] for run in sweep.runs.split(self.stations)] if runs \
+            else [station[None] for station in self.stations]
 
     @property
     def candidates(self):
@@ -195,10 +182,8 @@ class SweepPlanner(CycleLoop):
             fresh = np.flatnonzero([self.coverage.new_points(pose) > 0 for pose in run])
             if len(fresh):
                 run = run[fresh]
-                via = run[:-1].copy() if len(run) > 1 else None
                 self.here = run[-1].copy()
-                return Proposal(run[-1].copy(), run[0].copy(), "sweep", len(run), via=via,
-                                pass_speed=None if via is None else self.sweep.pass_speed)
+                return self.sweep.runs.proposal(run, "sweep")
         proposal = self.finish.propose(self.candidates, self.coverage.seen, self.here)
         if proposal is not None:
             self.here = proposal.pose.copy()
