@@ -63,6 +63,24 @@ def test_reached_goals_mark_the_one_seen_set_and_its_mirror(square):
     assert flown.coverage.fraction == pytest.approx(np.mean(flown.coverage.seen))
 
 
+def test_the_first_cycle_planned_on_the_ground_is_the_one_flown(square):
+    """plan_ahead asks the method once, before the take-off; the first step flies that proposal and
+    the next ones ask the method again."""
+    drone = FakeDrone([2.5, 2.5, 1.0, 0.0])
+    flown = mission(square, drone, method="setcover")
+    asked = []
+    propose = flown.method.propose
+    flown.method.propose = lambda: asked.append(1) or propose()
+    flown.plan_ahead()
+    flown.plan_ahead()                                  # planned once, however often it is called
+    assert len(asked) == 1 and not drone.goals
+    first = flown.step()
+    assert len(asked) == 1 and first.kind == "setcover"
+    np.testing.assert_allclose(drone.goals[0][-1], first.planned, atol=1e-9)
+    flown.step()
+    assert len(asked) == 2
+
+
 @pytest.mark.parametrize("outcome", [GoalOutcome.TIME_LIMIT, GoalOutcome.TIMED_OUT, GoalOutcome.LOST])
 def test_a_goal_that_fails_marks_from_where_the_drone_is(square, outcome):
     start = [2.5, 2.5, 1.0, 0.0]

@@ -91,6 +91,7 @@ class FlownMission:
         self.method = make_method(self.planning, method_name, config)  # ValueError on an unknown method
         self.fly, self.where, self.truth, self.mirror, self.clock = fly, where, truth, mirror, clock
         self.sensed = sensed
+        self._ahead = None  # the first proposal, when planned on the ground (plan_ahead)
         self.log = MissionLog(coverage.map.name, method_name, coverage.map.start_pose, points=len(coverage.map),
                               coverable_points=int(np.count_nonzero(coverage.coverable)),
                               settings={"sonar": "occluded" if coverage.cone.occlusion else "thesis",
@@ -119,10 +120,18 @@ class FlownMission:
             start = leg[-1]
         return np.vstack(legs), speeds
 
+    def plan_ahead(self):
+        """Plan the first cycle now, before the take-off: a set cover's plan of a room takes seconds
+        (H: 8 s here, the office more) that the drone would otherwise spend hovering in the air.
+        The next ``step`` flies it."""
+        if self._ahead is None:
+            self._ahead = [self.method.propose()]
+
     def step(self):
         """One cycle: plan, fly, mark; returns its MissionCycle, or None when the method has nothing
         left to propose.  Raises MissionError when the drone cannot take off."""
-        proposal = self.method.propose()
+        proposal = self.method.propose() if self._ahead is None else self._ahead.pop()
+        self._ahead = None
         if proposal is None:
             return None
         planned = clip_pose(proposal.pose, self.flight_bounds)

@@ -185,10 +185,19 @@ class Optimizer:
             return None
 
     def _mirror(self, poses):
-        """Tell points_acomulador what was marked from ``poses`` (K, 4); when its count then differs
-        from the mission's (it was respawned, or the mission resumed) hand it the mission's whole seen set."""
+        """Tell points_acomulador what was marked from ``poses`` (K, 4): a pose reached (at_pose) by
+        check_pose, which marks it there too; when its count then differs from the mission's (it was
+        respawned, or the mission resumed) hand it the mission's whole seen set.  With continuous
+        sensing a flight's readings are handed over as that seen set, once a cycle (a respawned map
+        node is so restored at the next): a check_pose for each reading marked it again and
+        republished the whole cloud, 18 of the 30 simulated seconds of a flown H run's cycle."""
         seen = self.mission.coverage.seen
         try:
+            if self.readings is not None:
+                answer = self.set_seen(seen=seen.astype(np.uint8).tobytes())
+                if not answer.success:
+                    rospy.logwarn("optimizer: points_acomulador did not take the seen set: %s", answer.message)
+                return
             for pose in poses:
                 answer = self.check_pose(pose_stamped(pose, self.frame_id))
             if answer.seen_points != np.count_nonzero(seen):
@@ -359,6 +368,8 @@ class Optimizer:
         self.navdata = NavdataState()
         while self.state is None and not rospy.is_shutdown():
             rospy.sleep(0.2)
+        # on the ground, before the mission's clock starts: its time counts from the take-off
+        self.mission.plan_ahead()
         if self.resume_from:
             self.set_seen(seen=self.mission.coverage.seen.astype(np.uint8).tobytes())
             self.clock_offset = self.log.cycles[-1].sim_time - rospy.get_time() if self.log.cycles else 0.0
