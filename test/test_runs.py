@@ -68,7 +68,26 @@ def test_the_set_cover_flies_runs_only_with_continuous_sensing_and_runs_on():
     assert sum(len(r) for r in planner.queue) + len(run.via) + 1 == len(planner.plan.indices)
 
 
-@pytest.mark.parametrize("name", ["square", "H"])
+def test_what_the_runs_leave_is_covered_again_as_a_tour_in_runs():
+    planner, config = _setcover("continuous")
+    candidates = planner.candidates
+    seen = candidates.coverable.copy()
+    seen[np.flatnonzero(candidates.coverable)[::5]] = False       # every fifth point still unseen
+    here = planner.coverage.map.start_pose
+    flown = []
+    while (proposal := planner.finish.propose(candidates, seen, here)) is not None:
+        assert proposal.kind == "finish"
+        poses = proposal.pose[None] if proposal.via is None else np.vstack([proposal.via, proposal.pose])
+        for pose in poses:                                           # each pose flown sees what it was planned to
+            index = int(np.flatnonzero(np.all(np.isclose(candidates.poses, pose), axis=1))[0])
+            seen[candidates.sees(index)] = True
+        flown.append(len(poses))
+        here = proposal.pose
+    assert np.all(seen[candidates.coverable])
+    assert max(flown) > 1 and len(flown) < sum(flown)                # runs of several poses, fewer stops than poses
+
+
+@pytest.mark.parametrize("name", ["square", "L"])
 def test_the_set_cover_in_runs_sees_every_coverable_point_through_the_ideal_flight(name):
     config = load_config()
     config["sensing"]["mode"] = "continuous"

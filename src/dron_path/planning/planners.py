@@ -82,30 +82,50 @@ class GreedyFinish:
         return Proposal(pose, pose, "greedy", recomputed)
 
 
-class CoverFinish:
-    """What a plan left, finished as a set cover flown as a tour (the sweep): the fewest candidates
-    seeing every point still unseen (``plan_set_cover``: greedy's cover its incumbent), in tour
-    order from where the plan ended, planned again whenever it is flown and something is still
-    unseen.  Measured against GreedyFinish's one best candidate at a time, which jumps across the
-    room for the next few points, on the flown H: docs/planners.md."""
+def tour_runs(candidates, indices, here, yaw_weight, runs=None):
+    """The candidates ``indices`` in tour order from ``here`` (4,), cut into runs (a RunSettings) or
+    one pose each (None): a list of index arrays, in flying order."""
+    tour = np.asarray(indices, dtype=int)[tour_order(here, candidates.poses[indices], yaw_weight)]
+    if runs is None:
+        return [tour[i:i + 1] for i in range(len(tour))]
+    return [tour[run] for run in runs.split(candidates.poses[tour])]
 
-    def __init__(self, time_limit, yaw_weight, mip_gap=None):
+
+def next_run(queue, candidates, seen, runs, kind):
+    """The Proposal of ``queue``'s next run (popped; tour_runs' list), its poses whose view is all
+    seen left out (in a run, seen by the passes before it), or None once the queue is spent."""
+    while queue:
+        run = queue.pop(0)
+        run = run[[bool(np.any(~seen[candidates.sees(index)])) for index in run]]
+        if len(run):
+            poses = candidates.poses[run]
+            return Proposal(poses[0].copy(), poses[0].copy(), kind, 0) if runs is None else runs.proposal(poses, kind)
+    return None
+
+
+class CoverFinish:
+    """What a plan left, finished as a set cover flown as a tour (the sweep, setcover in runs): the
+    fewest candidates seeing every point still unseen (``plan_set_cover``: greedy's cover its
+    incumbent), in tour order from where the plan ended, pose by pose or with ``runs`` (a
+    RunSettings: continuous sensing) in runs, planned again whenever it is flown and something is
+    still unseen.  Measured against GreedyFinish's one best candidate at a time, which jumps across
+    the room for the next few points, on the flown H: docs/planners.md."""
+
+    def __init__(self, time_limit, yaw_weight, mip_gap=None, runs=None):
         self.time_limit, self.yaw_weight = float(time_limit), float(yaw_weight)
         self.mip_gap = _setcover_default("mip_gap", mip_gap)
+        self.runs = runs
         self.queue = []
 
     def propose(self, candidates, seen, here):
-        """The Proposal of the next pose of the cover of ``seen``'s unseen points (planned from
-        ``here`` (4,) when the last cover is flown), or None when no candidate sees any of them."""
+        """The Proposal of the next pose (or run) of the cover of ``seen``'s unseen points (planned
+        from ``here`` (4,) when the last cover is flown), or None when no candidate sees any of them."""
         for _ in range(2):  # the queue, else one new plan (whose every pose sees something unseen)
-            while self.queue:
-                index = self.queue.pop(0)
-                if np.any(~seen[candidates.sees(index)]):
-                    pose = candidates.poses[index].copy()
-                    return Proposal(pose, pose, "finish", 0)
+            proposal = next_run(self.queue, candidates, seen, self.runs, "finish")
+            if proposal is not None:
+                return proposal
             plan = plan_set_cover(candidates, seen, self.time_limit, self.mip_gap)
-            order = tour_order(here, candidates.poses[plan.indices], self.yaw_weight)
-            self.queue = list(plan.indices[order])
+            self.queue = tour_runs(candidates, plan.indices, here, self.yaw_weight, self.runs)
         return None
 
 
@@ -252,33 +272,21 @@ class SetCoverPlanner(CycleLoop):
         self.yaw_weight = float(yaw_weight)
         self.runs = runs
         self.plan = None
-        self.queue = []  # runs: arrays of candidate indices, in tour order (one index each without runs)
+        self.queue = []  # tour_runs' list: runs of candidate indices (one index each without runs)
         # in runs the passes leave the edges of views unseen all over the room: what the plan left is
-        # covered again as a tour from where it ended, not one best candidate at a time across it
-        self.finish = GreedyFinish() if runs is None else CoverFinish(self.time_limit, self.yaw_weight, self.mip_gap)
+        # covered again as a tour from where it ended, in runs too, not one best candidate at a time
+        self.finish = GreedyFinish() if runs is None else \
+            CoverFinish(self.time_limit, self.yaw_weight, self.mip_gap, runs)
         self.here = self.start
 
     def propose(self):
         if self.plan is None:
             self.plan = plan_set_cover(self.candidates, self.coverage.seen, self.time_limit, self.mip_gap)
-            order = tour_order(self.start, self.candidates.poses[self.plan.indices], self.yaw_weight)
-            tour = self.plan.indices[order]
-            self.queue = [tour[run] for run in self.runs.split(self.candidates.poses[tour])] if self.runs \
-                else [tour[i:i + 1] for i in range(len(tour))]
-        while self.queue:
-            run = self.queue.pop(0)
-            # a pose whose view is all seen is left out (in a run, seen by the passes before it)
-            run = run[[bool(np.any(~self.coverage.seen[self.candidates.sees(index)])) for index in run]]
-            if len(run):
-                poses = self.candidates.poses[run]
-                self.here = poses[-1].copy()
-                if self.runs is None:
-                    return Proposal(poses[0].copy(), poses[0].copy(), "setcover", 0)
-                return self.runs.proposal(poses, "setcover")
-        # the plan is flown; whatever it left (poses not reached exactly) is finished
-        if self.runs is None:
-            return self.finish.propose(self.candidates, self.coverage.seen)
-        proposal = self.finish.propose(self.candidates, self.coverage.seen, self.here)
+            self.queue = tour_runs(self.candidates, self.plan.indices, self.start, self.yaw_weight, self.runs)
+        proposal = next_run(self.queue, self.candidates, self.coverage.seen, self.runs, "setcover")
+        if proposal is None:  # the plan is flown; whatever it left (poses not reached exactly) is finished
+            proposal = self.finish.propose(self.candidates, self.coverage.seen) if self.runs is None \
+                else self.finish.propose(self.candidates, self.coverage.seen, self.here)
         if proposal is not None:
             self.here = proposal.pose.copy()
         return proposal
