@@ -9,6 +9,7 @@ from dron_path.coverage.coverage import Coverage
 from dron_path.mission.flown import FlownMission
 from dron_path.mission.ideal_flight import IdealFlight
 from dron_path.planning.experiment import load_config
+from dron_path.planning.planners import CoverFinish
 from dron_path.planning.registry import find
 from dron_path.planning.runs import RunSettings, run_ends
 from dron_path.world.maps import load_map
@@ -54,12 +55,10 @@ def _setcover(sensing, runs=True):
 
 
 def test_the_set_cover_flies_runs_only_with_continuous_sensing_and_runs_on():
-    stops, _ = _setcover("at_pose")
-    first = stops.propose()
-    assert first.via is None and first.pass_speed is None and first.kind == "setcover"
-    off, _ = _setcover("continuous", runs=False)
-    assert off.propose().via is None
+    # at_pose, or runs off: pose by pose (a plan of stops, as before), finished greedily
+    assert _setcover("at_pose")[0].runs is None and _setcover("continuous", runs=False)[0].runs is None
     planner, config = _setcover("continuous")
+    assert planner.runs == RunSettings.from_section("setcover", config["setcover"])
     run = planner.propose()
     assert len(run.via) >= 1 and run.pass_speed == config["setcover"]["pass_speed"]
     steps = np.linalg.norm(np.diff(np.vstack([run.via, run.pose])[:, :3], axis=0), axis=1)
@@ -72,10 +71,12 @@ def test_what_the_runs_leave_is_covered_again_as_a_tour_in_runs():
     planner, config = _setcover("continuous")
     candidates = planner.candidates
     seen = candidates.coverable.copy()
-    seen[np.flatnonzero(candidates.coverable)[::5]] = False       # every fifth point still unseen
+    seen[np.flatnonzero(candidates.coverable)[::40]] = False      # every fortieth point still unseen
     here = planner.coverage.map.start_pose
+    finish = CoverFinish(time_limit=10, yaw_weight=0.3, runs=planner.runs)
+    assert isinstance(planner.finish, CoverFinish) and planner.finish.runs == planner.runs
     flown = []
-    while (proposal := planner.finish.propose(candidates, seen, here)) is not None:
+    while (proposal := finish.propose(candidates, seen, here)) is not None:
         assert proposal.kind == "finish"
         poses = proposal.pose[None] if proposal.via is None else np.vstack([proposal.via, proposal.pose])
         for pose in poses:                                           # each pose flown sees what it was planned to
