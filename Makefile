@@ -97,12 +97,12 @@ unit-test: $(STAMPS)/build
 	exit $$status
 
 # The unit tier alone, its modules and the tests in each shuffled (make check SEED=<n> repeats the
-# order printed): every test passes alone and in any order.
+# order printed): every test passes alone and in any order.  On TEST_JOBS cores, as make test's.
 SEED ?= $(shell echo $$RANDOM)
 check: $(STAMPS)/build
 	@echo "make check: the unit tier in random order, seed $(SEED) (make check SEED=$(SEED) repeats it)"
 	$(ROS) python -m pytest test -q -m "not system" --random-order-bucket=module --random-order-seed=$(SEED) \
-	  -p no:cacheprovider
+	  -n $(TEST_JOBS) -p no:cacheprovider
 
 # Every .test file runs, whatever the one before it did; the failing ones are named at the end.
 rostest: $(STAMPS)/build
