@@ -71,8 +71,9 @@ class GreedyFinish:
     def __init__(self):
         self.greedy = None
 
-    def propose(self, candidates, seen):
-        """The Proposal of the candidate seeing the most of ``seen``'s unseen points, or None."""
+    def propose(self, candidates, seen, here=None):
+        """The Proposal of the candidate seeing the most of ``seen``'s unseen points, or None
+        (``here``, where the plan ended, is CoverFinish's: one best candidate needs none)."""
         if self.greedy is None:
             self.greedy = LazyGreedy(candidates, seen)
         index, _, recomputed = self.greedy.pick(seen)
@@ -285,8 +286,7 @@ class SetCoverPlanner(CycleLoop):
             self.queue = tour_runs(self.candidates, self.plan.indices, self.start, self.yaw_weight, self.runs)
         proposal = next_run(self.queue, self.candidates, self.coverage.seen, self.runs, "setcover")
         if proposal is None:  # the plan is flown; whatever it left (poses not reached exactly) is finished
-            proposal = self.finish.propose(self.candidates, self.coverage.seen) if self.runs is None \
-                else self.finish.propose(self.candidates, self.coverage.seen, self.here)
+            proposal = self.finish.propose(self.candidates, self.coverage.seen, self.here)
         if proposal is not None:
             self.here = proposal.pose.copy()
         return proposal

@@ -39,22 +39,26 @@ def run_ends(stations, gap, turn, length):
 @dataclass(frozen=True)
 class RunSettings:
     """How a tour is cut into runs: ``gap`` [m] and ``turn`` [rad] between consecutive poses at
-    most, ``length`` [m] a run at most, its via poses passed at ``pass_speed`` [m/s]."""
+    most, ``length`` [m] a run at most, its via poses passed at ``pass_speed`` [m/s].  Each must be
+    positive: ValueError names the key in config/coverage.yaml's ``section``."""
 
     pass_speed: float
     gap: float
     turn: float
     length: float
+    section: str = "runs"
+
+    def __post_init__(self):
+        for key, value in zip(KEYS, (self.pass_speed, self.gap, self.turn, self.length)):
+            if not value > 0:
+                raise ValueError(f"{self.section}/{key} must be positive, got {value}")
 
     @classmethod
     def from_section(cls, section, values):
         """The run keys of config/coverage.yaml's ``section`` (``values``: that section's dict, its
-        run_turn in degrees), validated: ValueError names the key."""
-        for key in KEYS:
-            if not values[key] > 0:
-                raise ValueError(f"{section}/{key} must be positive, got {values[key]}")
+        run_turn in degrees)."""
         return cls(float(values["pass_speed"]), float(values["run_gap"]), radians(values["run_turn"]),
-                   float(values["run_length"]))
+                   float(values["run_length"]), section)
 
     def split(self, poses):
         """``poses`` (K, 4), a tour, cut into its runs: a list of index arrays into it, in order."""

@@ -55,14 +55,12 @@ class SweepSettings:
             raise ValueError(f"sweep/spacing must be positive [m], got {self.spacing}")
         if not 0 <= self.overlap < 1:
             raise ValueError(f"sweep/overlap must be in [0, 1), got {self.overlap}")
-        for key in ("pass_speed", "run_gap", "run_turn", "run_length"):
-            if not getattr(self, key) > 0:
-                raise ValueError(f"sweep/{key} must be positive, got {getattr(self, key)}")
+        self.runs  # building the RunSettings validates the run keys, as setcover's are
 
     @property
     def runs(self):
         """The RunSettings its tour is cut into runs by (sensing: continuous)."""
-        return RunSettings(self.pass_speed, self.run_gap, self.run_turn, self.run_length)
+        return RunSettings(self.pass_speed, self.run_gap, self.run_turn, self.run_length, "sweep")
 
     @classmethod
     def from_dict(cls, values=None):
