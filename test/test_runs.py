@@ -30,6 +30,18 @@ def test_a_tour_is_cut_into_runs_at_gaps_turns_and_length():
     assert runs.split(np.empty((0, 4))) == []
 
 
+@pytest.mark.parametrize("shift", [0.0, 2 * math.pi, -2 * math.pi])
+def test_a_step_or_turn_on_its_limit_stays_in_the_run_whatever_the_last_bit(shift):
+    """Grid poses sit exactly on the limits: 1.5 m as six 0.25 m steps from an offset grid, a 90 deg
+    turn between 45 deg yaw sectors; the same poses with their yaws 2 pi round are one run too."""
+    x = 0.1 + 0.25 * np.arange(0, 13, 6)                                       # 0.1, 1.6, 3.1
+    yaws = np.array([0.0, math.pi / 4, 3 * math.pi / 4]) + shift              # turns of 45 and 90 deg
+    tour = np.column_stack([x, np.full(3, 0.7), np.full(3, 1.3), yaws])
+    assert run_ends(tour, gap=1.5, turn=math.radians(90.0), length=3.0).tolist() == [2]
+    assert run_ends(tour, gap=1.5 - 1e-3, turn=math.radians(90.0), length=20.0).tolist() == [0, 1, 2]
+    assert run_ends(tour, gap=1.5, turn=math.radians(89.9), length=20.0).tolist() == [1, 2]
+
+
 def test_a_run_is_a_proposal_through_all_its_poses_but_the_last():
     runs = RunSettings.from_section("setcover", SECTION)
     poses = np.array([[0.0, 0.5, 1.0, 0.0], [0.5, 0.5, 1.0, 0.1], [1.0, 0.5, 1.0, 0.2]])

@@ -16,6 +16,7 @@ import numpy as np
 from dron_path.angles import wrap_angle
 from dron_path.planning.optimization import Proposal
 
+TOLERANCE = 1e-6  # [m], [rad]: a step or turn this close to its limit is within it
 KEYS = ("pass_speed", "run_gap", "run_turn", "run_length")  # a section's run keys (run_turn in degrees)
 
 
@@ -28,9 +29,11 @@ def run_ends(stations, gap, turn, length):
     steps = np.linalg.norm(np.diff(stations[:, :3], axis=0), axis=1)
     turns = np.abs(wrap_angle(np.diff(stations[:, 3])))
     ends, run = [], 0.0
+    # the limits are inclusive within TOLERANCE: grid poses sit exactly on them (a 90 deg turn
+    # between 45 deg yaw sectors, 1.5 m as six 0.25 m steps), where the last bit must not decide
     for index, (step, bend) in enumerate(zip(steps, turns)):  # one pass over the tour's stations
         run += step
-        if step > gap or bend > turn or run > length:
+        if step > gap + TOLERANCE or bend > turn + TOLERANCE or run > length + TOLERANCE:
             ends.append(index)
             run = 0.0
     return np.array([*ends, len(stations) - 1])
