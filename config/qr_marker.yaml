@@ -6,7 +6,13 @@ attitude_source: imu         # imu: the heading from the IMU, as the thesis; cod
 imu_agreement: 0.35          # [rad] with imu: an IMU attitude further than this from the estimate's (or no unit
                              # quaternion: bad IMU data) places the fix with the estimate's attitude instead
 sigma_at_1m: 0.01            # [m] the fix's standard deviation at 1 m from the code (it grows with distance)
-max_message_age: 0.2         # [s] a code's pose and payload are paired when they arrive within this, in either order
+max_message_age: 0.2         # [s] the payload before a code's pose counts when it came at most this long before it
+max_pair_wait: 0.5           # [s] how long a code's pose waits for the payload after it: paired only when the two
+                             # name the same code (a change of code between them would pair a pose with its
+                             # neighbour's payload, a fix one code spacing off)
+stamp_history: 2.0           # [s] the IMU's and the estimate's messages kept, to read them at an image's stamp
+attitude_tolerance: 0.05     # [s] the IMU's attitude and the estimate nearest the image's stamp, when within this
+                             # (else the newest): at 2.5 m up the tracker's fixes come out up to 0.7 s late
 payload_tolerance: 0.05      # [m] a payload must name one of the map's codes within this: a code that lies about
                              # where it lies (a spoofed landmark) or belongs to another floor is refused
 jump_gate:                   # not in the thesis: a fix further from the estimate than the dead-reckoning can have

@@ -528,36 +528,39 @@ private:
     times_.frame(decoded, in_region, tracked);
   }
 
+  // In lagadic's order: the pose and its covariance, then the status, then the payload (a listener
+  // pairing the two topics must not count on it: they arrive on separate connections)
   void publish(const std_msgs::Header &image_header, bool tracked, const vpMatrix &covariance)
   {
+    if (tracked)
+    {
+      geometry_msgs::PoseStamped pose;
+      pose.header = image_header;
+      pose.header.frame_id = ref_frame_;
+      const vpTranslationVector t = cMo_.getTranslationVector();
+      const vpQuaternionVector q(cMo_.getRotationMatrix());
+      pose.pose.position.x = t[0];
+      pose.pose.position.y = t[1];
+      pose.pose.position.z = t[2];
+      pose.pose.orientation.x = q.x();
+      pose.pose.orientation.y = q.y();
+      pose.pose.orientation.z = q.z();
+      pose.pose.orientation.w = q.w();
+      pose_pub_.publish(pose);
+      geometry_msgs::PoseWithCovarianceStamped with_covariance;
+      with_covariance.header = pose.header;
+      with_covariance.pose.pose = pose.pose;
+      for (unsigned int i = 0; i < 6 && i < covariance.getRows(); ++i)
+        for (unsigned int j = 0; j < 6 && j < covariance.getCols(); ++j)
+          with_covariance.pose.covariance[6 * i + j] = covariance[i][j];
+      covariance_pub_.publish(with_covariance);
+    }
     std_msgs::Int8 status;
     status.data = status_;
     status_pub_.publish(status);
     std_msgs::String message;
     message.data = message_;
     message_pub_.publish(message);
-    if (!tracked)
-      return;
-    geometry_msgs::PoseStamped pose;
-    pose.header = image_header;
-    pose.header.frame_id = ref_frame_;
-    const vpTranslationVector t = cMo_.getTranslationVector();
-    const vpQuaternionVector q(cMo_.getRotationMatrix());
-    pose.pose.position.x = t[0];
-    pose.pose.position.y = t[1];
-    pose.pose.position.z = t[2];
-    pose.pose.orientation.x = q.x();
-    pose.pose.orientation.y = q.y();
-    pose.pose.orientation.z = q.z();
-    pose.pose.orientation.w = q.w();
-    pose_pub_.publish(pose);
-    geometry_msgs::PoseWithCovarianceStamped with_covariance;
-    with_covariance.header = pose.header;
-    with_covariance.pose.pose = pose.pose;
-    for (unsigned int i = 0; i < 6 && i < covariance.getRows(); ++i)
-      for (unsigned int j = 0; j < 6 && j < covariance.getCols(); ++j)
-        with_covariance.pose.covariance[6 * i + j] = covariance[i][j];
-    covariance_pub_.publish(with_covariance);
   }
 
   ros::NodeHandle private_;

@@ -6,6 +6,7 @@ from scipy.spatial.transform import Rotation
 from dron_path.localization.landmarks import (
     OBJECT_IN_WORLD,
     MapCodes,
+    PayloadPairing,
     attitude_from_code,
     base_position,
     position_variance,
@@ -167,3 +168,48 @@ def test_a_bad_imu_attitude_gives_way_to_the_estimates():
     # no estimate yet: a good IMU is taken, a bad one gives nothing
     assert trusted_attitude(tilted, None, 0.35)[1] == "imu"
     assert trusted_attitude([0.0, 0.0, 0.0, 0.0], None, 0.35) == (None, None)
+
+
+A, B = (1.05, 2.25, 0.0), (1.45, 2.25, 0.0)  # two neighbouring codes of the square, 0.4 m apart
+
+
+def pairs_of(pairing, events):
+    """Feed (time, "pose" | "payload", value) events; the (pose, payload) pairs decided."""
+    decided = []
+    for time, kind, value in events:
+        decided += pairing.pose(time, value) if kind == "pose" else pairing.payload(time, value)
+    return [(pose, tuple(code)) for pose, code in decided]
+
+
+@pytest.mark.parametrize("pose_first", [True, False])
+def test_a_pose_is_paired_with_the_code_on_both_sides_of_it(pose_first):
+    """lagadic's tracker publishes a frame's pose before its payload, ours did the other way; the
+    subscribers' threads keep neither.  Either way a pose between two payloads of one code is that
+    code's, and one where the code changed is dropped, never paired with the neighbour's payload."""
+    pairing, events, time = PayloadPairing(max_age=0.2, max_wait=0.5), [], 0.0
+    for frame, code in enumerate([A, A, A, B, B, B]):
+        time += 1 / 60
+        kinds = (("pose", f"pose{frame}"), ("payload", code)) if pose_first else (("payload", code), ("pose", f"pose{frame}"))
+        events += [(time, kind, value) for kind, value in kinds]
+    pairs = pairs_of(pairing, events)
+    names = [pose for pose, _ in pairs]
+    assert all(code == (A if int(pose[-1]) < 3 else B) for pose, code in pairs), pairs
+    assert len(pairs) == 4 and ("pose3" if pose_first else "pose2") not in names  # the pose at the change
+    # pose first: the first pose had no payload before it; payload first: the last waits for the next
+    assert (pairing.dropped, len(pairing.waiting)) == ((2, 0) if pose_first else (1, 1))
+
+
+def test_a_pose_the_payload_after_which_is_empty_refused_late_or_missing_gives_nothing():
+    pairing = PayloadPairing(max_age=0.2, max_wait=0.5)
+    assert pairs_of(pairing, [(0.0, "payload", A), (0.01, "pose", "p0"), (0.02, "payload", None)]) == []
+    assert pairing.dropped == 1                                  # the code lost (an empty or refused payload)
+    assert pairs_of(pairing, [(1.0, "payload", A), (1.01, "pose", "p1"), (1.6, "payload", A)]) == []
+    assert pairing.dropped == 2                                  # the payload after it came too late
+    assert pairs_of(pairing, [(2.0, "payload", A), (2.5, "pose", "p2"), (2.51, "payload", A)]) == []
+    assert pairing.dropped == 3                                  # the one before it, too old
+    pairs_of(pairing, [(3.0, "payload", A), (3.01, "pose", "p3"), (3.6, "pose", "p4")])
+    assert pairing.dropped == 4 and len(pairing.waiting) == 1  # no payload came for p3: not kept for ever
+    assert pairs_of(pairing, [(3.61, "payload", A)]) == []      # p4's payload before it was too old
+    assert pairs_of(pairing, [(4.0, "payload", A), (4.01, "pose", "p5"), (4.3, "payload", A)]) == [("p5", A)]
+    with pytest.raises(ValueError, match="must be positive"):
+        PayloadPairing(max_age=0.0, max_wait=0.5)

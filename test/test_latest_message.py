@@ -44,3 +44,27 @@ def test_the_newest_message_is_decoded_once_when_read(monkeypatch):
     first = latest.message
     assert first.pose.pose.position.x == 2.0 and latest.message is first  # decoded once, the newest
     assert len(arrivals) == 2
+
+
+def test_recent_messages_give_the_one_nearest_a_stamp_within_the_tolerance(monkeypatch):
+    subscribed = {}
+    monkeypatch.setattr(latest_message.rospy, "Subscriber",
+                        lambda topic, kind, callback, queue_size: subscribed.update(callback=callback))
+    recent = latest_message.RecentMessages("ardrone/imu", Odometry, span=1.0)
+    assert recent.at(5.0, 0.05) is None
+    for step in range(40):  # 0.05 s apart: 0.0 .. 1.95 s; the span keeps the last second
+        odometry = Odometry()
+        odometry.header.stamp = rospy.Time.from_sec(0.05 * step)
+        odometry.pose.pose.position.x = float(step)
+        subscribed["callback"](SimpleNamespace(_buff=serialized(odometry)))
+    assert recent.message.pose.pose.position.x == 39.0
+    assert recent.at(1.5126, 0.02).pose.pose.position.x == 30.0     # nearest, either side
+    assert recent.at(1.5374, 0.02).pose.pose.position.x == 31.0
+    assert recent.at(0.5, 0.02) is None                              # older than the span: gone
+    assert recent.at(2.5, 0.02) is None and recent.at(2.5, 1.0).pose.pose.position.x == 39.0
+    odometry = Odometry()                                            # the clock restarted
+    odometry.header.stamp = rospy.Time.from_sec(0.1)
+    subscribed["callback"](SimpleNamespace(_buff=serialized(odometry)))
+    assert recent.at(1.9, 0.1) is None and recent.at(0.1, 0.01).pose.pose.position.x == 0.0
+    with pytest.raises(ValueError, match="span must be positive"):
+        latest_message.RecentMessages("ardrone/imu", Odometry, span=0.0)

@@ -121,6 +121,27 @@ def test_the_cover_finish_flies_a_tour_of_a_cover_of_what_is_left_then_plans_aga
     assert finish.propose(candidates, seen, flown[-1]) is not None
 
 
+def test_the_cover_finish_gives_up_on_points_its_flown_poses_never_see(small_map, candidates):
+    """Flown, a pose may be reached and still not see the edge of its view: each candidate is
+    proposed at most MAX_TRIES times, then the plans leave it out, and the finish ends."""
+    seen = candidates.coverable.copy()
+    left = np.flatnonzero(candidates.coverable)[[5, 40]]  # two points that stay unseen however flown
+    seen[left] = False
+    seers = {int(i) for point in left for i in candidates.visibility[:, point].nonzero()[0]}
+    finish = CoverFinish(time_limit=20, yaw_weight=0.3)
+    here, proposed = np.array([1.2, 1.0, 1.0, 0.0]), []
+    while (proposal := finish.propose(candidates, seen, here)) is not None:
+        proposed.append(int(np.flatnonzero(np.all(np.isclose(candidates.poses, proposal.pose), axis=1))[0]))
+        assert len(proposed) <= MAX_TRIES * len(seers)
+    counts = np.bincount(proposed, minlength=len(candidates))
+    assert set(proposed) <= seers and counts.max() == MAX_TRIES
+    assert np.all(finish.tries[sorted(seers)] == MAX_TRIES)  # every pose that could see them, tried out
+    # a view of the set without the spent poses sees neither point, and names the same candidates
+    view = candidates.without(finish.tries >= MAX_TRIES)
+    assert len(view) == len(candidates) and not view.coverable[left].any()
+    np.testing.assert_array_equal(view.visibility[0].toarray() > 0, candidates.visibility[0].toarray() > 0)
+
+
 def test_set_cover_is_never_worse_than_greedy_whatever_its_time(small_map, candidates, monkeypatch):
     """The greedy cover (pruned) is the incumbent: an integer program cut short, or finding nothing,
     cannot make the plan larger."""

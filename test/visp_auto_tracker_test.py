@@ -168,7 +168,10 @@ class TrackerTest(TrackerRig, unittest.TestCase):
             code.header.stamp, code.header.frame_id = stamp, "ardrone_base_bottomcam"
             code.pose.position.z, code.pose.orientation.x = 1.0, 1.0  # 1 m below the camera, face up
             payload_pub.publish(String(data=payload))
+            rospy.sleep(0.05)  # in this order, whatever the connections' latency
             pose_pub.publish(code)
+            rospy.sleep(0.05)
+            payload_pub.publish(String(data=payload))  # the next frame's: the pose lies between two of one code
             fix = self.landmark.after(stamp, timeout=2.0)
             self.assertEqual(fix is not None, fixes, payload)
 

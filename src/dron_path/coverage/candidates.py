@@ -103,6 +103,18 @@ class CandidateSet:
         """How many unseen points every candidate sees, (P,) ints."""
         return self.visibility @ (~seen).astype(np.int32)
 
+    def without(self, dropped):
+        """A view of this set whose candidates where ``dropped`` (P,) bool is true see nothing (their
+        indices kept, so a plan over the view names this set's candidates), and whose coverable points
+        are those the others see: what a finish plans over once some of its poses failed for good."""
+        view = object.__new__(CandidateSet)
+        view.__dict__.update(self.__dict__)
+        keep = ~np.asarray(dropped, dtype=bool)
+        view.visibility = sparse.csr_matrix(self.visibility.multiply(keep[:, None]), dtype=self.visibility.dtype)
+        view.visibility.eliminate_zeros()
+        view.coverable = self.coverable & (np.asarray(view.visibility.sum(axis=0)).ravel() > 0)
+        return view
+
     def sees(self, index):
         """Indices of the points candidate ``index`` sees."""
         start, end = self.visibility.indptr[index], self.visibility.indptr[index + 1]

@@ -61,6 +61,60 @@ def position_variance(distance, sigma_at_1m=0.01):
     return (sigma_at_1m * max(distance, 0.1)) ** 2
 
 
+class PayloadPairing:
+    """Which payload a code's pose belongs to, when the two come on two topics (visp_auto_tracker's
+    object_position and code_message, one of each a frame, in an order the subscribers' threads do
+    not keep).  Paired by arrival, a pose taken where the followed code changes (another code came
+    nearer the image's centre) gets its neighbour's payload, and the fix lands one code spacing off
+    (0.40 m on the square: 87 of 5,305 fixes of a flown sweep, each pulling the estimate).
+
+    So a pose is paired only when the payloads on both sides of it, the last one before it and the
+    first one after it, are the same code: whichever frame's payload it is, it is that one.  A pose
+    waits for the payload after it at most ``max_wait`` [s] (the tracker's frame period, at most,
+    and longer at heights where zbar decodes dozens of codes a frame); the payload before it counts
+    when it came at most ``max_age`` [s] before it.  A change of code, a code lost (an empty
+    payload) or a payload too late costs the pose at it (``dropped``), never a wrong fix.
+
+    ``payload(time, code)`` (code: the payload's (x, y, z), or None for an empty or refused one) and
+    ``pose(time, pose)`` return the (pose, code) pairs decided, in arrival order.
+    """
+
+    def __init__(self, max_age, max_wait):
+        if not (max_age > 0 and max_wait > 0):
+            raise ValueError(f"payload pairing: max_age {max_age} and max_wait {max_wait} must be positive [s]")
+        self.max_age, self.max_wait = float(max_age), float(max_wait)
+        self.before = None   # (arrival [s], code tuple) of the last payload, None after an empty one
+        self.waiting = []    # [(arrival [s], pose, the code before it or None)]
+        self.dropped = 0
+
+    @staticmethod
+    def _key(code):
+        return tuple(np.round(np.asarray(code, dtype=float), 3))
+
+    def pose(self, time, pose):
+        """A code's pose arrived at ``time`` [s]; it waits for the payload after it (returns [])."""
+        before = self.before if self.before is not None and time - self.before[0] <= self.max_age else None
+        late = [entry for entry in self.waiting if time - entry[0] > self.max_wait]  # no payload came
+        if late:
+            self.dropped += len(late)
+            self.waiting = [entry for entry in self.waiting if time - entry[0] <= self.max_wait]
+        self.waiting.append((float(time), pose, None if before is None else before[1]))
+        return []
+
+    def payload(self, time, code):
+        """A payload arrived at ``time`` [s]: the waiting poses it confirms, as (pose, code) pairs."""
+        key = None if code is None else self._key(code)
+        decided = []
+        for arrived, pose, before in self.waiting:
+            if key is not None and before == key and time - arrived <= self.max_wait:
+                decided.append((pose, np.asarray(code, dtype=float)))
+            else:
+                self.dropped += 1
+        self.waiting = []
+        self.before = None if key is None else (float(time), key)
+        return decided
+
+
 class MapCodes:
     """The floor codes a map lays out: a payload is believed only when it names one of them.
 

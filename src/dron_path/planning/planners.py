@@ -92,13 +92,16 @@ def tour_runs(candidates, indices, here, yaw_weight, runs=None):
     return [tour[run] for run in runs.split(candidates.poses[tour])]
 
 
-def next_run(queue, candidates, seen, runs, kind):
+def next_run(queue, candidates, seen, runs, kind, tries=None):
     """The Proposal of ``queue``'s next run (popped; tour_runs' list), its poses whose view is all
-    seen left out (in a run, seen by the passes before it), or None once the queue is spent."""
+    seen left out (in a run, seen by the passes before it), or None once the queue is spent.
+    ``tries`` (P,) ints, when given, counts each candidate proposed."""
     while queue:
         run = queue.pop(0)
         run = run[[bool(np.any(~seen[candidates.sees(index)])) for index in run]]
         if len(run):
+            if tries is not None:
+                tries[run] += 1
             poses = candidates.poses[run]
             return Proposal(poses[0].copy(), poses[0].copy(), kind, 0) if runs is None else runs.proposal(poses, kind)
     return None
@@ -110,22 +113,35 @@ class CoverFinish:
     incumbent), in tour order from where the plan ended, pose by pose or with ``runs`` (a
     RunSettings: continuous sensing) in runs, planned again whenever it is flown and something is
     still unseen.  Measured against GreedyFinish's one best candidate at a time, which jumps across
-    the room for the next few points, on the flown H: docs/planners.md."""
+    the room for the next few points, on the flown H: docs/planners.md.
 
-    def __init__(self, time_limit, yaw_weight, mip_gap=None, runs=None):
+    As GreedyFinish's, a candidate is proposed at most MAX_TRIES times in all: flown, a pose is
+    reached within the goal's tolerance, not exactly, and a point on the edge of its view (the 45 deg
+    incidence, a wall's shadow) may stay unseen however often it is flown again.  Such a pose is
+    then left out of the plans, and once no other candidate sees the points only it was to see,
+    the finish ends (a flown square once re-planned one pose 27 times for its last 4 points)."""
+
+    def __init__(self, time_limit, yaw_weight, mip_gap=None, runs=None, max_tries=MAX_TRIES):
         self.time_limit, self.yaw_weight = float(time_limit), float(yaw_weight)
         self.mip_gap = _setcover_default("mip_gap", mip_gap)
         self.runs = runs
+        self.max_tries = int(max_tries)
         self.queue = []
+        self.tries = None  # (P,) how often each candidate was proposed
 
     def propose(self, candidates, seen, here):
         """The Proposal of the next pose (or run) of the cover of ``seen``'s unseen points (planned
-        from ``here`` (4,) when the last cover is flown), or None when no candidate sees any of them."""
+        from ``here`` (4,) when the last cover is flown), or None when no candidate tried fewer than
+        ``max_tries`` times sees any of them."""
+        if self.tries is None:
+            self.tries = np.zeros(len(candidates), dtype=int)
         for _ in range(2):  # the queue, else one new plan (whose every pose sees something unseen)
-            proposal = next_run(self.queue, candidates, seen, self.runs, "finish")
+            proposal = next_run(self.queue, candidates, seen, self.runs, "finish", self.tries)
             if proposal is not None:
                 return proposal
-            plan = plan_set_cover(candidates, seen, self.time_limit, self.mip_gap)
+            spent = self.tries >= self.max_tries
+            usable = candidates.without(spent) if spent.any() else candidates
+            plan = plan_set_cover(usable, seen, self.time_limit, self.mip_gap)
             self.queue = tour_runs(candidates, plan.indices, here, self.yaw_weight, self.runs)
         return None
 

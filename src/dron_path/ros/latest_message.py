@@ -5,7 +5,10 @@ EKF's 50 Hz estimate) and reads it far less often would otherwise deserialize ev
 the raw bytes (rospy.AnyMsg) and decodes the newest once, at the first read after it came.  The
 stamp of a message whose first field is a std_msgs/Header is read from the bytes without decoding.
 """
+import bisect
 import struct
+import threading
+from collections import deque
 
 import rospy
 
@@ -55,3 +58,49 @@ class LatestMessage:
 
     def close(self):
         self._subscriber.unregister()
+
+
+class RecentMessages(LatestMessage):
+    """LatestMessage that also keeps the raw bytes of the last ``span`` seconds (by header stamp), so
+    that the message nearest a stamp can be read: the IMU's attitude when a camera image was taken,
+    not when its fix came out of the tracker, which at 2.5 m up is up to 0.7 s later."""
+
+    def __init__(self, topic, message_type, span):
+        if not span > 0:
+            raise ValueError(f"span must be positive [s], got {span}")
+        self.span = float(span)
+        self._stamps, self._raws = deque(), deque()
+        self._lock = threading.Lock()  # read from the node's other callbacks' threads
+        super().__init__(topic, message_type)
+
+    def _receive(self, message):
+        raw = message._buff
+        try:
+            stamp = header_stamp(raw)
+        except ValueError:
+            return
+        with self._lock:
+            if self._stamps and stamp < self._stamps[-1]:  # a restarted clock: start again
+                self._stamps.clear()
+                self._raws.clear()
+            self._stamps.append(stamp)
+            self._raws.append(raw)
+            while self._stamps[0] < stamp - self.span:
+                self._stamps.popleft()
+                self._raws.popleft()
+        super()._receive(message)
+
+    def at(self, stamp, tolerance):
+        """The message whose stamp is nearest ``stamp`` [s] when within ``tolerance`` [s] of it
+        (decoded now), else None."""
+        with self._lock:
+            stamps = self._stamps
+            if not stamps:
+                return None
+            index = bisect.bisect_left(stamps, stamp)
+            nearest = min((i for i in (index - 1, index) if 0 <= i < len(stamps)),
+                          key=lambda i: abs(stamps[i] - stamp))
+            if abs(stamps[nearest] - stamp) > tolerance:
+                return None
+            raw = self._raws[nearest]
+        return self.message_type().deserialize(raw)

@@ -8,8 +8,10 @@ ardrone/imu (the attitude, heading relative to the start pose, i.e. in odom).  P
 thesis uses the heading; or code, from the code's own orientation), ~imu_agreement [rad] (an IMU
 attitude that is no rotation or lies this far from odometry/filtered's places the fix with the
 estimate's: localization.landmarks.trusted_attitude), ~sigma_at_1m [m],
-~max_message_age [s] (a payload and a pose are paired when they arrive within it, in either
-order), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
+~max_message_age [s] and ~max_pair_wait [s] (a pose is paired with a payload only when the
+payloads just before and just after it name the same code: localization.landmarks.PayloadPairing),
+~stamp_history [s] and ~attitude_tolerance [s] (the IMU's attitude and the estimate are read at the
+image's stamp, not at the fix's arrival), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
 ~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or
 refused payload is dropped with a throttled warning and changes nothing.
@@ -29,6 +31,7 @@ from dron_path import settings
 from dron_path.localization.landmarks import (
     JumpGate,
     MapCodes,
+    PayloadPairing,
     attitude_from_code,
     base_position,
     position_variance,
@@ -36,7 +39,7 @@ from dron_path.localization.landmarks import (
 )
 from dron_path.ros import node
 from dron_path.ros.conversions import PoseInFrame, lookup_transform
-from dron_path.ros.latest_message import LatestMessage
+from dron_path.ros.latest_message import RecentMessages
 from dron_path.ros.messages import odometry_msg
 from dron_path.ros.publisher import Publisher
 from dron_path.world.maps import load_map
@@ -59,15 +62,15 @@ class QrMarker:
         self.attitude_source = settings.choice(config["attitude_source"], ("imu", "code"), "~attitude_source")
         self.sigma_at_1m = config["sigma_at_1m"]
         self.imu_agreement = float(config["imu_agreement"])
-        self.max_message_age = config["max_message_age"]
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
-        self.code = None      # (arrival [s], (x, y, z)) of the last payload that parsed
-        self.pending = None   # (arrival [s], PoseStamped): a pose that came before its payload
+        self.pairing = PayloadPairing(config["max_message_age"], config["max_pair_wait"])
         self.lock = threading.Lock()  # the two topics arrive on their own threads
-        self.imu = LatestMessage("ardrone/imu", Imu)  # 200 Hz, read at the fixes' rate
+        self.attitude_tolerance = float(config["attitude_tolerance"])
+        # 200 Hz and 50 Hz, kept raw and read at the fixes' stamps and rate
+        self.imu = RecentMessages("ardrone/imu", Imu, config["stamp_history"])
         self.gate = JumpGate(**config["jump_gate"])
-        self.estimate = LatestMessage("odometry/filtered", Odometry)  # 50 Hz, read at the fixes' rate
+        self.estimate = RecentMessages("odometry/filtered", Odometry, config["stamp_history"])
         # the dead-reckoning's arrivals (200 Hz): its outages widen the jump gate (JumpGate.dead_reckoning)
         rospy.Subscriber("ardrone/odometry", rospy.AnyMsg, self.on_dead_reckoning, queue_size=1)
         self.in_world = PoseInFrame(self.world_frame)
@@ -80,46 +83,43 @@ class QrMarker:
             self.gate.dead_reckoning(rospy.get_time())
 
     def on_code(self, message):
-        if not message.data:
-            return  # the tracker publishes an empty message while it sees no code
-        try:
-            payload = parse_payload(message.data)
-            self.codes.check(payload)
-        except ValueError as error:
-            rospy.logwarn_throttle(5.0, f"qr_marker: dropped: {error}")
-            with self.lock:  # the pose that comes with it is that code's, not the last good one's
-                self.code = self.pending = None
-            return
-        now = rospy.get_time()
+        payload = None  # the tracker publishes an empty message while it sees no code
+        if message.data:
+            try:
+                payload = parse_payload(message.data)
+                self.codes.check(payload)
+            except ValueError as error:  # the poses beside it are that code's: none pairs with it
+                rospy.logwarn_throttle(5.0, f"qr_marker: dropped: {error}")
+                payload = None
         with self.lock:
-            self.code = (now, payload)
-            pending, self.pending = self.pending, None
-        # the tracker publishes the pose and the payload of a frame on two topics, in either order
-        if pending is not None and now - pending[0] <= self.max_message_age:
-            self._fix(pending[1], payload)
+            decided = self.pairing.payload(rospy.get_time(), payload)
+        for stamped, code in decided:
+            self._fix(stamped, code)
 
     def on_pose(self, stamped):
-        now = rospy.get_time()
-        with self.lock:
-            if self.code is None or now - self.code[0] > self.max_message_age:
-                self.pending = (now, stamped)  # its payload may still be on its way
-                return
-            payload = self.code[1]
-        self._fix(stamped, payload)
+        with self.lock:  # it waits for the payload after it (PayloadPairing)
+            self.pairing.pose(rospy.get_time(), stamped)
+
+    def _near(self, history, stamp, tolerance):
+        """``history``'s message nearest ``stamp`` [s] within ``tolerance``, else its newest (or None)."""
+        message = history.at(stamp, tolerance)
+        return history.message if message is None else message
 
     def _lookup(self, target, source, stamp):
         transform = lookup_transform(self.tf_buffer, target, source, stamp).transform
         t = transform.translation
         return rotation_of(transform.rotation).as_matrix(), np.array([t.x, t.y, t.z])
 
-    def _imu_attitude(self):
-        """The attitude (x, y, z, w) in odom to place a fix with: the IMU's, or the estimate's while the
-        IMU's is no rotation or disagrees with it by over imu_agreement (trusted_attitude); None: neither."""
+    def _imu_attitude(self, stamp):
+        """The attitude (x, y, z, w) in odom at ``stamp`` [s] to place a fix with: the IMU's, or the
+        estimate's while the IMU's is no rotation or disagrees with it by over imu_agreement
+        (trusted_attitude); None: neither.  At 2.5 m up a 5 deg change of tilt between the image and
+        the fix's arrival moves the fix 0.2 m."""
         def quaternion(message):
             q = None if message is None else message.orientation
             return None if q is None else [q.x, q.y, q.z, q.w]
-        imu = self.imu.message
-        estimate = self.estimate.message
+        imu = self._near(self.imu, stamp, self.attitude_tolerance)
+        estimate = self._near(self.estimate, stamp, self.attitude_tolerance)
         if estimate is not None and estimate.header.frame_id.lstrip("/") != self.odom_frame:
             estimate = None  # the IMU's heading is in odom: another frame's attitude is no reference
         chosen, source = trusted_attitude(quaternion(imu), quaternion(estimate and estimate.pose.pose),
@@ -129,10 +129,10 @@ class QrMarker:
                                    "estimate's: placing the fix with the estimate's", self.imu_agreement)
         return chosen
 
-    def _estimate(self):
-        """(the estimate's position in world, its horizontal position std [m]), or (None, 0) (none
-        yet, or not in world)."""
-        odometry = self.estimate.message
+    def _estimate(self, stamp):
+        """(the estimate's position in world at ``stamp`` [s], its horizontal position std [m]), or
+        (None, 0) (none yet, or not in world)."""
+        odometry = self._near(self.estimate, stamp, self.attitude_tolerance)
         if odometry is None:
             return None, 0.0
         try:
@@ -155,7 +155,7 @@ class QrMarker:
             if self.attitude_source == "code":
                 attitude = attitude_from_code(rotation_of(stamped.pose.orientation).as_matrix(), mount_rotation)
             else:
-                quaternion = self._imu_attitude()
+                quaternion = self._imu_attitude(stamped.header.stamp.to_sec())
                 if quaternion is None:
                     return
                 world_odom, _ = self._lookup(self.world_frame, self.odom_frame, rospy.Time(0))
@@ -164,7 +164,7 @@ class QrMarker:
             rospy.logwarn_throttle(5.0, f"qr_marker: {error}")
             return
         base = base_position(code_position, t_co, mount_rotation, mount_translation, attitude)
-        estimate, spread = self._estimate()
+        estimate, spread = self._estimate(stamped.header.stamp.to_sec())
         with self.lock:  # fixes come from both topics' threads
             taken, why = self.gate.check(stamped.header.stamp.to_sec(), code_position, base, estimate, spread)
         if not taken:
