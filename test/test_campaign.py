@@ -153,6 +153,18 @@ def test_the_table_aggregates_replicates_and_marks_the_thesis_figure():
     assert "| Powell | 4 of 4 | 8 | 20 | 40 | 167.5 [150-never] | 8/28*/44*/169 |" in text
 
 
+def test_a_flown_table_shows_the_ground_truth_and_the_estimate_errors():
+    rows = [dict(_row(r, c), kind="flown", coverage_truth=truth, estimate_error_p95_m=0.1,
+                 reading_error_p95_m=reading) for r, (c, truth, reading) in
+            enumerate(((12, 0.9990, 0.05), (13, 0.9996, 0.07), (12, 1.0, "")))]
+    cell = table.aggregate(rows)[0]
+    assert cell["figures"]["coverage_truth"]["low"] == 0.999 and cell["figures"]["reading_error_p95_m"]["n"] == 2
+    text = table.markdown([cell])
+    assert "from the ground truth [%] | estimate error p95 [m] | at the readings p95 [m] |" in text
+    assert "| 100.0 [99.9-100.0] | 0.10 | 0.06 [0.05-0.07] |" in text
+    assert "from the ground truth" not in table.markdown(table.aggregate([_row(0, 150)]))  # offline: not
+
+
 def test_the_comparison_with_the_thesis_names_the_closest_group_per_figure():
     rows = [_row(r, c, group="near") for r, c in enumerate((165, 169, 180))]
     rows += [_row(r, c, group="far") for r, c in enumerate((300, 320, ""))]

@@ -72,3 +72,18 @@ def test_estimate_errors_against_ground_truth():
     assert summary["estimate_error_median_m"] == pytest.approx(0.2)
     assert summary["estimate_error_max_m"] == pytest.approx(0.4)
     assert 0.2 < summary["estimate_error_p95_m"] < 0.4
+    assert summary["reading_error_p95_m"] is None  # at_pose: no readings
+
+
+def test_reading_errors_are_taken_at_the_readings_marked_from():
+    """With continuous sensing the estimate's error at the readings (the passes), not at the stops."""
+    log = MissionLog("square", "setcover", np.zeros(4))
+    readings = np.zeros((20, 4))
+    truth = readings + np.c_[np.zeros(20), np.linspace(0.0, 0.5, 20), np.zeros(20), np.full(20, 0.3)]
+    stop = np.array([0.0, 0.0, 1.0, 0.0])
+    log.add(MissionCycle(1, "setcover", "succeeded", stop, stop, stop, 10, 0.5, 10.0), readings, truth)
+    log.add(MissionCycle(2, "setcover", "succeeded", stop, stop, stop, 0, 0.5, 12.0), np.zeros((0, 4)), np.zeros((0, 4)))
+    summary = log.summary()
+    assert summary["estimate_error_max_m"] == 0.0  # the stops were exact
+    assert summary["reading_error_max_m"] == pytest.approx(0.5)  # yaw does not count
+    assert summary["reading_error_p95_m"] == pytest.approx(np.percentile(np.linspace(0.0, 0.5, 20), 95), abs=1e-3)

@@ -35,6 +35,6 @@ groups:
     kind: flown
     maps: [square, L, H, office]
     methods: [setcover, sweep]
-    replicates: 1
-    arguments: {max_cycles: 500, sensing: continuous}
+    replicates: 3
+    arguments: {max_cycles: 500, sensing: continuous, real_time_factor: 0}
     timeout: 7200

@@ -23,8 +23,11 @@ from dron_path.world.maps import load_map, map_label
 
 LEVEL_KEYS = ("cycles_to_25", "cycles_to_50", "cycles_to_75", "cycles_to_100")
 FIGURES = (*LEVEL_KEYS, "coverage", "cycles", "path_m", "sim_seconds", "wall_seconds")
+# a flown run's too: what the sonar saw from the ground truth, and the estimate's error at the cycles'
+# ends and (continuous sensing) at the readings the map was marked from
+FLOWN_FIGURES = ("coverage_truth", "estimate_error_p95_m", "reading_error_p95_m")
 REPLICATE_COLUMNS = ("id", "group", "kind", "flight", "sonar", "map", "method", "replicate", "seed", "state",
-                     "reason", "attempts", *FIGURES, "ended", "estimate_error_p95_m", "reading", "commit", "config_hash",
+                     "reason", "attempts", *FIGURES, "ended", *FLOWN_FIGURES, "reading", "commit", "config_hash",
                      "scipy", "numpy", "pybullet")
 IQR_FROM = 10  # replicates
 
@@ -42,7 +45,7 @@ def replicate_rows(results, runs):
                "commit": (record.get("provenance") or {}).get("commit", ""),
                "config_hash": (record.get("provenance") or {}).get("config_hash", ""),
                **{name: versions.get(name, "") for name in ("scipy", "numpy", "pybullet")}}
-        for key in (*FIGURES, "ended", "estimate_error_p95_m", "reading"):
+        for key in (*FIGURES, "ended", *FLOWN_FIGURES, "reading"):
             value = figures.get(key)
             row[key] = "" if value is None else value
         rows.append(row)
@@ -106,7 +109,7 @@ def aggregate(rows):
     table = []
     for (group, map_name, method), members in cells.items():
         done = [row for row in members if row["state"] == store.DONE]
-        figures = {key: spread(_values(done, key)) for key in FIGURES}
+        figures = {key: spread(_values(done, key)) for key in (*FIGURES, *FLOWN_FIGURES)}
         thesis = {}
         for key in LEVEL_KEYS:
             figure = thesis_figure(map_name, method, key)
@@ -146,10 +149,12 @@ def markdown(table):
     for group in dict.fromkeys(cell["group"] for cell in table):
         for map_name in dict.fromkeys(cell["map"] for cell in table if cell["group"] == group):
             cells = [cell for cell in table if cell["group"] == group and cell["map"] == map_name]
+            flown = all(cell["kind"] == "flown" for cell in cells)
             lines += [f"### {group}: {map_name}", "",
                       "| method | replicates | to 25 % | to 50 % | to 75 % | to 100 % | thesis 25/50/75/100 | "
-                      "coverage [%] | path [m] | simulated [s] |",
-                      "|---|---|---|---|---|---|---|---|---|---|"]
+                      "coverage [%] | path [m] | simulated [s] |"
+                      + (" from the ground truth [%] | estimate error p95 [m] | at the readings p95 [m] |" if flown else ""),
+                      "|---|---|---|---|---|---|---|---|---|---|" + ("---|---|---|" if flown else "")]
             for cell in cells:
                 figures = cell["figures"]
                 thesis = "/".join(f"{_number(cell['thesis'][k][0])}{'' if cell['thesis'][k][1] else '*'}"
@@ -157,7 +162,10 @@ def markdown(table):
                 lines.append(f"| {cell['method']} | {cell['n']} of {cell['runs']} | "
                              + " | ".join(cell_text(figures[k]) for k in LEVEL_KEYS)
                              + f" | {thesis} | {cell_text(figures['coverage'], 1, percent=True)} | "
-                             f"{cell_text(figures['path_m'])} | {cell_text(figures['sim_seconds'])} |")
+                             f"{cell_text(figures['path_m'])} | {cell_text(figures['sim_seconds'])} |"
+                             + (f" {cell_text(figures['coverage_truth'], 1, percent=True)} | "
+                                f"{cell_text(figures['estimate_error_p95_m'], 2)} | "
+                                f"{cell_text(figures['reading_error_p95_m'], 2)} |" if flown else ""))
             lines.append("")
     lines.append("Cells: median [lowest-highest] over the replicates that ended, and the IQR from 10 of them; "
                  "\"never\": not reached in the run's cycles.  Thesis: its Tables 5.1-5.3; a * marks a figure "

@@ -96,6 +96,7 @@ class MissionLog:
                    "failed_goals": sum(c.outcome != "succeeded" for c in self.cycles),
                    "readings_marked": self.readings_marked, "readings_dropped": self.readings_dropped}
         figures.update(self._estimate_errors())
+        figures.update(self._reading_errors())
         for level, reached_at in zip(LEVELS, cycles_to_reach(coverages, LEVELS)):
             figures[f"cycles_to_{int(level * 100)}"] = reached_at
         figures.update({key: self.settings.get(key) for key in SETTINGS})
@@ -112,6 +113,18 @@ class MissionLog:
         return {"estimate_error_median_m": round(float(np.median(errors)), 3),
                 "estimate_error_p95_m": round(float(np.percentile(errors, 95)), 3),
                 "estimate_error_max_m": round(float(errors.max()), 3)}
+
+    def _reading_errors(self):
+        """p95 and max [m] of the estimate's distance from the ground truth at the forward sonar's
+        readings (continuous sensing, simulated; else None): the poses the map was marked from along
+        the passes, where the estimate errs more than at the stops the cycles end at."""
+        pairs = [(self.readings[n][:, :3], self.readings_truth[n][:, :3]) for n in self.readings
+                 if n in self.readings_truth and len(self.readings[n]) == len(self.readings_truth[n])]
+        if not pairs or not sum(len(marked) for marked, _ in pairs):
+            return {"reading_error_p95_m": None, "reading_error_max_m": None}
+        errors = position_errors(np.vstack([marked for marked, _ in pairs]), np.vstack([truth for _, truth in pairs]))
+        return {"reading_error_p95_m": round(float(np.percentile(errors, 95)), 3),
+                "reading_error_max_m": round(float(errors.max()), 3)}
 
     def resume(self, record):
         """Take over an earlier Record's cycles, wall and simulated time: the cycle count and the
