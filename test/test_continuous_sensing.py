@@ -253,3 +253,34 @@ def test_without_a_ground_truth_there_is_no_coverage_truth():
                             clock=drone.clock, truth=drone.where)
     truthful.step()
     assert truthful.log.summary()["coverage_truth"] == pytest.approx(truthful.coverage.fraction, abs=1e-6)
+
+
+def test_a_reading_with_no_truth_near_it_is_left_out_of_the_truths_marks_and_errors(tmp_path):
+    """ReadingPoses gives a NaN truth row for a reading no ground truth came near: the truth's copy
+    marks the others, the summary's reading error leaves it out, and a resume reads it back."""
+    config = continuous(maxiter=40)
+    coverage = Coverage(load_map("square"))
+    drone = IdealFlight.from_config(coverage.map.start_pose, config)
+    taken = []
+
+    def sensed():
+        taken.append(drone.sensed())
+        return taken[-1]
+
+    def sensed_truth():
+        truth = taken.pop().copy() if taken else np.empty((0, 4))
+        truth[::2] = np.nan  # every other reading: no truth near its stamp
+        return truth
+
+    mission = FlownMission(coverage, "Powell", config, fly=drone.fly, where=drone.where, clock=drone.clock,
+                           truth=drone.where, sensed=sensed, sensed_truth=sensed_truth)
+    for _ in range(3):
+        mission.step()
+    summary = mission.log.summary()
+    assert 0 < summary["coverage_truth"] <= mission.coverage.fraction + 1e-9
+    assert summary["reading_error_max_m"] == pytest.approx(0.0, abs=1e-9)  # the known ones: exact
+    mission.log.write(tmp_path, plot=False)
+    again = FlownMission(Coverage(load_map("square")), "Powell", config, fly=drone.fly, where=drone.where,
+                         clock=drone.clock, truth=drone.where, sensed=sensed, sensed_truth=sensed_truth)
+    again.resume(read_record(tmp_path))
+    assert again.log.coverage_truth == pytest.approx(mission.log.coverage_truth, abs=1e-6)

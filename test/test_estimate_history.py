@@ -53,3 +53,32 @@ def test_a_reading_waits_for_the_estimate_of_its_moment():
 def test_a_tolerance_that_is_not_positive_is_refused():
     with pytest.raises(ValueError, match="stamp_tolerance must be positive"):
         ReadingPoses(tolerance=0.0)
+
+
+def test_the_truth_of_a_reading_sits_in_the_same_row_as_its_pose():
+    """Decided apart, the two streams split the readings between cycles differently (a flown square:
+    492 poses against 502 truths in its first cycle) and a dropped reading shifted every truth after
+    it by one: row k of both is now the same reading, and a dropped one loses both rows."""
+    readings = ReadingPoses(tolerance=0.05, truth_wait=1.0)
+    assert readings.take_both()[1] is None  # no truth yet: a real drone
+    readings.truth(0.0, pose(100))
+    for k in range(1, 6):
+        readings.reading(1.0 * k)
+        readings.truth(1.0 * k, pose(100 + k))  # the truth comes first ...
+        if k != 3:  # ... the estimate of reading 3 never comes: dropped
+            readings.estimate(1.0 * k + 0.01, pose(k))
+    readings.reading(6.0)
+    readings.estimate(6.02, pose(6))  # the estimate of 6 came, its truth not yet: it waits
+    poses, truths = readings.take_both()
+    assert poses[:, 0].tolist() == [1, 2, 4, 5] and truths[:, 0].tolist() == [101, 102, 104, 105]
+    assert readings.dropped == 1 and list(readings.waiting) == [6.0]
+    readings.truth(6.0, pose(106))
+    poses, truths = readings.take_both()
+    assert (poses[:, 0].tolist(), truths[:, 0].tolist()) == ([6], [106])
+    readings.reading(7.0)  # its truth never comes: after truth_wait of estimates it is decided, NaN beside it
+    readings.estimate(7.01, pose(7))
+    readings.estimate(7.9, pose(8))
+    assert readings.take_both()[0].shape == (0, 4) and list(readings.waiting) == [7.0]
+    readings.estimate(8.1, pose(9))
+    poses, truths = readings.take_both()
+    assert poses[:, 0].tolist() == [7] and np.isnan(truths).all() and truths.shape == (1, 4)

@@ -34,6 +34,12 @@ SENSING = ("at_pose", "continuous")
 BLIND = (GoalOutcome.ODOMETRY_SILENT,)  # goals whose end says the estimate was stale: never marked from
 
 
+def _known(poses):
+    """The rows of ``poses`` (K, 4) that are known: a reading whose stamp no ground truth came near
+    has a NaN row beside its pose."""
+    return poses[np.all(np.isfinite(poses), axis=1)]
+
+
 class MissionError(RuntimeError):
     """The mission cannot go on (the drone does not take off); the message says why."""
 
@@ -180,7 +186,7 @@ class FlownMission:
             if readings is None:  # no ground truth (a real drone)
                 return None
             readings = np.asarray(readings, float).reshape(-1, 4)
-            self.truth_coverage.mark_readings(self.truth_coverage.clip(readings))
+            self.truth_coverage.mark_readings(self.truth_coverage.clip(_known(readings)))
         elif truth is not None and np.all(np.isfinite(truth)):
             try:
                 self.truth_coverage.mark(self.truth_coverage.clip(np.asarray(truth, float)))
@@ -228,7 +234,7 @@ class FlownMission:
                 self.coverage.mark_readings(self.coverage.clip(record.readings.get(cycle.cycle, np.empty((0, 4)))))
                 truth = record.readings_truth.get(cycle.cycle)
                 if truth is not None:
-                    self.truth_coverage.mark_readings(self.truth_coverage.clip(truth))
+                    self.truth_coverage.mark_readings(self.truth_coverage.clip(_known(truth)))
             elif np.all(np.isfinite(cycle.reached)):  # a blind cycle marked nothing, from either
                 for copy, pose in ((self.coverage, cycle.reached), (self.truth_coverage, cycle.truth)):
                     if np.all(np.isfinite(pose)):

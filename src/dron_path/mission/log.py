@@ -117,12 +117,16 @@ class MissionLog:
     def _reading_errors(self):
         """p95 and max [m] of the estimate's distance from the ground truth at the forward sonar's
         readings (continuous sensing, simulated; else None): the poses the map was marked from along
-        the passes, where the estimate errs more than at the stops the cycles end at."""
+        the passes, where the estimate errs more than at the stops the cycles end at.  Row k of a
+        cycle's readings and of their truth are one reading (ReadingPoses pairs them together)."""
         pairs = [(self.readings[n][:, :3], self.readings_truth[n][:, :3]) for n in self.readings
                  if n in self.readings_truth and len(self.readings[n]) == len(self.readings_truth[n])]
-        if not pairs or not sum(len(marked) for marked, _ in pairs):
+        marked = np.vstack([marked for marked, _ in pairs]) if pairs else np.empty((0, 3))
+        truth = np.vstack([truth for _, truth in pairs]) if pairs else np.empty((0, 3))
+        known = np.all(np.isfinite(truth), axis=1)  # a reading no ground truth came near: NaN
+        if not np.any(known):
             return {"reading_error_p95_m": None, "reading_error_max_m": None}
-        errors = position_errors(np.vstack([marked for marked, _ in pairs]), np.vstack([truth for _, truth in pairs]))
+        errors = position_errors(marked[known], truth[known])
         return {"reading_error_p95_m": round(float(np.percentile(errors, 95)), 3),
                 "reading_error_max_m": round(float(errors.max()), 3)}
 

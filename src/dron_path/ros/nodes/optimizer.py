@@ -95,9 +95,9 @@ class Optimizer:
             record_others(record, "optimizer", read_events(self.results_dir))
         # continuous sensing: every /sonar_front reading, paired with the estimate at its stamp
         sensing = config["sensing"]
+        # and, simulated, with the ground truth at its stamp (the coverage the sonar truly saw), row by row
         self.readings = ReadingPoses(sensing["stamp_tolerance"]) if sensing["mode"] == "continuous" else None
-        # ... and with the ground truth at its stamp, when simulated: the coverage the sonar truly saw
-        self.truth_readings = ReadingPoses(sensing["stamp_tolerance"]) if self.readings is not None else None
+        self.readings_truth = None  # the ground truth beside the poses _sensed took last
         self.readings_lock = threading.Lock()
         self.watch = MissionWatch(timeouts, on_estimate=self._on_estimate,
                                   on_clock_stopped=self._clock_stopped, on_guard_final=self._guard_ended,
@@ -140,38 +140,37 @@ class Optimizer:
     # --- continuous sensing ----------------------------------------------------------------------
     def _on_estimate(self, odometry):
         self.odometry = odometry
-        self._pair(self.readings, odometry)
+        self._pair(odometry, truth=False)
 
     def _on_truth(self, odometry):
         self.truth = odometry
-        self._pair(self.truth_readings, odometry)
+        self._pair(odometry, truth=True)
 
-    def _pair(self, readings, odometry):
-        """Keep ``odometry``'s pose for the readings (ReadingPoses, None without continuous sensing)
-        whose stamps it may match."""
-        if readings is not None:
+    def _pair(self, odometry, truth):
+        """Keep ``odometry``'s pose (the estimate's, or the ground truth's) for the readings whose
+        stamps it may match (continuous sensing)."""
+        if self.readings is not None:
             pose = self._pose_of(odometry)
             if pose is not None:
                 with self.readings_lock:
-                    readings.estimate(odometry.header.stamp.to_sec(), pose)
+                    (self.readings.truth if truth else self.readings.estimate)(odometry.header.stamp.to_sec(), pose)
 
     def _on_reading(self, reading):
         with self.readings_lock:
             self.readings.reading(reading.header.stamp.to_sec())
-            self.truth_readings.reading(reading.header.stamp.to_sec())
 
     def _sensed(self):
-        """The poses of the readings decided since the last cycle; the dropped ones are counted in the
-        mission's summary (readings_dropped)."""
+        """The poses of the readings decided since the last cycle (their ground truth kept for
+        _sensed_truth, row by row); the dropped ones are counted in the summary (readings_dropped)."""
         with self.readings_lock:
-            poses = self.readings.take()
+            poses, self.readings_truth = self.readings.take_both()
             self.log.readings_marked, self.log.readings_dropped = self.readings.marked, self.readings.dropped
         return poses
 
     def _sensed_truth(self):
-        """The ground truth at the stamps of the readings since the last cycle; None on a real drone."""
-        with self.readings_lock:
-            return self.truth_readings.take() if self.truth is not None else None
+        """The ground truth at the readings _sensed took last (NaN where none came near a stamp);
+        None on a real drone."""
+        return self.readings_truth if self.truth is not None else None
 
     # --- what the mission's core calls ------------------------------------------------------------
     def _pose_of(self, odometry):
