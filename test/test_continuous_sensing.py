@@ -191,8 +191,9 @@ def test_a_campaigns_offline_run_records_its_sensing_and_simulated_time(tmp_path
     assert figures["sensing"] == "continuous" and figures["sim_seconds"] > 0 and figures["coverage"] >= 0.1
 
 
-def _truthful_mission(config, offset):
-    """An ideal flight whose ground truth at each reading is its pose moved ``offset`` [m] in x."""
+def _truthful_mission(config, offset, unknown_every=None):
+    """An ideal flight whose ground truth at each reading is its pose moved ``offset`` [m] in x
+    (with ``unknown_every`` k, every k-th reading's truth NaN: none came near its stamp)."""
     coverage = Coverage(load_map("square"))
     drone = IdealFlight.from_config(coverage.map.start_pose, config)
     taken = []
@@ -202,7 +203,10 @@ def _truthful_mission(config, offset):
         return taken[-1]
 
     def sensed_truth():
-        return taken.pop() + np.array([offset, 0.0, 0.0, 0.0]) if taken else np.empty((0, 4))
+        truth = taken.pop() + np.array([offset, 0.0, 0.0, 0.0]) if taken else np.empty((0, 4))
+        if unknown_every:
+            truth[::unknown_every] = np.nan
+        return truth
 
     mission = FlownMission(coverage, "Powell", config, fly=drone.fly, where=drone.where, clock=drone.clock,
                            truth=lambda: drone.where() + np.array([offset, 0, 0, 0]), sensed=sensed,
@@ -259,28 +263,13 @@ def test_a_reading_with_no_truth_near_it_is_left_out_of_the_truths_marks_and_err
     """ReadingPoses gives a NaN truth row for a reading no ground truth came near: the truth's copy
     marks the others, the summary's reading error leaves it out, and a resume reads it back."""
     config = continuous(maxiter=40)
-    coverage = Coverage(load_map("square"))
-    drone = IdealFlight.from_config(coverage.map.start_pose, config)
-    taken = []
-
-    def sensed():
-        taken.append(drone.sensed())
-        return taken[-1]
-
-    def sensed_truth():
-        truth = taken.pop().copy() if taken else np.empty((0, 4))
-        truth[::2] = np.nan  # every other reading: no truth near its stamp
-        return truth
-
-    mission = FlownMission(coverage, "Powell", config, fly=drone.fly, where=drone.where, clock=drone.clock,
-                           truth=drone.where, sensed=sensed, sensed_truth=sensed_truth)
+    mission, _ = _truthful_mission(config, 0.0, unknown_every=2)
     for _ in range(3):
         mission.step()
     summary = mission.log.summary()
     assert 0 < summary["coverage_truth"] <= mission.coverage.fraction + 1e-9
     assert summary["reading_error_max_m"] == pytest.approx(0.0, abs=1e-9)  # the known ones: exact
     mission.log.write(tmp_path, plot=False)
-    again = FlownMission(Coverage(load_map("square")), "Powell", config, fly=drone.fly, where=drone.where,
-                         clock=drone.clock, truth=drone.where, sensed=sensed, sensed_truth=sensed_truth)
+    again, _ = _truthful_mission(config, 0.0)
     again.resume(read_record(tmp_path))
     assert again.log.coverage_truth == pytest.approx(mission.log.coverage_truth, abs=1e-6)
