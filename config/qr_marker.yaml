@@ -6,8 +6,11 @@ attitude_source: imu         # imu: the heading from the IMU, as the thesis; cod
 imu_agreement: 0.35          # [rad] with imu: an IMU attitude further than this from the estimate's (or no unit
                              # quaternion: bad IMU data) places the fix with the estimate's attitude instead
 sigma_at_1m: 0.01            # [m] the fix's standard deviation at 1 m from the code (it grows with distance)
-max_message_age: 0.2         # [s] the payload before a code's pose counts when it came at most this long before it
-max_pair_wait: 0.5           # [s] how long a code's pose waits for the payload after it: paired only when the two
+max_message_age: 1.0         # [s] the payload before a code's pose counts when it came at most this long before it
+                             # (the frame before's, when the pose comes first: at 2.5 m up, where zbar decodes
+                             # dozens of codes a frame, frames come 0.2-0.7 s apart; a fix older than the EKF's
+                             # max_stamp_lag, 1 s, is of no use)
+max_pair_wait: 1.0           # [s] how long a code's pose waits for the payload after it: paired only when the two
                              # name the same code (a change of code between them would pair a pose with its
                              # neighbour's payload, a fix one code spacing off)
 stamp_history: 2.0           # [s] the IMU's and the estimate's messages kept, to read them at an image's stamp

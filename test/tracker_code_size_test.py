@@ -20,7 +20,7 @@ class CodeSizeTest(TrackerRig, unittest.TestCase):
         self.assertEqual({m.size for m in markers.values()}, {0.2})
         for marker in self.sim.map.qr_markers[5:8]:
             stamp = self.show([marker.position[0] + 0.03, marker.position[1] - 0.02, 0.7], 0.2)
-            pose, fix = self.pose.after(stamp), self.landmark.after(stamp)
+            pose, fix = self.pose.after(stamp), self.landmark.after(self.shown_from)
             self.assertIsNotNone(pose, marker.payload)
             self.assertIsNotNone(fix, marker.payload)
             t_expected, _ = self.expected(markers[self.message.after(stamp).data])

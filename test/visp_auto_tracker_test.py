@@ -67,8 +67,11 @@ class TrackerRig:
         pixels = self.sim.render("bottom")
         calibration = self.camera.calibration
         stamp = None
-        for _ in range(repeat):
+        for index in range(repeat):
             stamp = rospy.Time.now()
+            if index == 0:
+                self.shown_from = stamp  # qr_marker pairs a frame's pose once the payloads around it agree:
+                # the last frame's fix may wait for a next frame that never comes, an earlier one's does not
             image = Image(height=calibration.height, width=calibration.width, encoding="rgb8",
                           step=3 * calibration.width, data=pixels.tobytes())
             image.header.stamp, image.header.frame_id = stamp, "ardrone_base_bottomcam"
@@ -111,7 +114,7 @@ class TrackerTest(TrackerRig, unittest.TestCase):
             p, q = pose.pose.position, pose.pose.orientation
             error = np.linalg.norm(np.array([p.x, p.y, p.z]) - t_expected)
             angle = math.degrees((Rotation.from_quat([q.x, q.y, q.z, q.w]) * Rotation.from_matrix(r_expected).inv()).magnitude())
-            fix = self.landmark.after(stamp)
+            fix = self.landmark.after(self.shown_from)
             self.assertIsNotNone(fix, "no /landmark_odom")
             self.assertEqual(fix.header.frame_id, "world")
             f = fix.pose.pose.position
@@ -159,7 +162,7 @@ class TrackerTest(TrackerRig, unittest.TestCase):
         true_payload = load_map("square").qr_markers[0].payload
         x, y, z = (float(v) for v in true_payload.split(","))
         for payload, fixes in ((true_payload, True), (f"{x + 0.2:.2f},{y:.2f},{z:.2f}", False)):
-            rospy.sleep(0.5)  # beyond max_message_age: no pose pairs with the payload before
+            rospy.sleep(1.2)  # beyond max_message_age: no pose pairs with the payload before
             stamp = rospy.Time.now()
             imu = Imu()
             imu.header.stamp, imu.orientation.w = stamp, 1.0
