@@ -11,7 +11,8 @@ estimate's: localization.landmarks.trusted_attitude), ~sigma_at_1m [m],
 ~max_message_age [s] and ~max_pair_wait [s] (a pose is paired with a payload only when the
 payloads just before and just after it name the same code: localization.landmarks.PayloadPairing),
 ~stamp_history [s] and ~attitude_tolerance [s] (the IMU's attitude and the estimate are read at the
-image's stamp, not at the fix's arrival), ~payload_tolerance [m], ~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
+image's stamp, not at the fix's arrival), ~payload_tolerance [m],
+~jump_gate/{base, drift_speed, agree, filter_sigmas, blind_speed, blind_after} (a fix far from
 odometry/filtered is held back until a second code agrees: localization.landmarks.JumpGate); and
 ~map (config/nodes.yaml): a payload that names no code of the map is refused.  An unparsable or
 refused payload is dropped with a throttled warning and changes nothing.
