@@ -14,6 +14,16 @@ from collections import deque
 import numpy as np
 
 
+def nearest_index(stamps, stamp, tolerance):
+    """The index of the stamp in ``stamps`` (sorted, any indexable sequence) nearest ``stamp`` when
+    within ``tolerance`` [s] of it, else None."""
+    if not stamps:
+        return None
+    index = bisect.bisect_left(stamps, stamp)
+    nearest = min((i for i in (index - 1, index) if 0 <= i < len(stamps)), key=lambda i: abs(stamps[i] - stamp))
+    return nearest if abs(stamps[nearest] - stamp) <= tolerance else None
+
+
 class EstimateHistory:
     """The estimates (stamp [s], pose (4,)) of the last ``span`` seconds, in stamp order."""
 
@@ -43,12 +53,8 @@ class EstimateHistory:
 
     def at(self, stamp, tolerance):
         """The estimate nearest ``stamp`` if within ``tolerance`` [s] of it (a copy), else None."""
-        if not self.stamps:
-            return None
-        stamps = self.stamps  # searched in place: a reading at 10 Hz copies no history
-        index = bisect.bisect_left(stamps, stamp)
-        nearest = min((i for i in (index - 1, index) if 0 <= i < len(stamps)), key=lambda i: abs(stamps[i] - stamp))
-        return self.poses[nearest].copy() if abs(stamps[nearest] - stamp) <= tolerance else None
+        nearest = nearest_index(self.stamps, stamp, tolerance)  # in place: a reading copies no history
+        return None if nearest is None else self.poses[nearest].copy()
 
 
 class ReadingPoses:

@@ -5,12 +5,13 @@ EKF's 50 Hz estimate) and reads it far less often would otherwise deserialize ev
 the raw bytes (rospy.AnyMsg) and decodes the newest once, at the first read after it came.  The
 stamp of a message whose first field is a std_msgs/Header is read from the bytes without decoding.
 """
-import bisect
 import struct
 import threading
 from collections import deque
 
 import rospy
+
+from dron_path.localization.estimate_history import nearest_index
 
 _STAMP = struct.Struct("<II")  # header.stamp's secs, nsecs, after header.seq (uint32)
 
@@ -94,13 +95,8 @@ class RecentMessages(LatestMessage):
         """The message whose stamp is nearest ``stamp`` [s] when within ``tolerance`` [s] of it
         (decoded now), else None."""
         with self._lock:
-            stamps = self._stamps
-            if not stamps:
-                return None
-            index = bisect.bisect_left(stamps, stamp)
-            nearest = min((i for i in (index - 1, index) if 0 <= i < len(stamps)),
-                          key=lambda i: abs(stamps[i] - stamp))
-            if abs(stamps[nearest] - stamp) > tolerance:
+            nearest = nearest_index(self._stamps, stamp, tolerance)
+            if nearest is None:
                 return None
             raw = self._raws[nearest]
         return self.message_type().deserialize(raw)
