@@ -49,6 +49,7 @@ catkin_install_python(PROGRAMS
   scripts/planners_bench
   scripts/pid_tuning
   scripts/localization_bench
+  scripts/tracker_bench
   scripts/mission_bench
   scripts/fault_bench
   scripts/preflight

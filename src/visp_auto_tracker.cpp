@@ -17,8 +17,10 @@
 //               pose is refused: a code cut by the frame's edge, a diverged solver),
 //               ~max_frames_without_code (how long the square is followed with no zbar decode: it
 //               can slide onto a neighbouring code, whose payload differs), ~roi_margin (zbar scans
-//               the tracked code's projection grown by this fraction of its size, the full frame
-//               when that finds nothing or no code is tracked), ~timing_period [s of wall time]
+//               the tracked code's projection grown by this fraction of its size first),
+//               ~search_window [code sizes] (then the frame in overlapping windows of this many times
+//               the last code's side, from the centre out; 0 = the whole frame, as lagadic's),
+//               ~timing_period [s of wall time]
 //               (how often the cost per frame is logged; 0 = only at exit), ~code_size [m] and
 //               ~model_code_size [m] (the map's printed codes and the model files' size: the model
 //               is scaled by their ratio), ~fallback_camera (a camera_calibration file's contents:
@@ -71,6 +73,14 @@ enum Status : int8_t
 
 // zbar gives a QR code's corners top-left, bottom-left, bottom-right, top-right, on pixel edges.
 const double kPixelEdgeToCentre = -0.5;
+// The search's windows overlap by this many code sides: the bounding box of a square at any yaw is
+// at most sqrt(2) = 1.41 sides wide, so every code lies wholly in one window, its quiet zone in part.
+const double kWholeCode = 1.5;
+// [px] the smallest side zbar decodes a version-1 code at (21 modules of 1.5 px): where a search
+// that found nothing starts again
+const double kSmallestCode = 32.0;
+// a search that found nothing tries codes this much larger on the next frame
+const double kSearchGrowth = 1.25;
 
 struct Detection
 {
@@ -97,6 +107,11 @@ public:
   {
     seconds_[stage] += std::chrono::duration<double>(Clock::now() - since).count();
   }
+  void searched(int windows)
+  {
+    ++searches_;
+    windows_ += windows;
+  }
   void frame(bool decoded, bool in_region, bool tracked)
   {
     ++frames_;
@@ -117,13 +132,15 @@ public:
     for (int i = 0; i < STAGES; ++i)
       line << (i ? ", " : "") << names[i] << " " << seconds_[i] * per;
     line << "); " << decoded_ << " decoded (" << in_region_ << " in the tracked code's region), " << tracked_
-         << " with a pose";
+         << " with a pose; " << searches_ << " searches";
+    if (searches_ && windows_)
+      line << " (" << static_cast<double>(windows_) / searches_ << " windows each)";
     return line.str();
   }
 
 private:
   double seconds_[STAGES] = {};
-  long frames_ = 0, decoded_ = 0, in_region_ = 0, tracked_ = 0;
+  long frames_ = 0, decoded_ = 0, in_region_ = 0, tracked_ = 0, searches_ = 0, windows_ = 0;
 };
 
 // The flashcode-coordinates of a visp_auto_tracker .cfg file: 4 corners x (X, Y, Z) [m].
@@ -189,6 +206,14 @@ public:
     private_.param<int>("max_frames_without_code", max_frames_without_code_, 15);
     private_.param<double>("max_refine_turn", max_refine_turn_, 15.0);
     private_.param<double>("roi_margin", roi_margin_, 0.5);
+    private_.param<double>("search_window", search_window_, 2.5);
+    if (search_window_ != 0.0 && !(search_window_ > kWholeCode))
+    {
+      std::ostringstream why;
+      why << "~search_window must be 0 (the whole frame) or more than " << kWholeCode << " code sizes, got "
+          << search_window_;
+      throw std::runtime_error(why.str());
+    }
     private_.param<double>("max_corner_error", max_corner_error_, 2.0);
     // a calibration in camera_calibration's format (config/cameras/bottom.yaml) for a camera_info without one
     private_.getParam("fallback_camera/camera_matrix/data", fallback_K_);
@@ -258,8 +283,8 @@ private:
     static const std::vector<std::string> known = {
       "model_path", "model_name", "tracker_config_path", "code_message", "tracker_ref_frame", "debug_display",
       "max_projection_error", "refine_projection_error", "max_refine_shift", "max_refine_turn",
-      "max_frames_without_code", "max_corner_error", "roi_margin", "timing_period", "code_size", "model_code_size",
-      "fallback_camera"
+      "max_frames_without_code", "max_corner_error", "roi_margin", "search_window", "timing_period", "code_size",
+      "model_code_size", "fallback_camera"
     };
     std::vector<std::string> names;
     ros::param::getParamNames(names);
@@ -336,25 +361,89 @@ private:
     return right > left + 16 && bottom > top + 16 && (right - left) * (bottom - top) < width * height / 2;
   }
 
-  // Decode in the tracked code's region first (a quarter of the frame or less), the whole frame
-  // when that finds nothing: the same code as a full scan while it is in view, at a fraction of the cost.
+  // Decode in the tracked code's region first (a quarter of the frame or less), then search the
+  // frame: the same code as a full scan while it is in view, at a fraction of the cost.
   bool detectAnywhere(const vpImage<unsigned char> &grey, Detection &found, bool &in_region)
   {
     unsigned int left, top, right, bottom;
     in_region = false;
-    if (codeRegion(grey.getWidth(), grey.getHeight(), left, top, right, bottom))
+    if (codeRegion(grey.getWidth(), grey.getHeight(), left, top, right, bottom) &&
+        detectIn(grey, left, top, right, bottom, found))
     {
-      const unsigned int width = right - left, height = bottom - top;
-      region_.resize(width * height);  // keeps its capacity: no allocation once grown
-      for (unsigned int row = 0; row < height; ++row)
-        std::copy(grey[top + row] + left, grey[top + row] + right, region_.begin() + row * width);
-      if (detect(region_.data(), width, height, grey.getWidth(), grey.getHeight(), left, top, found))
+      in_region = true;
+      code_pixels_ = sidePixels(found);
+      return true;
+    }
+    return search_window_ > 0.0 ? searchWindows(grey, found) :
+                                  detectIn(grey, 0, 0, grey.getWidth(), grey.getHeight(), found);
+  }
+
+  // zbar on one rectangle of the frame (the whole frame without a copy)
+  bool detectIn(const vpImage<unsigned char> &grey, unsigned int left, unsigned int top, unsigned int right,
+                unsigned int bottom, Detection &found)
+  {
+    if (left == 0 && top == 0 && right == grey.getWidth() && bottom == grey.getHeight())
+      return detect(grey.bitmap, grey.getWidth(), grey.getHeight(), grey.getWidth(), grey.getHeight(), 0, 0, found);
+    const unsigned int width = right - left, height = bottom - top;
+    region_.resize(width * height);  // keeps its capacity: no allocation once grown
+    for (unsigned int row = 0; row < height; ++row)
+      std::copy(grey[top + row] + left, grey[top + row] + right, region_.begin() + row * width);
+    return detect(region_.data(), width, height, grey.getWidth(), grey.getHeight(), left, top, found);
+  }
+
+  // zbar's QR reader tries every triple of the finder patterns it sees: over a floor of codes its
+  // time grows with the cube of the codes in view (0.4 s a frame at 2 m over a 0.4 m grid, against
+  // 10 ms at 1 m).  So the frame is searched in square windows of search_window times the last
+  // code's side in pixels, overlapping so that a code at any yaw lies wholly in one, from the
+  // centre out, up to the first that decodes: a few codes each, 5-25 ms a frame at 1-2.5 m.  A
+  // search that finds nothing grows the size for the next frame (the drone may have come down) and
+  // starts again from the smallest readable code after the frame's height.
+  bool searchWindows(const vpImage<unsigned char> &grey, Detection &found)
+  {
+    const double width = grey.getWidth(), height = grey.getHeight();
+    if (code_pixels_ < kSmallestCode)
+      code_pixels_ = kSmallestCode;
+    const double side = std::min(std::min(width, height), std::ceil(search_window_ * code_pixels_));
+    const double stride = std::max(8.0, std::floor(side - kWholeCode * code_pixels_));
+    search_windows_.clear();
+    for (double u = 0.0;; u = std::min(u + stride, width - side))
+    {
+      for (double v = 0.0;; v = std::min(v + stride, height - side))
       {
-        in_region = true;
+        const double du = u + side / 2 - width / 2, dv = v + side / 2 - height / 2;
+        search_windows_.push_back({ du * du + dv * dv, static_cast<unsigned int>(u), static_cast<unsigned int>(v) });
+        if (v >= height - side)
+          break;
+      }
+      if (u >= width - side)
+        break;
+    }
+    std::sort(search_windows_.begin(), search_windows_.end(),
+              [](const Window &a, const Window &b) { return a.distance < b.distance; });
+    const unsigned int n = static_cast<unsigned int>(side);
+    int tried = 0;
+    for (const Window &window : search_windows_)
+    {
+      ++tried;
+      if (detectIn(grey, window.left, window.top, window.left + n, window.top + n, found))
+      {
+        code_pixels_ = sidePixels(found);
+        times_.searched(tried);
         return true;
       }
     }
-    return detect(grey.bitmap, grey.getWidth(), grey.getHeight(), grey.getWidth(), grey.getHeight(), 0, 0, found);
+    times_.searched(tried);
+    code_pixels_ = side >= std::min(width, height) ? kSmallestCode : code_pixels_ * kSearchGrowth;
+    return false;
+  }
+
+  // A decoded code's side in pixels: the mean of its quadrilateral's four edges
+  static double sidePixels(const Detection &found)
+  {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < 4; ++i)
+      sum += vpImagePoint::distance(found.corners[i], found.corners[(i + 1) % 4]);
+    return sum / 4.0;
   }
 
   // The code to follow: with several in view, the one nearest the image centre (wholly in view,
@@ -573,6 +662,13 @@ private:
   vpCameraParameters camera_;
   vpImage<unsigned char> grey_;
   std::vector<unsigned char> region_;  // the code's region, copied for zbar
+  struct Window
+  {
+    double distance;  // of its centre from the frame's, squared [px^2]
+    unsigned int left, top;
+  };
+  std::vector<Window> search_windows_;  // a search's windows (kept: no allocation per frame)
+  double code_pixels_ = 0.0;           // the last decoded code's side [px]; the search's scale
   Detection found_;
   vpMatrix covariance_{ 6, 6, 0.0 };
   StageTimes times_;
@@ -582,7 +678,7 @@ private:
   std::vector<double> fallback_K_;  // row-major 3 x 3, empty without ~fallback_camera
   std::string wanted_message_, ref_frame_, message_;
   double max_projection_error_, refine_projection_error_, max_refine_shift_, max_refine_turn_, roi_margin_,
-      max_corner_error_;
+      max_corner_error_, search_window_;
   Status status_;
   int frames_without_code_ = 0, max_frames_without_code_;
 };

@@ -104,6 +104,7 @@ def test_plain_rosrun_starts_on_the_packages_config(master, node, ready):
     ("pybullet_bridge", "_firmware/takeoff_altitud:=1.0", "firmware: unknown parameter(s) takeoff_altitud"),
     ("pybullet_bridge", "_ardrone/control_vz_max:=fast", "ardrone/control_vz_max must be a number"),
     ("visp_auto_tracker", "_roi_margn:=1.0", "roi_margn (see config/visp_auto_tracker.yaml)"),
+    ("visp_auto_tracker", "_search_window:=1.0", "~search_window must be 0 (the whole frame) or more than 1.5"),
     ("flight_guard", "_min_batery:=20", "flight_guard: unknown parameter(s) min_batery"),
     ("flight_guard", "_foreign_commands:=shoot", "foreign_commands must be one of 'land', 'yield'"),
 ])

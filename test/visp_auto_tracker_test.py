@@ -61,15 +61,17 @@ class TrackerRig:
         cls.landmark = Latest("/landmark_odom", Odometry)
         rospy.sleep(2.0)
 
-    def show(self, position, yaw, repeat=3):
-        """Render the bottom camera with the drone at ``position``, ``yaw``; publish it a few times."""
+    def show(self, position, yaw, repeat=8):
+        """Render the bottom camera with the drone at ``position``, ``yaw``; publish it ``repeat`` times.
+        ``shown_from`` is the second-last frame's stamp: a view that jumps is not a flight, and the
+        tracker may take a few frames to find its code (its search starts at the last code's size)."""
         self.sim.place(position, yaw)
         pixels = self.sim.render("bottom")
         calibration = self.camera.calibration
         stamp = None
         for index in range(repeat):
             stamp = rospy.Time.now()
-            if index == 0:
+            if index == max(0, repeat - 2):
                 self.shown_from = stamp  # qr_marker pairs a frame's pose once the payloads around it agree:
                 # the last frame's fix may wait for a next frame that never comes, an earlier one's does not
             image = Image(height=calibration.height, width=calibration.width, encoding="rgb8",
@@ -177,6 +179,29 @@ class TrackerTest(TrackerRig, unittest.TestCase):
             payload_pub.publish(String(data=payload))  # the next frame's: the pose lies between two of one code
             fix = self.landmark.after(stamp, timeout=2.0)
             self.assertEqual(fix is not None, fixes, payload)
+
+    def test_a_code_is_found_high_up_and_again_after_a_climb_or_a_descent(self):
+        # the frame is searched in windows sized by the last code seen: each change of height makes
+        # that size wrong by 2-3 times, and the search must still find a code (its pose to 3 cm)
+        # within a few frames, its sizes growing after each frame that finds nothing
+        markers = {marker.payload: marker for marker in load_map("square").qr_markers}
+        found = []
+        for height in (1.5, 0.7, 1.5, 0.8):  # the square's 0.25 m codes are read up to about 1.5 m
+            frames = None
+            for frame in range(1, 13):
+                stamp = self.show([2.30, 2.70, height], 0.71, repeat=1)
+                pose = self.pose.after(stamp, timeout=0.5)
+                if pose is None:
+                    continue
+                t_expected, _ = self.expected(markers[self.message.after(stamp).data])
+                p = pose.pose.position
+                error = np.linalg.norm(np.array([p.x, p.y, p.z]) - t_expected)
+                self.assertLess(error, 0.03, (height, frame))
+                frames = frame
+                break
+            rospy.loginfo("tracker: from %.1f m a code in frame %s", height, frames)
+            found.append((height, frames))
+        self.assertTrue(all(frames is not None and frames <= 8 for _, frames in found), found)
 
     def test_no_code_in_view_means_detect_status_and_empty_message(self):
         stamp = self.show([2.5, 2.5, 0.03], 0.0)     # the camera almost on the floor: no whole code
