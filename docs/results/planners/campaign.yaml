@@ -1,7 +1,8 @@
 # Which planner should I use: every built-in planner on every map, the office included, with the
 # spread over 10 replicates, in the flown cycle flown ideally (occluded sonar, flight margins,
 # routes around the walls), marking at each pose (the thesis's) and all along the flight
-# (sensing: continuous); and, once each, flown.  Add an outside planner's name to methods.
+# (sensing: continuous); and flown: once each marking at the poses, 3 times each all along the flight,
+# flat out and at real time.  Add an outside planner's name to methods.
 #   make campaign CAMPAIGN=campaigns/planners.yaml
 # Flown runs start first (5-20 minutes each here, one at a time on two cores), the ideal flights
 # fill the cores left (seconds to minutes a run; the scipy methods in the office run to the 500-cycle
@@ -38,3 +39,14 @@ groups:
     replicates: 3
     arguments: {max_cycles: 500, sensing: continuous, real_time_factor: 0}
     timeout: 7200
+  # The mission's own pace (mission.launch's default, and a real drone's).  The QR tracker works in
+  # wall time: flat out the bottom camera's frames come 2.5 times as fast and, above 2 m where zbar
+  # takes longest, the tracker falls behind and the estimate drifts between fixes (flown-continuous's
+  # L and H); at real time what is measured is the planner and the sensing, not the machine's speed.
+  - name: flown-real-time
+    kind: flown
+    maps: [square, L, H, office]
+    methods: [setcover]
+    replicates: 3
+    arguments: {max_cycles: 500, sensing: continuous, real_time_factor: 1}
+    timeout: 3600
