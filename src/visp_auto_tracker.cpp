@@ -391,9 +391,9 @@ private:
     return detect(region_.data(), width, height, grey.getWidth(), grey.getHeight(), left, top, found);
   }
 
-  // zbar's QR reader tries every triple of the finder patterns it sees: over a floor of codes its
-  // time grows with the cube of the codes in view (0.4 s a frame at 2 m over a 0.4 m grid, against
-  // 10 ms at 1 m).  So the frame is searched in square windows of search_window times the last
+  // zbar's QR reader groups the finder patterns it sees into candidate codes: over a floor of codes
+  // its time grows far faster than the codes in view (0.4 s a frame at 2 m over a 0.4 m grid, some
+  // twenty codes, against 10 ms at 1 m).  So the frame is searched in square windows of search_window times the last
   // code's side in pixels, overlapping so that a code at any yaw lies wholly in one, from the
   // centre out, up to the first that decodes: a few codes each, 5-25 ms a frame at 1-2.5 m.  A
   // search that finds nothing grows the size for the next frame (the drone may have come down) and
