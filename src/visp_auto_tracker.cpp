@@ -18,8 +18,9 @@
 //               ~max_frames_without_code (how long the square is followed with no zbar decode: it
 //               can slide onto a neighbouring code, whose payload differs), ~roi_margin (zbar scans
 //               the tracked code's projection grown by this fraction of its size first),
-//               ~search_window [code sizes] (then the frame in overlapping windows of this many times
-//               the last code's side, from the centre out; 0 = the whole frame, as lagadic's),
+//               ~search_window [code sizes] (then, where the last code was small, the frame in
+//               overlapping windows of this many times its side, from the centre out, else the whole
+//               frame; 0 = the whole frame always, as lagadic's),
 //               ~timing_period [s of wall time]
 //               (how often the cost per frame is logged; 0 = only at exit), ~code_size [m] and
 //               ~model_code_size [m] (the map's printed codes and the model files' size: the model
@@ -81,6 +82,12 @@ const double kWholeCode = 1.5;
 const double kSmallestCode = 32.0;
 // a search that found nothing tries codes this much larger on the next frame
 const double kSearchGrowth = 1.25;
+// [px] codes this large leave room for few in the frame: the whole frame is scanned (as cheap as
+// the windows there, and it needs no guess of their size), as lagadic's does
+const double kWholeFrameCode = 64.0;
+// whole-frame scans that find nothing before the windows look for small codes again (0.5 s at
+// 60 fps: the drone may have climbed, or a crowd of codes hides them from the whole frame)
+const int kWholeFrameTries = 30;
 
 struct Detection
 {
@@ -372,10 +379,27 @@ private:
     {
       in_region = true;
       code_pixels_ = sidePixels(found);
+      failed_whole_frames_ = 0;
       return true;
     }
-    return search_window_ > 0.0 ? searchWindows(grey, found) :
-                                  detectIn(grey, 0, 0, grey.getWidth(), grey.getHeight(), found);
+    if (search_window_ <= 0.0)
+      return detectIn(grey, 0, 0, grey.getWidth(), grey.getHeight(), found);
+    if (code_pixels_ <= 0.0)
+      code_pixels_ = kWholeFrameCode;  // no code seen yet: the whole frame first (a take-off sees big codes)
+    if (code_pixels_ < kWholeFrameCode)
+      return searchWindows(grey, found);
+    if (detectIn(grey, 0, 0, grey.getWidth(), grey.getHeight(), found))
+    {
+      code_pixels_ = sidePixels(found);
+      failed_whole_frames_ = 0;
+      return true;
+    }
+    if (++failed_whole_frames_ >= kWholeFrameTries)
+    {
+      code_pixels_ = kSmallestCode;
+      failed_whole_frames_ = 0;
+    }
+    return false;
   }
 
   // zbar on one rectangle of the frame (the whole frame without a copy)
@@ -393,16 +417,15 @@ private:
 
   // zbar's QR reader groups the finder patterns it sees into candidate codes: over a floor of codes
   // its time grows far faster than the codes in view (0.4 s a frame at 2 m over a 0.4 m grid, some
-  // twenty codes, against 10 ms at 1 m).  So the frame is searched in square windows of search_window times the last
-  // code's side in pixels, overlapping so that a code at any yaw lies wholly in one, from the
-  // centre out, up to the first that decodes: a few codes each, 5-25 ms a frame at 1-2.5 m.  A
-  // search that finds nothing grows the size for the next frame (the drone may have come down) and
-  // starts again from the smallest readable code after the frame's height.
+  // twenty codes, against 10 ms at 1 m).  So where codes are small (high up) the frame is searched
+  // in square windows of search_window times the last code's side in pixels, overlapping so that a
+  // code at any yaw lies wholly in one, from the centre out, up to the first that decodes: a few
+  // codes each, 5-25 ms a frame at 1-2.5 m.  A search that finds nothing grows the size for the
+  // next frame (the drone may have come down), up to the whole frame's kWholeFrameCode.
   bool searchWindows(const vpImage<unsigned char> &grey, Detection &found)
   {
     const double width = grey.getWidth(), height = grey.getHeight();
-    if (code_pixels_ < kSmallestCode)
-      code_pixels_ = kSmallestCode;
+    code_pixels_ = std::max(code_pixels_, kSmallestCode);
     const double side = std::min(std::min(width, height), std::ceil(search_window_ * code_pixels_));
     const double stride = std::max(8.0, std::floor(side - kWholeCode * code_pixels_));
     search_windows_.clear();
@@ -428,12 +451,13 @@ private:
       if (detectIn(grey, window.left, window.top, window.left + n, window.top + n, found))
       {
         code_pixels_ = sidePixels(found);
+        failed_whole_frames_ = 0;
         times_.searched(tried);
         return true;
       }
     }
     times_.searched(tried);
-    code_pixels_ = side >= std::min(width, height) ? kSmallestCode : code_pixels_ * kSearchGrowth;
+    code_pixels_ *= kSearchGrowth;
     return false;
   }
 
@@ -669,6 +693,7 @@ private:
   };
   std::vector<Window> search_windows_;  // a search's windows (kept: no allocation per frame)
   double code_pixels_ = 0.0;           // the last decoded code's side [px]; the search's scale
+  int failed_whole_frames_ = 0;        // whole-frame scans in a row that found nothing
   Detection found_;
   vpMatrix covariance_{ 6, 6, 0.0 };
   StageTimes times_;
