@@ -1,8 +1,9 @@
-"""The messages the package sends, built in one place: poses, transforms and odometry."""
+"""The messages the package sends, built in one place: poses, transforms, odometry and camera info."""
 
 import rospy
 from geometry_msgs.msg import Pose, PoseStamped, Transform, TransformStamped
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo
 
 from dron_path.poses import quaternion_from_yaw
 
@@ -70,3 +71,13 @@ def odometry_msg(stamp, frame_id, child_frame_id, position, quaternion, linear=N
 
 def _flat(values):
     return values.ravel() if hasattr(values, "ravel") else values
+
+
+def camera_info(calibration, frame_id):
+    """A camera's sensor_msgs/CameraInfo (unstamped) from its ``sim.cameras.Calibration``."""
+    info = CameraInfo(width=calibration.width, height=calibration.height,
+                      distortion_model=calibration.distortion_model)
+    info.header.frame_id = frame_id
+    info.D, info.K = calibration.D.tolist(), calibration.K.ravel().tolist()
+    info.R, info.P = calibration.R.ravel().tolist(), calibration.P.ravel().tolist()
+    return info

@@ -28,6 +28,7 @@ from std_msgs.msg import Int8
 
 from dron_path.resources import config_path
 from dron_path.ros.launching import cpu_seconds, master_env, own_master, stop_process_group
+from dron_path.ros.messages import camera_info
 from dron_path.sim.simulator import Simulator
 from dron_path.world.maps import load_map
 
@@ -39,10 +40,9 @@ class Tracker:
     """One visp_auto_tracker node named ``name``, its frames' statuses and poses counted."""
 
     def __init__(self, name, search_window, env):
-        parameters = yaml.safe_load(config_path("visp_auto_tracker.yaml").read_text())
-        if search_window is not None:
-            parameters["search_window"] = search_window
-        self.search_window = parameters["search_window"]
+        if search_window is None:
+            search_window = yaml.safe_load(config_path("visp_auto_tracker.yaml").read_text())["search_window"]
+        self.search_window = search_window
         subprocess.run(["rosparam", "load", str(config_path("visp_auto_tracker.yaml")), f"/{name}"], env=env, check=True)
         self.process = subprocess.Popen(
             [find_node("dron_path", "visp_auto_tracker")[0], f"__name:={name}", f"_model_path:={config_path('tracker')}",
@@ -60,9 +60,6 @@ class Tracker:
 
     def _pose(self, _):
         self.poses += 1
-
-    def node_pid(self):
-        return self.process.pid
 
     def connected(self):
         return self.image.get_num_connections() > 0 and self.info.get_num_connections() > 0
@@ -100,10 +97,7 @@ def frames(map_name, height, count):
         image = Image(height=calibration.height, width=calibration.width, encoding="rgb8", step=3 * calibration.width,
                       data=pixels.tobytes())
         image.header.frame_id = "ardrone_base_bottomcam"
-        info = CameraInfo(width=calibration.width, height=calibration.height, K=calibration.K.ravel().tolist(),
-                          P=calibration.P.ravel().tolist(), R=calibration.R.ravel().tolist(), D=[0.0] * 5,
-                          distortion_model="plumb_bob")
-        shown.append((image, info))
+        shown.append((image, camera_info(calibration, image.header.frame_id)))
     return shown
 
 
@@ -125,7 +119,7 @@ def run(map_name, heights, count, out=print):
             for height in heights:
                 shown = frames(map_name, height, count)
                 walls = [[] for _ in trackers]
-                cpu = [cpu_seconds(tracker.node_pid()) for tracker in trackers]
+                cpu = [cpu_seconds(tracker.process.pid) for tracker in trackers]
                 poses = [tracker.poses for tracker in trackers]
                 for image, info in shown:
                     for tracker, wall in zip(trackers, walls):
@@ -137,7 +131,7 @@ def run(map_name, heights, count, out=print):
                 time.sleep(0.2)  # the last poses arrive
                 for (label, _), tracker, wall, cpu0, poses0 in zip(VARIANTS, trackers, walls, cpu, poses):
                     rows.append({"height_m": height, "search": label, "search_window": tracker.search_window,
-                                 "cpu_ms_per_frame": 1e3 * (cpu_seconds(tracker.node_pid()) - cpu0) / count,
+                                 "cpu_ms_per_frame": 1e3 * (cpu_seconds(tracker.process.pid) - cpu0) / count,
                                  "wall_ms_median": 1e3 * float(np.median(wall)),
                                  "wall_ms_p95": 1e3 * float(np.percentile(wall, 95)),
                                  "frames_with_pose": tracker.poses - poses0, "frames": count})

@@ -50,7 +50,7 @@ from dron_path.mission.log import start_map
 from dron_path.msg import Navdata
 from dron_path.ros import node
 from dron_path.ros.latest_message import LatestMessage, header_stamp
-from dron_path.ros.messages import odometry_msg, transform_stamped
+from dron_path.ros.messages import camera_info, odometry_msg, transform_stamped
 from dron_path.ros.publisher import Publisher, TransformBroadcaster
 from dron_path.sim import simulator
 from dron_path.sim.ardrone_driver import (
@@ -85,15 +85,6 @@ PARAMETERS = settings.Parameters("pybullet_bridge", files=simulator.PARAMETERS.f
 BASE_FRAME = "ardrone_base_link"  # tum_simulator's body frame (the driver's, under its default names)
 INTERFACES = ("tum_simulator", "ardrone_autonomy")
 WORLD_FRAME = "world"  # the ground truth's frame: the map's
-
-
-def camera_info(calibration, frame_id):
-    info = CameraInfo(width=calibration.width, height=calibration.height,
-                      distortion_model=calibration.distortion_model)
-    info.header.frame_id = frame_id
-    info.D, info.K = calibration.D.tolist(), calibration.K.ravel().tolist()
-    info.R, info.P = calibration.R.ravel().tolist(), calibration.P.ravel().tolist()
-    return info
 
 
 def listened(*publishers):
